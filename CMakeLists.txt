@@ -1,0 +1,28 @@
+cmake_minimum_required(VERSION 3.25)
+project(fragsim VERSION 0.1.0 LANGUAGES C CXX)
+
+# Release by default: the solver's cost per element-cycle is a product figure.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+include(cmake/Dependencies.cmake)
+include(cmake/BuildInfo.cmake)
+
+enable_testing()
+
+add_subdirectory(common)
+foreach(tool mesher solver fragfind subgrid stats)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
+    add_subdirectory(${tool})
+  endif()
+endforeach()
+add_subdirectory(tests)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,20 @@
+# Every dependency comes from Debian 12's packages (see setup.sh) and is used
+# through an imported target.
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(HDF5 REQUIRED COMPONENTS C CXX HL)
+find_package(GSL REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(GTest REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(tomlplusplus CONFIG REQUIRED)
+find_package(CGAL REQUIRED)
+
+# gmsh ships no CMake or pkg-config file: wrap header and library ourselves.
+find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
+find_library(GMSH_LIBRARY NAMES gmsh REQUIRED)
+if(NOT TARGET gmsh::gmsh)
+  add_library(gmsh::gmsh UNKNOWN IMPORTED)
+  set_target_properties(gmsh::gmsh PROPERTIES
+    IMPORTED_LOCATION "${GMSH_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${GMSH_INCLUDE_DIR}")
+endif()

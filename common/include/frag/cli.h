@@ -1,0 +1,31 @@
+#pragma once
+// The options every tool shares, declared once, and the wrapper that turns
+// errors into documented exit codes. Include only in a tool's main.cpp
+// (CLI11 is expensive to compile).
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+
+#include "frag/record.h"
+
+namespace frag {
+
+struct CommonOptions {
+  std::string output;   // -o/--output: the output file (or folder, for stats)
+  std::string scene;    // --scene: scene file; empty = the copy embedded in the input
+  int threads = 0;      // --threads: OpenMP threads; 0 = OpenMP's default
+  bool quiet = false;   // --quiet: no progress display and no info messages
+  bool force = false;   // --force: overwrite an existing output
+};
+
+// Adds -o/--output (required when output_required), --scene, --threads, --quiet, --force.
+void add_common_options(CLI::App& app, CommonOptions& o, bool output_required = true,
+                        bool with_scene = true);
+// Applies --threads and --quiet; records them in the run record.
+void apply_common_options(const CommonOptions& o, RunRecord& rec);
+
+// Runs body() and maps every exception to its exit code with a message on
+// stderr ("<program>: error: ..."). CLI11 parse errors give exit code 2.
+int run_tool(const char* program, const std::function<int()>& body);
+
+}  // namespace frag

@@ -1,0 +1,155 @@
+#pragma once
+// Scenes: one TOML file describes a whole study (geometry, materials, mesh,
+// domain, boundaries, probes, and one section per later stage). The format,
+// with every key, its unit and default, is docs/scene.md, generated from the
+// key declarations below (scene_doc()) and checked by a test.
+//
+// Each key is declared once, in a SectionSpec, with its kind, dimension,
+// default and help. Parsing is strict: an unknown key, a wrong type or unit,
+// or a missing required key is a bad_input error naming the file and the key.
+//
+// Stages read their own section:
+//   const frag::Section& s = scene.section("subgrid");
+//   double kf = s.number("fracture_toughness");       // SI, default applied
+// A stage adds keys to its section by editing the spec table of that section
+// in common/src/scene_specs.cpp (one table per section).
+#include <array>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "frag/materials.h"
+#include "frag/units.h"
+
+namespace frag {
+
+enum class KeyKind { number, integer, boolean, string, vector3, number_list, string_list };
+
+struct KeySpec {
+  std::string key;
+  KeyKind kind;
+  units::Dim dim = units::Dim::none;  // for number, vector3, number_list
+  std::string default_value;          // as it would be written in TOML; "" = required (unless optional)
+  std::string help;
+  bool optional = false;              // may be absent with no default (has() tells)
+  std::vector<std::string> choices;   // for strings: the allowed values (empty = any)
+};
+
+struct SectionSpec {
+  std::string name;          // "mesh", "part" (array of tables), ...
+  std::string help;
+  bool is_array = false;     // [[part]], [[probe]], [[boundary]]
+  std::vector<KeySpec> keys;
+};
+
+// All declared sections, in documentation order.
+const std::vector<SectionSpec>& scene_specs();
+const SectionSpec& scene_spec(const std::string& section);
+// The Markdown reference of the scene format (docs/scene.md).
+std::string scene_doc();
+
+// One section's values, resolved to SI with defaults applied.
+class Section {
+ public:
+  Section() = default;
+  Section(const SectionSpec* spec, std::string where) : spec_(spec), where_(std::move(where)) {}
+  bool has(const std::string& key) const;  // given in the file, or has a default
+  double number(const std::string& key) const;
+  long long integer(const std::string& key) const;
+  bool boolean(const std::string& key) const;
+  const std::string& string(const std::string& key) const;
+  std::array<double, 3> vector3(const std::string& key) const;
+  const std::vector<double>& number_list(const std::string& key) const;
+  const std::vector<std::string>& string_list(const std::string& key) const;
+  const std::string& where() const { return where_; }  // "scene 'x.toml', [mesh]"
+  // Each key's resolved value as text, for the run record.
+  std::vector<std::pair<std::string, std::string>> resolved() const;
+
+  // used by the parser
+  struct Value {
+    double num = 0;
+    long long integer = 0;
+    bool boolean = false;
+    std::string str;
+    std::vector<double> list;
+    std::vector<std::string> strings;
+    std::string text;  // as resolved, for the record
+  };
+  std::map<std::string, Value> values;
+
+ private:
+  const Value& get(const std::string& key, KeyKind kind) const;
+  const SectionSpec* spec_ = nullptr;
+  std::string where_;
+};
+
+// Which domain is modelled.
+enum class DomainKind { full3d, sector3d, axisymmetric, plane_strain };
+
+// A cylinder part: hollow (inner_radius > 0) or solid (inner_radius == 0), coaxial with z.
+struct Part {
+  std::string name;
+  std::string material;         // material name in the library
+  double inner_radius = 0;      // m (0 = solid)
+  double outer_radius = 0;      // m
+  double z_min = 0, z_max = 0;  // m
+  std::array<double, 3> velocity{0, 0, 0};  // initial velocity, m/s
+  bool debris = true;           // counts as debris for fragfind (default: not for explosives)
+};
+
+struct Probe {
+  std::string name;
+  double z = 0;  // m: outer-surface ring at this axial position
+};
+
+struct Boundary {
+  std::string kind;              // "symmetry" | "rigid_wall" | "velocity"
+  std::array<double, 3> point{0, 0, 0};
+  std::array<double, 3> normal{0, 0, 1};
+  std::array<double, 3> velocity{0, 0, 0};  // for "velocity": prescribed on the nodes of the plane
+};
+
+class Scene {
+ public:
+  // Parses and validates; `source` names the file (or "embedded:<input>") in messages.
+  static Scene parse(const std::string& text, const std::string& source);
+  static Scene load(const std::string& path);  // bad_input if unreadable
+
+  const std::string& text() const { return text_; }
+  const std::string& source() const { return source_; }
+  const std::string& name() const { return name_; }
+  long long seed() const { return seed_; }
+
+  const std::vector<Part>& parts() const { return parts_; }
+  const std::vector<Probe>& probes() const { return probes_; }
+  const std::vector<Boundary>& boundaries() const { return boundaries_; }
+  DomainKind domain() const { return domain_; }
+  double sector_angle() const { return sector_angle_; }  // rad; 2 pi for full 3D
+  double section_z() const { return section_z_; }        // m, plane strain only
+  const std::string& explosive_part() const { return explosive_part_; }  // "" if none
+  std::array<double, 3> initiation_point() const { return initiation_point_; }
+
+  const Section& section(const std::string& name) const;  // mesh, solver, fracture, fragfind, subgrid, stats
+  const MaterialLibrary& materials() const { return materials_; }  // library with the scene's overrides
+
+ private:
+  std::string text_, source_, name_;
+  long long seed_ = 0;
+  std::vector<Part> parts_;
+  std::vector<Probe> probes_;
+  std::vector<Boundary> boundaries_;
+  DomainKind domain_ = DomainKind::full3d;
+  double sector_angle_ = 2 * units::pi;
+  double section_z_ = 0;
+  std::string explosive_part_;
+  std::array<double, 3> initiation_point_{0, 0, 0};
+  std::map<std::string, Section> sections_;
+  MaterialLibrary materials_;
+};
+
+// The scene for a stage: from `scene_path` when given, else the copy recorded in
+// the input file's /provenance. `source_out` says which (for the run record).
+Scene scene_for_stage(const std::string& scene_path, const std::string& input_path);
+
+}  // namespace frag
