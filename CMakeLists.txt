@@ -9,15 +9,18 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-missing-field-initializers)
 
 include(cmake/Dependencies.cmake)
 include(cmake/BuildInfo.cmake)
 
 enable_testing()
 
+# Which tools to build (all by default; a subset is handy while a folder is being edited).
+set(FRAG_TOOLS "mesher;solver;fragfind;subgrid;stats" CACHE STRING "tools to build")
+
 add_subdirectory(common)
-foreach(tool mesher solver fragfind subgrid stats)
+foreach(tool ${FRAG_TOOLS})
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
     add_subdirectory(${tool})
   endif()

@@ -2,7 +2,7 @@
 # The git hash is read at build time (not configure time) so that it follows commits.
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set(FRAG_COMPILER "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
-set(FRAG_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}} (${CMAKE_BUILD_TYPE})")
+set(FRAG_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}} [${CMAKE_BUILD_TYPE}]")
 set(FRAG_BUILDINFO_IN ${CMAKE_CURRENT_LIST_DIR}/buildinfo.cpp.in)
 set(FRAG_BUILDINFO_OUT ${CMAKE_BINARY_DIR}/generated/buildinfo.cpp)
 add_custom_target(frag_buildinfo
@@ -11,4 +11,4 @@ add_custom_target(frag_buildinfo
     -DVERSION=${PROJECT_VERSION} "-DCOMPILER=${FRAG_COMPILER}" "-DFLAGS=${FRAG_FLAGS}"
     -P ${CMAKE_CURRENT_LIST_DIR}/GitHash.cmake
   BYPRODUCTS ${FRAG_BUILDINFO_OUT}
-  COMMENT "Recording build information")
+  COMMENT "Recording build information" VERBATIM)

@@ -96,6 +96,7 @@ void write_fragment_set(const h5::Group& g, const FragmentSet& s) {
   g.set_attr("connectivity", s.connectivity);
   g.set_attr("criterion", s.criterion);
   g.set_attr("initial_debris_mass", s.initial_debris_mass);
+  g.set_attr("broken_element_mass", s.broken_element_mass);
 
   auto gf = g.create_group("fragments");
   gf.set_attr("count", static_cast<long long>(s.fragments.size()));
@@ -148,6 +149,7 @@ FragmentSet read_fragment_set(const h5::Group& g) {
   s.connectivity = g.attr_string("connectivity");
   s.criterion = g.attr_string("criterion");
   s.initial_debris_mass = g.attr_double("initial_debris_mass");
+  s.broken_element_mass = g.has_attr("broken_element_mass") ? g.attr_double("broken_element_mass") : 0.0;
 
   for (const char* grp : {"fragments", "particles", "materials", "symmetry_planes", "lumped"})
     if (!g.has(grp)) throw input_error(g.where(grp) + ": missing (group)");

@@ -24,6 +24,10 @@ void add_common_options(CLI::App& app, CommonOptions& o, bool output_required = 
 // Applies --threads and --quiet; records them in the run record.
 void apply_common_options(const CommonOptions& o, RunRecord& rec);
 
+// Parses the command line. On --help it prints the help and the tool ends with
+// exit code 0; on a bad command line it prints the error and ends with 2.
+void parse_command_line(CLI::App& app, int argc, char** argv);
+
 // Runs body() and maps every exception to its exit code with a message on
 // stderr ("<program>: error: ..."). CLI11 parse errors give exit code 2.
 int run_tool(const char* program, const std::function<int()>& body);

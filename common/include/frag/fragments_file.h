@@ -94,6 +94,7 @@ struct FragmentSet {
   std::string connectivity = "face";            // "face" | "edge" | "node"
   std::string criterion = "status";             // broken when: "status" (converted) or "damage>=X"
   double initial_debris_mass = 0;               // initial mass of the selected debris elements [kg]
+  double broken_element_mass = 0;               // selected elements counted broken by the damage threshold but not converted [kg]
   std::vector<std::string> selection;           // selected parts (names)
   Fragments fragments;
   Particles particles;                          // carried through (selected debris particles only)

@@ -125,6 +125,7 @@ class File : public Group {
 
  private:
   using Group::Group;
+  Handle file_handle_;  // the file itself; closed after the root group
 };
 
 }  // namespace frag::h5

@@ -18,6 +18,7 @@
 //   file says how its whole chain was made (history/0 is input 0's record).
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -46,8 +47,10 @@ struct RunRecord {
   // Fills program, version facts and command line.
   static RunRecord start(const std::string& program, int argc, char** argv);
   void add_option(const std::string& key, const std::string& value) { options.emplace_back(key, value); }
+  void add_option(const std::string& key, const char* value) { options.emplace_back(key, value); }
   template <class T>
-  void add_option(const std::string& key, const T& value) { options.emplace_back(key, std::to_string(value)); }
+    requires std::is_arithmetic_v<T>
+  void add_option(const std::string& key, T value) { options.emplace_back(key, std::to_string(value)); }
   // Records the input's path, checksum and schema (read from the file).
   void add_input(const std::string& path);
   // Writes /provenance into `root` (and copies the inputs' records into /provenance/history).

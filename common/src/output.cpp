@@ -1,0 +1,72 @@
+// Atomic outputs: see frag/output.h.
+#include "frag/output.h"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <system_error>
+
+#include "frag/error.h"
+
+namespace fs = std::filesystem;
+
+namespace frag {
+
+bool same_file(const std::string& a, const std::string& b) {
+  std::error_code ec;
+  if (!fs::exists(a, ec) || !fs::exists(b, ec)) return false;
+  return fs::equivalent(a, b, ec);
+}
+
+AtomicOutput::AtomicOutput(std::string final_path, bool force, const std::vector<std::string>& inputs)
+    : final_(std::move(final_path)) {
+  if (final_.empty()) throw usage_error("no output file given (-o)");
+  for (const auto& in : inputs)
+    if (same_file(in, final_))
+      throw output_error("output '" + final_ + "' is the input '" + in + "': a program never modifies its input");
+  std::error_code ec;
+  if (fs::exists(final_, ec) && !force)
+    throw output_error("output '" + final_ + "' exists; use --force to overwrite it");
+  fs::path parent = fs::path(final_).parent_path();
+  if (!parent.empty() && !fs::is_directory(parent, ec))
+    throw output_error("output '" + final_ + "': folder '" + parent.string() + "' does not exist");
+  temp_ = final_ + ".tmp." + std::to_string(::getpid());
+}
+
+AtomicOutput::~AtomicOutput() {
+  if (!done_) {
+    std::error_code ec;
+    fs::remove(temp_, ec);
+  }
+}
+
+void AtomicOutput::commit() {
+  std::error_code ec;
+  fs::rename(temp_, final_, ec);
+  if (ec) throw output_error("cannot rename '" + temp_ + "' to '" + final_ + "': " + ec.message());
+  done_ = true;
+}
+
+void write_text_atomic(const std::string& path, const std::string& text) {
+  std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::binary);
+    if (!f) throw output_error("cannot write '" + tmp + "'");
+    f << text;
+    f.flush();
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw output_error("cannot write '" + tmp + "' (disk full?)");
+    }
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw output_error("cannot rename '" + tmp + "' to '" + path + "': " + ec.message());
+  }
+}
+
+}  // namespace frag

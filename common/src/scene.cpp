@@ -1,0 +1,451 @@
+// Scenes: see frag/scene.h.
+#include "frag/scene.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+
+#include "frag/error.h"
+#include "frag/h5.h"
+#include "frag/record.h"
+#include "scene_spec_detail.h"
+#include "toml_util.h"
+
+namespace frag {
+
+namespace detail {
+
+std::string toml_error_text(const toml::parse_error& e) {
+  std::ostringstream s;
+  s << "line " << e.source().begin.line << ", column " << e.source().begin.column << ": " << e.description();
+  return s.str();
+}
+
+double toml_number(const toml::node& v, units::Dim d, const std::string& where, bool allow_units) {
+  if (auto x = v.value_exact<double>()) return *x;
+  if (auto i = v.value_exact<int64_t>()) return static_cast<double>(*i);
+  if (allow_units) {
+    if (auto s = v.value_exact<std::string>()) return units::parse_quantity(*s, d, where);
+    throw input_error(where + ": expected a number (" + units::si_unit(d) + ") or a string with a unit, e.g. \"1 " +
+                      units::si_unit(d) + "\"");
+  }
+  throw input_error(where + ": expected a number");
+}
+
+}  // namespace detail
+
+namespace {
+
+const char* kind_name(KeyKind k) {
+  switch (k) {
+    case KeyKind::number: return "number";
+    case KeyKind::integer: return "integer";
+    case KeyKind::boolean: return "boolean";
+    case KeyKind::string: return "string";
+    case KeyKind::vector3: return "array of 3 numbers";
+    case KeyKind::number_list: return "array of numbers";
+    case KeyKind::string_list: return "array of strings";
+  }
+  return "?";
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+Section::Value convert(const toml::node& n, const KeySpec& k, const std::string& where) {
+  Section::Value v;
+  switch (k.kind) {
+    case KeyKind::number:
+      v.num = detail::toml_number(n, k.dim, where);
+      v.text = fmt(v.num);
+      break;
+    case KeyKind::integer: {
+      auto i = n.value_exact<int64_t>();
+      if (!i) throw input_error(where + ": expected an integer");
+      v.integer = *i;
+      v.text = std::to_string(*i);
+      break;
+    }
+    case KeyKind::boolean: {
+      auto b = n.value_exact<bool>();
+      if (!b) throw input_error(where + ": expected true or false");
+      v.boolean = *b;
+      v.text = *b ? "true" : "false";
+      break;
+    }
+    case KeyKind::string: {
+      auto s = n.value_exact<std::string>();
+      if (!s) throw input_error(where + ": expected a string");
+      if (!k.choices.empty() && std::find(k.choices.begin(), k.choices.end(), *s) == k.choices.end()) {
+        std::string c;
+        for (auto& x : k.choices) c += (c.empty() ? "" : ", ") + x;
+        throw input_error(where + ": '" + *s + "' is not one of " + c);
+      }
+      v.str = *s;
+      v.text = "\"" + *s + "\"";
+      break;
+    }
+    case KeyKind::vector3:
+    case KeyKind::number_list: {
+      auto* a = n.as_array();
+      if (!a) throw input_error(where + ": expected an " + std::string(kind_name(k.kind)));
+      if (k.kind == KeyKind::vector3 && a->size() != 3)
+        throw input_error(where + ": expected 3 numbers, found " + std::to_string(a->size()));
+      v.text = "[";
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        v.list.push_back(detail::toml_number(*a->get(i), k.dim, where + "[" + std::to_string(i) + "]"));
+        v.text += (i ? ", " : "") + fmt(v.list.back());
+      }
+      v.text += "]";
+      break;
+    }
+    case KeyKind::string_list: {
+      auto* a = n.as_array();
+      if (!a) throw input_error(where + ": expected an array of strings");
+      v.text = "[";
+      for (std::size_t i = 0; i < a->size(); ++i) {
+        auto s = a->get(i)->value_exact<std::string>();
+        if (!s) throw input_error(where + "[" + std::to_string(i) + "]: expected a string");
+        v.strings.push_back(*s);
+        v.text += (i ? ", \"" : "\"") + *s + "\"";
+      }
+      v.text += "]";
+      break;
+    }
+  }
+  return v;
+}
+
+Section parse_section(const SectionSpec& spec, const toml::table* t, const std::string& where) {
+  Section s(&spec, where);
+  if (t) {
+    for (auto&& [k, v] : *t) {
+      std::string key(k.str());
+      auto it = std::find_if(spec.keys.begin(), spec.keys.end(), [&](const KeySpec& ks) { return ks.key == key; });
+      if (it == spec.keys.end()) {
+        std::string known;
+        for (auto& ks : spec.keys) known += (known.empty() ? "" : ", ") + ks.key;
+        throw input_error(where + ": unknown key '" + key + "' (known: " + known + ")");
+      }
+    }
+  }
+  for (const auto& ks : spec.keys) {
+    std::string w = where + ", key '" + ks.key + "'";
+    const toml::node* n = t ? t->get(ks.key) : nullptr;
+    if (n) {
+      s.values[ks.key] = convert(*n, ks, w);
+    } else if (!ks.default_value.empty()) {
+      toml::table d = toml::parse("v = " + ks.default_value);
+      s.values[ks.key] = convert(*d.get("v"), ks, w + " (default)");
+    } else if (!ks.optional) {
+      throw input_error(where + ": missing key '" + ks.key + "' (" + ks.help + ", " + kind_name(ks.kind) +
+                        (ks.dim != units::Dim::none ? std::string(", ") + units::si_unit(ks.dim) : "") + ")");
+    }
+  }
+  return s;
+}
+
+std::array<double, 3> to3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+}  // namespace
+
+// ---- Section accessors
+
+bool Section::has(const std::string& key) const { return values.count(key) != 0; }
+
+const Section::Value& Section::get(const std::string& key, KeyKind kind) const {
+  if (!spec_) throw Error(ExitCode::internal, "section not parsed");
+  auto ks = std::find_if(spec_->keys.begin(), spec_->keys.end(), [&](const KeySpec& k) { return k.key == key; });
+  if (ks == spec_->keys.end())
+    throw Error(ExitCode::internal, "[" + spec_->name + "] has no declared key '" + key + "'");
+  if (ks->kind != kind) throw Error(ExitCode::internal, "[" + spec_->name + "] key '" + key + "' read as wrong kind");
+  auto it = values.find(key);
+  if (it == values.end()) throw input_error(where_ + ": missing key '" + key + "'");
+  return it->second;
+}
+double Section::number(const std::string& k) const { return get(k, KeyKind::number).num; }
+long long Section::integer(const std::string& k) const { return get(k, KeyKind::integer).integer; }
+bool Section::boolean(const std::string& k) const { return get(k, KeyKind::boolean).boolean; }
+const std::string& Section::string(const std::string& k) const { return get(k, KeyKind::string).str; }
+std::array<double, 3> Section::vector3(const std::string& k) const { return to3(get(k, KeyKind::vector3).list); }
+const std::vector<double>& Section::number_list(const std::string& k) const { return get(k, KeyKind::number_list).list; }
+const std::vector<std::string>& Section::string_list(const std::string& k) const {
+  return get(k, KeyKind::string_list).strings;
+}
+std::vector<std::pair<std::string, std::string>> Section::resolved() const {
+  std::vector<std::pair<std::string, std::string>> out;
+  if (!spec_) return out;
+  for (auto& ks : spec_->keys) {
+    auto it = values.find(ks.key);
+    if (it != values.end()) out.emplace_back(spec_->name + "." + ks.key, it->second.text);
+  }
+  return out;
+}
+
+// ---- Specs and documentation
+
+const std::vector<SectionSpec>& scene_specs() {
+  static const std::vector<SectionSpec> specs = {
+      detail::spec_scene(),  detail::spec_part(),    detail::spec_explosive(), detail::spec_mesh(),
+      detail::spec_domain(), detail::spec_boundary(), detail::spec_probe(),     detail::spec_solver(),
+      detail::spec_fracture(), detail::spec_fragfind(), detail::spec_subgrid(), detail::spec_stats(),
+  };
+  return specs;
+}
+
+const SectionSpec& scene_spec(const std::string& name) {
+  for (auto& s : scene_specs())
+    if (s.name == name) return s;
+  throw Error(ExitCode::internal, "no scene section '" + name + "'");
+}
+
+std::string scene_doc() {
+  std::ostringstream d;
+  d << "# Scene format\n\n"
+       "Generated from the key declarations in `common/src/scene_spec_*.cpp` by `mesher --scene-doc`;\n"
+       "a test checks that this page matches them. Do not edit by hand.\n\n"
+       "A scene is one TOML file. Unknown sections and keys are errors. A quantity is a plain\n"
+       "number in SI units or a string with a unit, e.g. `outer_radius = \"57.15 mm\"`,\n"
+       "`end_time = \"80 us\"`, `fracture_toughness = \"100 MPa m^1/2\"`; a unit of the wrong\n"
+       "dimension is an error. Sections written `[[name]]` may appear several times.\n"
+       "Materials come from the library `data/materials.toml` (see docs/materials.md); a scene\n"
+       "changes any value with a table `[materials.NAME]` of `key = value` (SI numbers).\n"
+       "Each program reads its own section from the scene given with `--scene`, or, when none is\n"
+       "given, from the copy embedded in its input's run record.\n\n";
+  for (auto& s : scene_specs()) {
+    d << "## " << (s.is_array ? "[[" : "[") << s.name << (s.is_array ? "]]" : "]") << "\n\n" << s.help << "\n\n";
+    d << "| key | type | unit | default | meaning |\n|---|---|---|---|---|\n";
+    for (auto& k : s.keys) {
+      std::string def = k.default_value.empty() ? (k.optional ? "(optional)" : "**required**") : "`" + k.default_value + "`";
+      std::string help = k.help;
+      if (!k.choices.empty()) {
+        help += " (one of:";
+        for (auto& c : k.choices) help += " `" + c + "`";
+        help += ")";
+      }
+      std::string unit = (k.kind == KeyKind::number || k.kind == KeyKind::vector3 || k.kind == KeyKind::number_list)
+                             ? units::si_unit(k.dim) : "";
+      d << "| `" << k.key << "` | " << kind_name(k.kind) << " | " << unit << " | " << def << " | " << help << " |\n";
+    }
+    d << "\n";
+  }
+  return d.str();
+}
+
+// ---- Scene
+
+const Section& Scene::section(const std::string& name) const {
+  auto it = sections_.find(name);
+  if (it == sections_.end()) throw Error(ExitCode::internal, "scene has no section '" + name + "'");
+  return it->second;
+}
+
+Scene Scene::load(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw input_error("scene '" + path + "': cannot read the file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return parse(ss.str(), path);
+}
+
+Scene Scene::parse(const std::string& text, const std::string& source) {
+  Scene sc;
+  sc.text_ = text;
+  sc.source_ = source;
+  const std::string W = "scene '" + source + "'";
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw input_error(W + ": " + detail::toml_error_text(e));
+  }
+  std::set<std::string> known = {"materials"};
+  for (auto& s : scene_specs()) known.insert(s.name);
+  for (auto&& [k, v] : root) {
+    std::string key(k.str());
+    if (!known.count(key)) {
+      std::string list;
+      for (auto& n : known) list += (list.empty() ? "" : ", ") + n;
+      throw input_error(W + ": unknown section '" + key + "' (known: " + list + ")");
+    }
+  }
+  // Single sections.
+  for (auto& spec : scene_specs()) {
+    if (spec.is_array) continue;
+    const toml::node* n = root.get(spec.name);
+    const toml::table* t = nullptr;
+    if (n) {
+      t = n->as_table();
+      if (!t) throw input_error(W + ": '" + spec.name + "' must be a table [" + spec.name + "]");
+    }
+    if (!t && spec.name == "scene") throw input_error(W + ": missing section [scene]");
+    sc.sections_[spec.name] = parse_section(spec, t, W + ", [" + spec.name + "]");
+  }
+  auto arrays = [&](const std::string& name) {
+    std::vector<Section> out;
+    const toml::node* n = root.get(name);
+    if (!n) return out;
+    auto* a = n->as_array();
+    if (!a) throw input_error(W + ": '" + name + "' must be an array of tables [[" + name + "]]");
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      auto* t = a->get(i)->as_table();
+      if (!t) throw input_error(W + ": " + name + "[" + std::to_string(i) + "] must be a table");
+      out.push_back(parse_section(scene_spec(name), t, W + ", [[" + name + "]] #" + std::to_string(i + 1)));
+    }
+    return out;
+  };
+
+  const Section& s = sc.section("scene");
+  sc.name_ = s.string("name");
+  sc.seed_ = s.integer("seed");
+
+  // Materials: the library, then the scene's overrides.
+  const std::string& mf = s.string("materials_file");
+  if (mf.empty()) {
+    sc.materials_ = MaterialLibrary::builtin();
+  } else {
+    std::filesystem::path p(mf);
+    if (p.is_relative() && source.rfind("embedded:", 0) != 0) p = std::filesystem::path(source).parent_path() / p;
+    std::ifstream f(p);
+    if (!f) throw input_error(W + ", [scene] materials_file: cannot read '" + p.string() + "'");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    sc.materials_ = MaterialLibrary::parse(ss.str(), p.string());
+  }
+  if (auto* mt = root.get("materials")) {
+    auto* t = mt->as_table();
+    if (!t) throw input_error(W + ": 'materials' must be tables [materials.NAME]");
+    for (auto&& [k, v] : *t) {
+      std::string name(k.str());
+      auto* mtab = v.as_table();
+      if (!mtab) throw input_error(W + ", [materials." + name + "]: must be a table of key = value");
+      if (!sc.materials_.has(name))
+        throw input_error(W + ", [materials." + name + "]: " + "unknown material '" + name + "'");
+      detail::apply_material_overrides(sc.materials_, name, *mtab, W + ", [materials." + name + "]");
+    }
+  }
+
+  // Parts.
+  auto part_secs = arrays("part");
+  std::set<std::string> part_names;
+  for (std::size_t i = 0; i < part_secs.size(); ++i) {
+    const auto& ps = part_secs[i];
+    Part p;
+    p.name = ps.string("name");
+    std::string pw = ps.where();
+    if (!part_names.insert(p.name).second) throw input_error(pw + ": duplicate part name '" + p.name + "'");
+    p.material = ps.string("material");
+    if (!sc.materials_.has(p.material)) {
+      try {
+        sc.materials_.get(p.material);
+      } catch (const Error& e) {
+        throw input_error(pw + ", key 'material': " + e.what());
+      }
+    }
+    p.inner_radius = ps.number("inner_radius");
+    p.outer_radius = ps.number("outer_radius");
+    p.z_min = ps.number("z_min");
+    p.z_max = ps.number("z_max");
+    p.velocity = ps.vector3("velocity");
+    bool explosive = sc.materials_.get(p.material).is_explosive();
+    p.debris = ps.has("debris") ? ps.boolean("debris") : !explosive;
+    if (!(p.inner_radius >= 0)) throw input_error(pw + ", key 'inner_radius': must not be negative");
+    if (!(p.outer_radius > 0)) throw input_error(pw + ", key 'outer_radius': must be positive");
+    if (!(p.inner_radius < p.outer_radius))
+      throw input_error(pw + ": inner_radius (" + fmt(p.inner_radius) + " m) must be below outer_radius (" +
+                        fmt(p.outer_radius) + " m)");
+    if (!(p.z_min < p.z_max))
+      throw input_error(pw + ": z_min (" + fmt(p.z_min) + " m) must be below z_max (" + fmt(p.z_max) + " m)");
+    sc.parts_.push_back(p);
+  }
+  if (sc.parts_.empty()) throw input_error(W + ": no [[part]]: a scene needs at least one part");
+  // Parts may not overlap.
+  for (std::size_t i = 0; i < sc.parts_.size(); ++i)
+    for (std::size_t j = i + 1; j < sc.parts_.size(); ++j) {
+      const Part &a = sc.parts_[i], &b = sc.parts_[j];
+      double eps = 1e-12;
+      bool zr = a.z_min < b.z_max - eps && b.z_min < a.z_max - eps;
+      bool rr = a.inner_radius < b.outer_radius - eps && b.inner_radius < a.outer_radius - eps;
+      if (zr && rr) throw input_error(W + ": parts '" + a.name + "' and '" + b.name + "' overlap");
+    }
+
+  // Explosive.
+  const Section& ex = sc.section("explosive");
+  std::vector<std::string> charges;
+  for (auto& p : sc.parts_)
+    if (sc.materials_.get(p.material).is_explosive()) charges.push_back(p.name);
+  if (ex.has("part")) {
+    sc.explosive_part_ = ex.string("part");
+    if (!part_names.count(sc.explosive_part_))
+      throw input_error(ex.where() + ", key 'part': no part named '" + sc.explosive_part_ + "'");
+  } else if (charges.size() == 1) {
+    sc.explosive_part_ = charges[0];
+  } else if (charges.size() > 1) {
+    throw input_error(ex.where() + ": several parts are explosive; name the one that detonates with 'part'");
+  }
+  if (!sc.explosive_part_.empty()) {
+    const Part* c = nullptr;
+    for (auto& p : sc.parts_)
+      if (p.name == sc.explosive_part_) c = &p;
+    sc.initiation_point_ = ex.has("initiation_point") ? ex.vector3("initiation_point")
+                                                      : std::array<double, 3>{0, 0, c->z_min};
+  }
+
+  // Domain.
+  const Section& d = sc.section("domain");
+  const std::string& kind = d.string("kind");
+  sc.domain_ = kind == "full3d" ? DomainKind::full3d
+               : kind == "sector" ? DomainKind::sector3d
+               : kind == "axisymmetric" ? DomainKind::axisymmetric
+                                        : DomainKind::plane_strain;
+  sc.sector_angle_ = 2 * units::pi;
+  if (sc.domain_ == DomainKind::sector3d || sc.domain_ == DomainKind::plane_strain) {
+    double a = d.number("sector_angle");
+    double k = 2 * units::pi / a;
+    if (!(a > 0) || std::fabs(k - std::round(k)) > 1e-6)
+      throw input_error(d.where() + ", key 'sector_angle': " + fmt(a * 180 / units::pi) +
+                        " deg is not 360/k degrees for an integer k");
+    sc.sector_angle_ = 2 * units::pi / std::round(k);
+  }
+  if (sc.domain_ == DomainKind::plane_strain) {
+    if (!d.has("section_z")) throw input_error(d.where() + ": plane_strain needs 'section_z'");
+    sc.section_z_ = d.number("section_z");
+  }
+
+  // Boundaries and probes.
+  for (auto& bs : arrays("boundary")) {
+    Boundary b;
+    b.kind = bs.string("kind");
+    b.point = bs.vector3("point");
+    b.normal = bs.vector3("normal");
+    b.velocity = bs.vector3("velocity");
+    double n = std::sqrt(b.normal[0] * b.normal[0] + b.normal[1] * b.normal[1] + b.normal[2] * b.normal[2]);
+    if (!(n > 0)) throw input_error(bs.where() + ", key 'normal': must not be zero");
+    for (auto& c : b.normal) c /= n;
+    sc.boundaries_.push_back(b);
+  }
+  std::set<std::string> probe_names;
+  for (auto& ps : arrays("probe")) {
+    Probe p;
+    p.name = ps.string("name");
+    p.z = ps.number("z");
+    if (!probe_names.insert(p.name).second) throw input_error(ps.where() + ": duplicate probe name '" + p.name + "'");
+    sc.probes_.push_back(p);
+  }
+  return sc;
+}
+
+Scene scene_for_stage(const std::string& scene_path, const std::string& input_path) {
+  if (!scene_path.empty()) return Scene::load(scene_path);
+  auto f = h5::File::open_read(input_path);
+  return Scene::parse(recorded_scene_text(f), "embedded:" + input_path);
+}
+
+}  // namespace frag

@@ -1,0 +1,86 @@
+// Keys of the scene's geometry sections: [scene], [[part]], [explosive],
+// [mesh], [domain], [[boundary]], [[probe]] (owned by the mesher).
+#include "scene_spec_detail.h"
+
+namespace frag::detail {
+
+SectionSpec spec_scene() {
+  return {"scene", "The study: its name, the random seed of every stage, the materials library.", false,
+          {
+              {"name", KeyKind::string, Dim::none, "", "short name of the scene (used in output names)"},
+              {"description", KeyKind::string, Dim::none, "\"\"", "free text"},
+              {"seed", KeyKind::integer, Dim::none, "1", "random seed (Weibull factors, sub-grid draws)"},
+              {"materials_file", KeyKind::string, Dim::none, "\"\"",
+               "a materials library to use instead of the built-in data/materials.toml (path relative to the scene)"},
+          }};
+}
+
+SectionSpec spec_part() {
+  return {"part", "A coaxial cylinder along z: hollow (inner_radius > 0, a casing) or solid (a fill, a bar). "
+                  "Parts may not overlap; a solid fill may extend beyond a casing at either end.",
+          true,
+          {
+              {"name", KeyKind::string, Dim::none, "", "part name"},
+              {"material", KeyKind::string, Dim::none, "", "material name in the library"},
+              {"inner_radius", KeyKind::number, Dim::length, "0.0", "inner radius (0: solid)"},
+              {"outer_radius", KeyKind::number, Dim::length, "", "outer radius"},
+              {"z_min", KeyKind::number, Dim::length, "", "axial start"},
+              {"z_max", KeyKind::number, Dim::length, "", "axial end"},
+              {"velocity", KeyKind::vector3, Dim::velocity, "[0.0, 0.0, 0.0]", "initial velocity"},
+              {"debris", KeyKind::boolean, Dim::none, "", "counts as debris for fragfind (default: true, false for explosives)", true},
+          }};
+}
+
+SectionSpec spec_explosive() {
+  return {"explosive", "The charge and its initiation (programmed burn).", false,
+          {
+              {"part", KeyKind::string, Dim::none, "", "the part that detonates (default: the part whose material has a JWL equation of state)", true},
+              {"initiation_point", KeyKind::vector3, Dim::length, "",
+               "detonation point (default: on the axis at the charge's z_min face)", true},
+          }};
+}
+
+SectionSpec spec_mesh() {
+  return {"mesh", "Mesh resolution.", false,
+          {
+              {"size", KeyKind::number, Dim::length, "", "target element size (around and along; radial in a solid core)"},
+              {"wall_elements", KeyKind::integer, Dim::none, "10", "elements through the thickness of each hollow part"},
+              {"axial_size", KeyKind::number, Dim::length, "", "element size along z (default: size)", true},
+              {"core_ratio", KeyKind::number, Dim::none, "0.5",
+               "O-grid of a solid core: half-width of the central block over the core radius (0.2 to 0.8)"},
+              {"max_memory", KeyKind::number, Dim::bytes, "\"8 GB\"",
+               "refuse (before meshing) a resolution whose estimated memory is above this"},
+          }};
+}
+
+SectionSpec spec_domain() {
+  return {"domain", "Which part of the cylinder is modelled.", false,
+          {
+              {"kind", KeyKind::string, Dim::none, "\"full3d\"", "full3d, sector (3D, symmetry planes), axisymmetric (2D r-z), plane_strain (2D x-y section)",
+               false, {"full3d", "sector", "axisymmetric", "plane_strain"}},
+              {"sector_angle", KeyKind::number, Dim::angle, "\"90 deg\"",
+               "angle of a sector (3D sector or plane-strain section): 360/k degrees for an integer k"},
+              {"section_z", KeyKind::number, Dim::length, "", "plane strain: the axial position of the section", true},
+          }};
+}
+
+SectionSpec spec_boundary() {
+  return {"boundary", "A boundary plane on the nodes that lie in it (sector symmetry planes are added by themselves).", true,
+          {
+              {"kind", KeyKind::string, Dim::none, "", "symmetry, rigid_wall (a symmetry plane) or velocity (prescribed)",
+               false, {"symmetry", "rigid_wall", "velocity"}},
+              {"point", KeyKind::vector3, Dim::length, "[0.0, 0.0, 0.0]", "a point of the plane"},
+              {"normal", KeyKind::vector3, Dim::none, "", "outward normal of the plane"},
+              {"velocity", KeyKind::vector3, Dim::velocity, "[0.0, 0.0, 0.0]", "prescribed velocity (kind = velocity)"},
+          }};
+}
+
+SectionSpec spec_probe() {
+  return {"probe", "A ring of the outer surface whose mean radius and radial velocity are recorded.", true,
+          {
+              {"name", KeyKind::string, Dim::none, "", "probe name"},
+              {"z", KeyKind::number, Dim::length, "", "axial position (the nearest ring of nodes is used)"},
+          }};
+}
+
+}  // namespace frag::detail
