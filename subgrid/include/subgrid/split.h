@@ -1,0 +1,111 @@
+#pragma once
+// The split of one SPH particle into sub-grid children (physics.md, subgrid,
+// steps 1 and 3-5). A free function over one parent, its parameters and a
+// random stream; no I/O, no hidden state.
+#include <gsl/gsl_rng.h>
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "frag/debris_file.h"
+#include "subgrid/grady.h"
+#include "subgrid/powerlaw.h"
+
+namespace frag::subgrid {
+
+// How the children move.
+enum class VelocityOption {
+  inherit,  // every child has the parent's velocity: momentum and kinetic energy exact.
+  spread,   // velocity gradient at conversion, see split_parent: momentum and
+            // kinetic + internal energy exact, internal energy -> kinetic recorded.
+};
+const char* velocity_option_name(VelocityOption v);
+VelocityOption parse_velocity_option(const std::string& name, const std::string& what);
+
+struct SplitParams {
+  GradyParams grady;                                 // K_f, alpha of (7), shape factor
+  RateMeasure rate_measure = RateMeasure::max_principal;
+  double exponent = 2.0;                             // density exponent alpha of the children's law (> 1) [-]
+  std::size_t max_children = 1000;                   // cap on pieces per parent (>= 1) [count]
+  std::size_t max_draws = 10'000'000;                // draws per parent before the rest is coarsened [count]
+  VelocityOption velocity = VelocityOption::inherit;
+  std::uint64_t seed = 0;                            // scene seed; each parent has its own stream
+};
+
+// One parent particle.
+struct ParentIn {
+  double mass = 0;                         // [kg]
+  std::array<double, 3> position{};        // [m]
+  std::array<double, 3> velocity{};        // [m/s]
+  double internal_energy = 0;              // total [J]
+  std::array<double, 6> strain_rate{};     // D at conversion, xx yy zz xy yz zx [1/s]
+  double relative_kinetic_energy = 0;      // kinetic energy about the mean moved into internal energy at conversion [J]
+  double density = 0;                      // rho of (7) [kg/m^3]
+  double sound_speed = 0;                  // c of (7) [m/s]
+};
+
+// What happened to it.
+struct ParentOut {
+  ParticleStatus status = ParticleStatus::split;
+  double rate = 0;           // stretching rate [1/s]
+  double x0 = 0;             // Grady size [m] (NaN when not computed)
+  double m0 = 0;             // Grady mean mass [kg] (NaN when not computed)
+  double m_min = 0, m_max = 0;  // bounds of the law [kg] (NaN when whole)
+  std::size_t pieces = 0;    // rows appended [count]
+  double spread_energy = 0;  // internal -> kinetic energy [J]
+  bool draw_limit = false;   // the drawing stopped at max_draws
+};
+
+// The per-parent stream seed: h = splitmix64(splitmix64(seed) + index), folded to
+// 32 bits as (h ^ (h >> 32)) & 0xffffffff because GSL's mt19937 uses only the low
+// 32 bits of its seed (and replaces 0 by 4357). The children of a parent thus
+// depend only on (seed, parent index, its data, the parameters): never on the
+// thread count or the order in which parents are processed.
+std::uint32_t stream_seed(std::uint64_t seed, std::uint64_t index);
+
+// Step 1 of split_parent alone: the rate, x0, m0 and whether the parent is split
+// (status split) or left whole (a whole_* status). No random numbers.
+ParentOut classify_parent(const ParentIn& p, const SplitParams& prm);
+
+// Reusable working memory (one per thread).
+struct SplitScratch {
+  std::vector<double> pieces;
+  std::vector<double> offsets;
+};
+
+// Splits one parent and appends its pieces to `out` (kind child with source =
+// `index`, or one row of kind particle when left whole; aspect ratio NaN, the
+// caller fills it; material = `material`). `rng` is (re)seeded with
+// stream_seed(seed, index). Steps:
+//  1. rate = stretching_rate(D); x0 = grady_size; m0 = grady_mass. Left whole when
+//     the mass is zero (whole_zero_mass), rho or c is not usable (whole_material),
+//     the rate is not positive and finite (whole_rate), or m0 >= mass (whole_mean_mass).
+//  2. Law on [m_min, m_max]: m_max = mass, m_min = median_lower_bound(exponent, m0, mass).
+//  3. Draws m ~ law while the next draw does not exceed the mass left; the
+//     rejected draw ends the loop. The remainder r = mass - sum: if r >= m_min it
+//     is one more child, otherwise every child is scaled by mass / (mass - r)
+//     (each stays <= m_max since it was <= mass - r). No child below m_min or
+//     above m_max; the children's masses sum to the parent's to round-off.
+//  4. Cap: with more than max_children pieces, the max_children - 1 largest are
+//     kept unchanged and all the rest of the mass (the smaller pieces, and a
+//     remainder below m_min) becomes one coarse child (last row), so the coarse
+//     child is >= m_min and <= m_max; status split_capped. If max_draws is reached
+//     the mass not yet drawn joins the coarse child too (draw_limit).
+//  5. Velocities. inherit: every child has the parent's position and velocity.
+//     spread: child i gets an offset d_i drawn uniformly in the ball of the
+//     parent's volume (radius (3 m / (4 pi rho))^(1/3)), shifted so that
+//     sum m_i d_i = 0; its position is x + d_i and its relative velocity
+//     u_i = lambda D d_i (D the strain-rate tensor at conversion; the spin is
+//     not recorded and is left out), so sum m_i u_i = 0 and momentum is exact.
+//     With T = 1/2 sum m_i |D d_i|^2 and the budget B = min(relative kinetic
+//     energy, internal energy) (both >= 0), lambda = min(1, sqrt(B / T)): the
+//     velocity gradient's own spread, limited to the energy recorded at
+//     conversion. The transfer dE = lambda^2 T is added as kinetic energy
+//     (1/2 sum m_i |v + u_i|^2 = 1/2 m |v|^2 + v . sum m_i u_i + dE = K + dE)
+//     and taken from the internal energy, so K + U is conserved exactly.
+//  6. Internal energy: the parent's (less dE) shared in proportion to mass.
+ParentOut split_parent(const ParentIn& p, const SplitParams& prm, std::int64_t index, std::int32_t material,
+                       gsl_rng* rng, SplitScratch& scratch, Debris& out);
+
+}  // namespace frag::subgrid
