@@ -283,11 +283,15 @@ std::size_t find_snapshot(const std::vector<SnapshotInfo>& list, double time, co
 }
 
 Snapshot read_snapshot(const h5::Group& root, std::size_t k, const Mesh& mesh, const SnapshotRequest& req) {
-  for (const auto& r : req.required)
-    if (std::find(snapshot_field_names().begin(), snapshot_field_names().end(), r) == snapshot_field_names().end())
-      internal("read_snapshot: unknown field '" + r + "'");
+  for (const auto* list : {&req.required, &req.optional})
+    for (const auto& r : *list)
+      if (std::find(snapshot_field_names().begin(), snapshot_field_names().end(), r) == snapshot_field_names().end())
+        internal("read_snapshot: unknown field '" + r + "'");
   auto wanted = [&](const std::string& name) {
     return std::find(req.required.begin(), req.required.end(), name) != req.required.end();
+  };
+  auto optional = [&](const std::string& name) {
+    return std::find(req.optional.begin(), req.optional.end(), name) != req.optional.end();
   };
   const auto snaps = root.open_group("snapshots");
   const auto name = snapshot_name(k);
@@ -299,7 +303,7 @@ Snapshot read_snapshot(const h5::Group& root, std::size_t k, const Mesh& mesh, c
   auto take = [&](const std::string& field) {
     const bool present = g.has(field);
     if (wanted(field) && !present) throw input_error(g.where(field) + ": missing (needed here)");
-    return present && (wanted(field) || req.read_all_present);
+    return present && (wanted(field) || optional(field) || req.read_all_present);
   };
 
   Snapshot s;

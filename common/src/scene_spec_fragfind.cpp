@@ -1,4 +1,5 @@
-// Keys of the scene's [fragfind] section (owned by fragfind).
+// Keys of the scene's [fragfind] section (owned by fragfind). The command line
+// overrides each of them (fragfind --help).
 #include "scene_spec_detail.h"
 
 namespace frag::detail {
@@ -7,7 +8,15 @@ SectionSpec spec_fragfind() {
           {
               {"connectivity", KeyKind::string, Dim::none, "\"face\"", "elements in one fragment share a face, an edge or a node",
                false, {"face", "edge", "node"}},
-              {"damage_threshold", KeyKind::number, Dim::none, "1.0", "an element with damage at or above this counts as broken"},
+              {"damage_threshold", KeyKind::number, Dim::none, "1.0",
+               "an element with damage at or above this counts as broken (below 1: the snapshot must hold the damage field)"},
+              {"lump_below", KeyKind::number, Dim::mass, "0",
+               "fragments lighter than this are lumped into one class, reported apart (0: none)"},
+              {"obb", KeyKind::string, Dim::none, "\"none\"",
+               "CGAL optimal oriented box: \"none\", \"all\" or \"above:N\" (fragments of at least N elements)"},
+              {"parts", KeyKind::string_list, Dim::none, "", "debris selection by part name (default: the parts flagged debris)",
+               true},
+              {"materials", KeyKind::string_list, Dim::none, "", "debris selection by material name", true},
           }};
 }
 }  // namespace frag::detail

@@ -1,13 +1,46 @@
-// Keys of the scene's [subgrid] section (owned by subgrid).
+// Keys of the scene's [subgrid] section (owned by subgrid). Every key can be
+// overridden on subgrid's command line (--<key with - for _>).
 #include "scene_spec_detail.h"
 
 namespace frag::detail {
 SectionSpec spec_subgrid() {
-  return {"subgrid", "Grady power-law subdivision of the SPH particles (paper section 2.3).", false,
+  return {"subgrid", "Grady power-law subdivision of the SPH particles (paper section 2.3; physics.md, subgrid).",
+          false,
           {
               {"fracture_toughness", KeyKind::number, Dim::toughness, "\"100 MPa m^1/2\"",
-               "K_f of (7); an assumption (the paper gives none), reported with every result"},
-              {"alpha", KeyKind::number, Dim::none, "3.4641016151377544", "constant of (7); sqrt(12) as in the paper"},
+               "K_f of (7), Pa m^1/2; an assumption (the paper gives none), reported with every result", false, {}},
+              {"alpha", KeyKind::number, Dim::none, "3.4641016151377544",
+               "constant of (7); sqrt(12) as in the paper (Grady's energy form has sqrt(24))", false, {}},
+              {"density", KeyKind::number, Dim::density, "",
+               "rho of (7) and of m0 = k rho x0^3, kg/m^3, for every material; absent: each material's reference "
+               "density",
+               true, {}},
+              {"sound_speed", KeyKind::number, Dim::velocity, "",
+               "c of (7), m/s, for every material; absent: each material's bulk sound speed c0", true, {}},
+              {"shape_factor", KeyKind::number, Dim::none, "1.0",
+               "k of the mean mass m0 = k rho x0^3 (1: a cube of edge x0; pi/6: a sphere of diameter x0)", false, {}},
+              {"rate_measure", KeyKind::string, Dim::none, "\"max_principal\"",
+               "stretching rate of (7) from the strain-rate tensor D at conversion: largest principal rate, "
+               "tr D, |dev D| (Frobenius), or the von Mises equivalent rate sqrt(2/3 dev D : dev D)",
+               false, {"max_principal", "volumetric", "deviator_norm", "equivalent"}},
+              {"power_law_exponent", KeyKind::number, Dim::none, "",
+               "density exponent alpha of the children's power law p(m) ~ m^-alpha (> 1; cumulative slope "
+               "b = alpha - 1); absent: fitted to the fragments by maximum likelihood",
+               true, {}},
+              {"fit_min_elements", KeyKind::integer, Dim::none, "2",
+               "smallest fragment, in elements, that enters the power-law and aspect fits (count)", false, {}},
+              {"fit_min_count", KeyKind::integer, Dim::none, "10",
+               "fewest fragments at or above the fitted lower bound (count); with fewer the fit fails and a "
+               "particle that needs splitting stops the run unless power_law_exponent is given",
+               false, {}},
+              {"max_children", KeyKind::integer, Dim::none, "1000",
+               "cap on pieces per particle (count); above it the smallest are coarsened into one", false, {}},
+              {"seed", KeyKind::integer, Dim::none, "",
+               "seed of the per-particle random streams; absent: the scene's [scene] seed", true, {}},
+              {"velocity", KeyKind::string, Dim::none, "\"inherit\"",
+               "children's velocities: inherit the parent's, or spread with the velocity gradient at conversion "
+               "(energy from the recorded relative kinetic energy)",
+               false, {"inherit", "spread"}},
           }};
 }
 }  // namespace frag::detail

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "frag/fragments_file.h"
 #include "frag/h5.h"
 
 namespace frag {
@@ -56,16 +57,17 @@ struct Debris {
   std::vector<double> velocity;           // n x 3 [m/s]
   std::vector<double> internal_energy;    // total internal energy [J]; NaN for fragments when the input has none
   std::vector<double> aspect_ratio;       // longest over shortest dimension [1]: fragments measured, others from the fit
-  std::vector<std::int32_t> material;     // row of /materials [index]
+  std::vector<std::int32_t> material;     // row of /materials [index]; -1 unknown
+  std::vector<std::uint32_t> symmetry_planes;  // fragments: bit i = touches plane i of /symmetry_planes; else 0 [flag]
   std::size_t size() const { return mass.size(); }
   void reserve(std::size_t n) {
     kind.reserve(n), source.reserve(n), mass.reserve(n), position.reserve(3 * n), velocity.reserve(3 * n);
-    internal_energy.reserve(n), aspect_ratio.reserve(n), material.reserve(n);
+    internal_energy.reserve(n), aspect_ratio.reserve(n), material.reserve(n), symmetry_planes.reserve(n);
   }
   void clear() { *this = Debris{}; }
   // Appends one row.
   void push(PieceKind k, std::int64_t src, double m, const double* x, const double* v, double e, double aspect,
-            std::int32_t mat) {
+            std::int32_t mat, std::uint32_t planes = 0) {
     kind.push_back(static_cast<std::uint8_t>(k));
     source.push_back(src);
     mass.push_back(m);
@@ -74,6 +76,7 @@ struct Debris {
     internal_energy.push_back(e);
     aspect_ratio.push_back(aspect);
     material.push_back(mat);
+    symmetry_planes.push_back(planes);
   }
   void append(const Debris& o) {  // rows of `o` after these
     kind.insert(kind.end(), o.kind.begin(), o.kind.end());
@@ -84,6 +87,7 @@ struct Debris {
     internal_energy.insert(internal_energy.end(), o.internal_energy.begin(), o.internal_energy.end());
     aspect_ratio.insert(aspect_ratio.end(), o.aspect_ratio.begin(), o.aspect_ratio.end());
     material.insert(material.end(), o.material.begin(), o.material.end());
+    symmetry_planes.insert(symmetry_planes.end(), o.symmetry_planes.begin(), o.symmetry_planes.end());
   }
 };
 
@@ -180,9 +184,9 @@ struct DebrisFile {
   LogHistogram grady_mass_distribution;  // Grady mass m0 over the input particles [kg]
   Conservation conservation;
   DebrisCounts counts;
-  std::vector<std::string> material_names;  // /materials/name (from the input)
-  std::vector<double> material_density;     // /materials/density: reference density [kg/m^3]
-  std::vector<double> material_c0;          // /materials/c0: bulk sound speed [m/s]
+  MaterialTable materials;                  // /materials, copied from the input
+  std::vector<SymmetryPlane> symmetry_planes;  // /symmetry_planes, copied from the input
+  LumpedClass lumped;                       // /lumped: the input's lumped small fragments (not in /debris), copied
 };
 
 // Writes every group but /provenance into `root` (schema attributes included).

@@ -104,7 +104,8 @@ const std::vector<std::string>& snapshot_field_names();
 
 struct SnapshotRequest {
   std::vector<std::string> required;  // fields that must be present (error naming the dataset if not)
-  bool read_all_present = true;       // also read every other field that is present; false: only `required`
+  std::vector<std::string> optional;  // fields read when present
+  bool read_all_present = true;       // also read every other field that is present; false: only `required` and `optional`
 };
 
 struct SnapshotInfo {

@@ -1,0 +1,294 @@
+// The shared library: HDF5 access, atomic outputs, run record, units, scenes, materials.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "frag/error.h"
+#include "frag/h5.h"
+#include "frag/materials.h"
+#include "frag/output.h"
+#include "frag/record.h"
+#include "frag/scene.h"
+#include "frag/units.h"
+
+namespace fs = std::filesystem;
+using namespace frag;
+
+namespace {
+std::string tmpdir() {
+  auto d = fs::temp_directory_path() / ("frag_test_common_" + std::to_string(::getpid()));
+  fs::create_directories(d);
+  return d.string();
+}
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+const char* kScene = R"(
+[scene]
+name = "t"
+[[part]]
+name = "casing"
+material = "armco_iron"
+inner_radius = "38.1 mm"
+outer_radius = "57.15 mm"
+z_min = 0.0
+z_max = "203 mm"
+[mesh]
+size = "2 mm"
+)";
+}  // namespace
+
+TEST(H5, RoundTripTypesUnitsAndShapes) {
+  std::string p = tmpdir() + "/rt.h5";
+  std::vector<double> x = {1, 2, 3, 4, 5, 6};
+  std::vector<std::int64_t> i = {-1, 0, 7};
+  std::vector<std::uint8_t> u = {0, 1, 255};
+  {
+    auto f = h5::File::create(p);
+    f.set_schema("frag.test", 3);
+    auto g = f.create_group("a/b");
+    g.write_rows("x", x, 3, "m");
+    g.write("i", i, "index");
+    g.write("u", u, "flag");
+    g.write_strings("s", {"alpha", "", "gamma"});
+    g.set_attr("t", 1.5);
+    g.set_attr("n", 42);
+    g.set_attr("name", "hello");
+  }
+  auto f = h5::File::open_read(p);
+  f.check_schema("frag.test", 3);
+  auto g = f.open_group("a/b");
+  std::vector<std::size_t> d;
+  EXPECT_EQ(g.read<double>("x", {{-1, 3}, "m"}, &d), x);
+  EXPECT_EQ(d, (std::vector<std::size_t>{2, 3}));
+  EXPECT_EQ(g.read<std::int64_t>("i"), i);
+  EXPECT_EQ(g.read<std::uint8_t>("u"), u);
+  EXPECT_EQ(g.read_strings("s"), (std::vector<std::string>{"alpha", "", "gamma"}));
+  EXPECT_EQ(g.units("x"), "m");
+  EXPECT_DOUBLE_EQ(g.attr_double("t"), 1.5);
+  EXPECT_EQ(g.attr_int("n"), 42);
+  EXPECT_EQ(g.attr_string("name"), "hello");
+  EXPECT_TRUE(f.has("a/b/x"));
+  EXPECT_FALSE(f.has("a/c/x"));
+}
+
+TEST(H5, LargeDatasetsAreChunkedAndCompressed) {
+  std::string p = tmpdir() + "/big.h5";
+  std::vector<double> x(300000, 1.0);  // compresses to almost nothing
+  {
+    auto f = h5::File::create(p);
+    f.write_rows("x", x, 3, "m");
+  }
+  EXPECT_LT(fs::file_size(p), x.size() * sizeof(double) / 20);
+  EXPECT_EQ(h5::File::open_read(p).read<double>("x"), x);
+}
+
+TEST(H5, ErrorsNameTheFileDatasetAndExpectation) {
+  std::string p = tmpdir() + "/err.h5";
+  {
+    auto f = h5::File::create(p);
+    f.set_schema("frag.mesh", 1);
+    f.write("v", std::vector<double>{1, 2}, "m/s");
+  }
+  auto f = h5::File::open_read(p);
+  std::string m = message_of([&] { f.check_schema("frag.run", 1); });
+  EXPECT_NE(m.find(p), std::string::npos);
+  EXPECT_NE(m.find("frag.mesh"), std::string::npos);
+  EXPECT_NE(m.find("frag.run"), std::string::npos);
+  m = message_of([&] { f.check_schema("frag.mesh", 2); });
+  EXPECT_NE(m.find("version 1"), std::string::npos);
+  m = message_of([&] { f.read<double>("missing"); });
+  EXPECT_NE(m.find("/missing"), std::string::npos);
+  EXPECT_NE(m.find("missing dataset"), std::string::npos);
+  m = message_of([&] { f.read<double>("v", {{-1, 3}, ""}); });
+  EXPECT_NE(m.find("n x 3"), std::string::npos);
+  m = message_of([&] { f.read<double>("v", {{}, "m"}); });
+  EXPECT_NE(m.find("expected units 'm'"), std::string::npos);
+  m = message_of([&] { f.read<std::int64_t>("v"); });
+  EXPECT_NE(m.find("int64"), std::string::npos);
+  m = message_of([] { h5::File::open_read("/nonexistent/x.h5"); });
+  EXPECT_NE(m.find("does not exist"), std::string::npos);
+  std::ofstream(tmpdir() + "/not.h5") << "text";
+  m = message_of([] { h5::File::open_read(tmpdir() + "/not.h5"); });
+  EXPECT_NE(m.find("not an HDF5 file"), std::string::npos);
+}
+
+TEST(AtomicOutput, NoFileWhenNotCommittedAndNoSilentOverwrite) {
+  std::string p = tmpdir() + "/out.h5";
+  fs::remove(p);
+  std::string temp;
+  try {
+    AtomicOutput out(p, false);
+    temp = out.temp_path();
+    auto f = h5::File::create(out.temp_path());
+    EXPECT_TRUE(fs::exists(temp));
+    throw std::runtime_error("interrupted");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_FALSE(fs::exists(p));
+  EXPECT_FALSE(fs::exists(temp));
+  {
+    AtomicOutput out(p, false);
+    { auto f = h5::File::create(out.temp_path()); }
+    out.commit();
+  }
+  EXPECT_TRUE(fs::exists(p));
+  EXPECT_NE(message_of([&] { AtomicOutput out(p, false); }).find("exists; use --force"), std::string::npos);
+  try {
+    AtomicOutput out(p, false);
+    FAIL() << "overwrote without --force";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::output);
+  }
+  EXPECT_NO_THROW(AtomicOutput(p, true));
+  try {
+    AtomicOutput out(p, true, {p});
+    FAIL() << "accepted its input as output";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("never modifies its input"), std::string::npos);
+  }
+}
+
+TEST(Record, Sha256KnownVectors) {
+  // FIPS 180-2 examples.
+  EXPECT_EQ(sha256_hex("abc", 3), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(sha256_hex("", 0), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  std::string m = "abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq";
+  EXPECT_EQ(sha256_hex(m.data(), m.size()), "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
+}
+
+TEST(Record, WrittenAndReadBackWithInputsAndHistory) {
+  std::string d = tmpdir();
+  std::string in = d + "/in.h5", out = d + "/out.h5", scene = d + "/s.toml";
+  std::ofstream(scene) << kScene;
+  {
+    auto f = h5::File::create(in);
+    f.set_schema("frag.mesh", 1);
+    RunRecord r;
+    r.program = "first";
+    r.scene_text = kScene;
+    r.write(f);
+  }
+  RunRecord r;
+  r.program = "second";
+  r.scene_text = kScene;
+  r.scene_source = scene;
+  r.seed = 7;
+  r.add_option("alpha", 2.5);
+  r.add_input(in);
+  r.add_input(scene);
+  {
+    auto f = h5::File::create(out);
+    r.write(f);
+  }
+  auto f = h5::File::open_read(out);
+  auto p = f.open_group("provenance");
+  EXPECT_EQ(p.attr_string("program"), "second");
+  EXPECT_EQ(p.attr_int("seed"), 7);
+  EXPECT_NE(p.attr_string("options").find("alpha = 2.5"), std::string::npos);
+  EXPECT_FALSE(p.attr_string("git_hash").empty());
+  EXPECT_FALSE(p.attr_string("compiler").empty());
+  EXPECT_EQ(f.open_group("provenance/inputs/0").attr_string("sha256"), sha256_file(in));
+  EXPECT_EQ(f.open_group("provenance/inputs/0").attr_string("schema"), "frag.mesh");
+  EXPECT_EQ(f.open_group("provenance/inputs/1").attr_string("schema"), "");
+  EXPECT_EQ(f.open_group("provenance/history/0/record").attr_string("program"), "first");
+  EXPECT_EQ(recorded_scene_text(f), kScene);
+}
+
+TEST(Units, QuantitiesWithUnitsAndDimensionChecks) {
+  using units::Dim;
+  EXPECT_DOUBLE_EQ(units::parse_quantity("38.1 mm", Dim::length, "k"), 0.0381);
+  EXPECT_DOUBLE_EQ(units::parse_quantity("7.98 km/s", Dim::velocity, "k"), 7980);
+  EXPECT_DOUBLE_EQ(units::parse_quantity("29.5 GPa", Dim::pressure, "k"), 29.5e9);
+  EXPECT_DOUBLE_EQ(units::parse_quantity("10 us", Dim::time, "k"), 1e-5);
+  EXPECT_DOUBLE_EQ(units::parse_quantity("1 grain", Dim::mass, "k"), 6.479891e-5);
+  EXPECT_DOUBLE_EQ(units::parse_quantity("100 MPa m^1/2", Dim::toughness, "k"), 1e8);
+  EXPECT_NEAR(units::parse_quantity("45 deg", Dim::angle, "k"), units::pi / 4, 1e-15);
+  std::string m = message_of([] { units::parse_quantity("57.15 kg", Dim::length, "key part[0].outer_radius"); });
+  EXPECT_NE(m.find("outer_radius"), std::string::npos);
+  EXPECT_NE(m.find("is a mass, expected a length"), std::string::npos);
+  m = message_of([] { units::parse_quantity("3 furlongs", Dim::length, "k"); });
+  EXPECT_NE(m.find("unknown unit 'furlongs'"), std::string::npos);
+}
+
+TEST(Materials, LibraryHoldsTheReferenceValuesWithSources) {
+  auto lib = MaterialLibrary::builtin();
+  const Material& fe = lib.get("armco_iron");
+  // reference/materials.md: paper Tables 2 and 3 (modified damage set).
+  EXPECT_EQ(fe.density, 7890);
+  EXPECT_EQ(fe.jc_A, 175e6);
+  EXPECT_EQ(fe.jc_B, 380e6);
+  EXPECT_EQ(fe.jc_n, 0.32);
+  EXPECT_EQ(fe.jc_D1, 0.15);
+  EXPECT_EQ(fe.jc_D3, -1.5);
+  EXPECT_NE(fe.sources.at("jc_A").find("[paper]"), std::string::npos);
+  const Material& orig = lib.get("armco_iron_jc_original");
+  EXPECT_EQ(orig.jc_D1, -2.20);
+  EXPECT_EQ(orig.jc_A, 175e6);  // inherited from its base
+  const Material& cb = lib.get("composition_b");
+  EXPECT_TRUE(cb.is_explosive());
+  EXPECT_EQ(cb.detonation_velocity, 7980);
+  for (auto n : {"ofhc_copper", "steel_4340", "ideal_gas"}) EXPECT_TRUE(lib.has(n)) << n;
+  std::string m = message_of([&] { lib.get("unobtainium"); });
+  EXPECT_NE(m.find("unknown material 'unobtainium'"), std::string::npos);
+}
+
+TEST(Scene, ParsesUnitsDefaultsAndOverrides) {
+  std::string text = std::string(kScene) + "[materials.armco_iron]\njc_A = 200.0e6\n";
+  Scene s = Scene::parse(text, "t.toml");
+  ASSERT_EQ(s.parts().size(), 1u);
+  EXPECT_DOUBLE_EQ(s.parts()[0].outer_radius, 0.05715);
+  EXPECT_DOUBLE_EQ(s.section("mesh").number("size"), 0.002);
+  EXPECT_EQ(s.section("mesh").integer("wall_elements"), 10);  // default
+  EXPECT_EQ(s.materials().get("armco_iron").jc_A, 200e6);
+  EXPECT_NE(s.materials().get("armco_iron").sources.at("jc_A").find("scene override"), std::string::npos);
+  EXPECT_EQ(s.domain(), DomainKind::full3d);
+  EXPECT_TRUE(s.parts()[0].debris);
+}
+
+TEST(Scene, BadInputsNameTheFileAndKey) {
+  auto err = [](const std::string& t) { return message_of([&] { Scene::parse(t, "bad.toml"); }); };
+  std::string base(kScene);
+  auto replace = [&](const std::string& a, const std::string& b) {
+    std::string t = base;
+    t.replace(t.find(a), a.size(), b);
+    return t;
+  };
+  std::string m = err(base + "[mesh2]\n");
+  EXPECT_NE(m.find("bad.toml"), std::string::npos);
+  EXPECT_NE(m.find("unknown section 'mesh2'"), std::string::npos);
+  m = err(replace("z_min = 0.0", "z_min = 0.0\ncolour = \"red\""));
+  EXPECT_NE(m.find("unknown key 'colour'"), std::string::npos);
+  m = err(replace("z_min = 0.0\n", ""));
+  EXPECT_NE(m.find("missing key 'z_min'"), std::string::npos);
+  m = err(replace("\"57.15 mm\"", "\"57.15 kg\""));
+  EXPECT_NE(m.find("outer_radius"), std::string::npos);
+  EXPECT_NE(m.find("expected a length"), std::string::npos);
+  m = err(replace("\"57.15 mm\"", "true"));
+  EXPECT_NE(m.find("outer_radius"), std::string::npos);
+  m = err(replace("\"57.15 mm\"", "\"30 mm\""));
+  EXPECT_NE(m.find("inner_radius"), std::string::npos);
+  EXPECT_NE(m.find("must be below outer_radius"), std::string::npos);
+  m = err(replace("armco_iron", "unobtainium"));
+  EXPECT_NE(m.find("unknown material 'unobtainium'"), std::string::npos);
+  m = err("[scene\nname=1");
+  EXPECT_NE(m.find("line 1"), std::string::npos);
+  m = message_of([] { Scene::load("/nonexistent/scene.toml"); });
+  EXPECT_NE(m.find("cannot read"), std::string::npos);
+}
+
+TEST(Scene, DocumentationMatchesTheDeclarations) {
+  std::ifstream f(std::string(FRAG_DOCS_DIR) + "/scene.md");
+  ASSERT_TRUE(f) << "docs/scene.md is missing: run 'mesher --scene-doc > docs/scene.md'";
+  std::stringstream ss;
+  ss << f.rdbuf();
+  EXPECT_EQ(ss.str(), scene_doc()) << "docs/scene.md is out of date: run 'mesher --scene-doc > docs/scene.md'";
+}
