@@ -1,0 +1,13 @@
+# stats: distributions, fits, reference data and plots of fragments.h5 / debris.h5.
+add_library(stats_lib STATIC
+  src/distribution.cpp
+  src/fits.cpp
+  src/spray.cpp
+)
+target_include_directories(stats_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(stats_lib PUBLIC common)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  add_executable(stats main.cpp)
+  target_link_libraries(stats PRIVATE stats_lib CLI11::CLI11)
+endif()
