@@ -1,0 +1,117 @@
+#pragma once
+// Element math of the 8-node hexahedron with one-point quadrature.
+//
+// Node order is VTK's (frag/mesh.h): natural coordinates (xi, eta, zeta) of
+// the nodes 0..7 are (-,-,-) (+,-,-) (+,+,-) (-,+,-) (-,-,+) (+,-,+) (+,+,+) (-,+,+).
+//
+// Preconditions: coordinates of the 8 nodes as three arrays x[8], y[8], z[8]
+// (one element, gathered by the caller). No allocation, no state.
+//
+// References: D.P. Flanagan, T. Belytschko, "A uniform strain hexahedron and
+// quadrilateral with orthogonal hourglass control", IJNME 17 (1981) 679-706
+// (FB below): the uniform-strain gradient B_aj = dV/dx_aj (their eq. 79), the
+// volume V = (1/3) sum_a x_a . b_a, and the hourglass shape vectors gamma (eq. 55).
+#include <cmath>
+
+namespace frag::solver::hex8 {
+
+// Which node plays each role of node 0 in FB's formula for node k's gradient:
+// the orientation-preserving symmetries of the cube that move node 0 to node k.
+inline constexpr int kRole[8][8] = {
+    {0, 1, 2, 3, 4, 5, 6, 7}, {1, 2, 3, 0, 5, 6, 7, 4}, {2, 3, 0, 1, 6, 7, 4, 5}, {3, 0, 1, 2, 7, 4, 5, 6},
+    {4, 7, 6, 5, 0, 3, 2, 1}, {5, 4, 7, 6, 1, 0, 3, 2}, {6, 5, 4, 7, 2, 1, 0, 3}, {7, 6, 5, 4, 3, 2, 1, 0},
+};
+
+// FB eq. (79) for node 0 with role permutation r: dV/dx_0 from the y and z
+// coordinates (the other components by cyclic exchange of x, y, z).
+inline double fb_term(const double* y, const double* z, const int* r) {
+  const double y1 = y[r[1]], y2 = y[r[2]], y3 = y[r[3]], y4 = y[r[4]], y5 = y[r[5]], y7 = y[r[7]];
+  const double z1 = z[r[1]], z2 = z[r[2]], z3 = z[r[3]], z4 = z[r[4]], z5 = z[r[5]], z7 = z[r[7]];
+  return (y1 * ((z5 - z2) - (z3 - z4)) + y2 * (z1 - z3) + y3 * ((z2 - z7) - (z4 - z1)) +
+          y4 * ((z7 - z5) - (z1 - z3)) + y5 * (z4 - z1) + y7 * (z3 - z4)) *
+         (1.0 / 12.0);
+}
+
+// Uniform-strain gradients b_a = dV/dx_a (b = the integral of grad N_a over
+// the element) and the exact volume of the trilinear hexahedron. Returns V.
+inline double gradients(const double* x, const double* y, const double* z, double* bx, double* by, double* bz) {
+  double v = 0;
+  for (int k = 0; k < 8; ++k) {
+    const int* r = kRole[k];
+    bx[k] = fb_term(y, z, r);
+    by[k] = fb_term(z, x, r);
+    bz[k] = fb_term(x, y, r);
+    v += x[k] * bx[k];
+  }
+  return v;  // V = sum_a x_a bx_a (V is homogeneous of degree one in the x coordinates)
+}
+
+// Hourglass base vectors h_alpha at the nodes: eta zeta, zeta xi, xi eta, xi eta zeta.
+inline constexpr double kHourglassBase[4][8] = {
+    {1, 1, -1, -1, -1, -1, 1, 1},
+    {1, -1, -1, 1, -1, 1, 1, -1},
+    {1, -1, 1, -1, 1, -1, 1, -1},
+    {-1, 1, -1, 1, 1, -1, 1, -1},
+};
+
+// FB hourglass shape vectors gamma_alpha = h_alpha - (1/V) sum_j (h_alpha . x_j) b_j:
+// orthogonal to every linear velocity field, so the hourglass forces do no
+// work on a uniform strain rate or a rigid motion.
+inline void hourglass_shapes(const double* x, const double* y, const double* z, const double* bx, const double* by,
+                             const double* bz, double vol, double gamma[4][8]) {
+  const double inv = 1.0 / vol;
+  for (int a = 0; a < 4; ++a) {
+    const double* h = kHourglassBase[a];
+    double hx = 0, hy = 0, hz = 0;
+    for (int k = 0; k < 8; ++k) {
+      hx += h[k] * x[k];
+      hy += h[k] * y[k];
+      hz += h[k] * z[k];
+    }
+    hx *= inv;
+    hy *= inv;
+    hz *= inv;
+    for (int k = 0; k < 8; ++k) gamma[a][k] = h[k] - (hx * bx[k] + hy * by[k] + hz * bz[k]);
+  }
+}
+
+// Neighbours of each node along xi, eta, zeta, and the sign that turns the
+// corner's triple product into the sign of det(J) there.
+inline constexpr int kCornerNb[8][3] = {{1, 3, 4}, {0, 2, 5}, {3, 1, 6}, {2, 0, 7},
+                                         {5, 7, 0}, {4, 6, 1}, {7, 5, 2}, {6, 4, 3}};
+inline constexpr double kCornerSign[8] = {1, -1, 1, -1, -1, 1, -1, 1};
+
+// Smallest corner Jacobian (in units of volume: the triple product of the
+// three edges at the corner, positive for a valid element).
+inline double min_corner_jacobian(const double* x, const double* y, const double* z) {
+  double m = INFINITY;
+  for (int k = 0; k < 8; ++k) {
+    const int a = kCornerNb[k][0], b = kCornerNb[k][1], c = kCornerNb[k][2];
+    const double ax = x[a] - x[k], ay = y[a] - y[k], az = z[a] - z[k];
+    const double bx_ = x[b] - x[k], by_ = y[b] - y[k], bz_ = z[b] - z[k];
+    const double cx = x[c] - x[k], cy = y[c] - y[k], cz = z[c] - z[k];
+    const double det = ax * (by_ * cz - bz_ * cy) - ay * (bx_ * cz - bz_ * cx) + az * (bx_ * cy - by_ * cx);
+    const double j = kCornerSign[k] * det;
+    m = j < m ? j : m;
+  }
+  return m;
+}
+
+// The six faces (any winding; used for areas only).
+inline constexpr int kFaces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
+                                      {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+
+// Largest face area (half the cross product of the face diagonals).
+inline double max_face_area(const double* x, const double* y, const double* z) {
+  double m2 = 0;
+  for (const auto& f : kFaces) {
+    const double ax = x[f[2]] - x[f[0]], ay = y[f[2]] - y[f[0]], az = z[f[2]] - z[f[0]];
+    const double bx_ = x[f[3]] - x[f[1]], by_ = y[f[3]] - y[f[1]], bz_ = z[f[3]] - z[f[1]];
+    const double cx = ay * bz_ - az * by_, cy = az * bx_ - ax * bz_, cz = ax * by_ - ay * bx_;
+    const double a2 = cx * cx + cy * cy + cz * cz;
+    m2 = a2 > m2 ? a2 : m2;
+  }
+  return 0.5 * std::sqrt(m2);
+}
+
+}  // namespace frag::solver::hex8

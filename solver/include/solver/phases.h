@@ -1,0 +1,104 @@
+#pragma once
+// The phases of one solver cycle, each a free function over the structures of
+// arrays in state.h and a const Params&. No I/O, no globals, no allocation:
+// every array they write was sized at set-up. OpenMP parallel over elements
+// or nodes in fixed blocks; every sum is taken block by block in a fixed
+// order, so the results do not depend on the thread count.
+//
+// One cycle (Simulation::step), with the points where an MPI domain
+// decomposition would exchange halos:
+//   compute_element_forces     corner forces from sigma^n, x^n (+ hourglass)
+//   assemble_nodal_forces      gather corners -> nodes      [halo: sum forces on shared nodes]
+//   update_velocities          v^(n+1/2) = v^(n-1/2) + dt_avg f / m
+//   apply_boundary_conditions  symmetry planes, walls, prescribed velocity
+//   update_positions           x^(n+1) = x^n + dt v^(n+1/2)   [halo: ghost node x, v]
+//   update_kinematics          D, W at the mid-step, V^(n+1), Jacobian check
+//   update_materials           viscosity, burn, stress, equation of state, energy
+//   compute_stable_dt          next step                    [halo: global min of dt]
+//   sum_energies               energy balance               [halo: global sums]
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "solver/state.h"
+
+namespace frag::solver {
+
+// Why a cycle failed (the first failing element in index order is reported).
+enum class Failure : std::uint8_t { none = 0, jacobian = 1, non_finite = 2, dt_floor = 3 };
+const char* to_string(Failure f);
+
+struct FailureInfo {
+  Failure reason = Failure::none;
+  std::int64_t element = -1;  // local element index [index]
+  bool failed() const { return reason != Failure::none; }
+};
+
+// Fixed blocks for the deterministic parallel loops and sums.
+inline constexpr std::size_t kBlock = 512;
+inline std::size_t num_blocks(std::size_t n) { return (n + kBlock - 1) / kBlock; }
+
+// Elements grouped by material, so that each material law runs over a batch
+// with its parameters hoisted (no per-element dispatch). Built at set-up.
+struct MaterialGroups {
+  std::vector<std::vector<std::int32_t>> elems;  // element indices of each material, increasing [index]
+};
+
+// Corner forces f_a = -sigma b_a (b: uniform-strain gradients at x^n) plus
+// the Flanagan-Belytschko hourglass forces, for every element. Writes
+// el.fcorner, el.hg_power and (stiffness form) next.hg.
+// dt_prev: the step from t^(n-1) to t^n (integrates the stiffness form) [s].
+void compute_element_forces(const Params& prm, const Nodes& nodes, Elements& el, const ElementState& cur,
+                            ElementState& next, double dt_prev);
+
+// nodes.f[i] = sum of the corner forces of the elements around node i, in the
+// fixed order of the node-to-element map (a gather: no race, same sums on any
+// thread count).
+void assemble_nodal_forces(Nodes& nodes, const Elements& el);
+
+// v = v_prev + dt_avg f / m (nodes.v_prev holds v^(n-1/2)).
+void update_velocities(Nodes& nodes, double dt_avg);
+
+// Removes the constrained velocity components (symmetry, wall) or sets the
+// prescribed velocity. Returns the work of the reaction forces over the
+// step, sum m (v - v_free) . (v + v_prev)/2 [J]. `partial` is scratch.
+double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, std::vector<double>& partial);
+
+// x = x_prev + dt v.
+void update_positions(Nodes& nodes, double dt);
+
+// From x^(n+1) and v^(n+1/2): D and W at the mid-step geometry (uniform
+// strain), V^(n+1), the characteristic length; checks that every corner
+// Jacobian is positive and every value finite. Writes next.vol, next.d,
+// next.len, el.w.
+FailureInfo update_kinematics(const Nodes& nodes, Elements& el, ElementState& next, double dt);
+
+// Material update of every element, batched by material: artificial
+// viscosity, programmed burn, deviatoric stress (Jaumann, radial return,
+// heating), equation of state with the energy equation solved implicitly in
+// the pressure. Writes next.{s,p,q,e,c,hist}, el.release, el.qwork.
+// t_new: time at the end of the step [s].
+FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>& models,
+                             const MaterialGroups& groups, Elements& el, const ElementState& cur,
+                             ElementState& next, double t_new, double dt);
+
+// Stable step of every element (el.dt_elem) from the length and the
+// longitudinal sound speed with the viscosity correction,
+//   dt_e = l / (Q + sqrt(Q^2 + c^2)),  Q = c_l c + c_q^2 l |tr D| (compression),
+// and the smallest, with its element (ties: lowest index).
+struct StableDt {
+  double dt = 0;            // smallest dt_e (no safety factor) [s]
+  std::int64_t element = -1;  // element that sets it [index]
+};
+StableDt compute_stable_dt(const Params& prm, Elements& el, const ElementState& st);
+
+// Sums over elements and nodes for the energy balance: kinetic (nodes.v),
+// internal (st.e), and this cycle's hourglass work (el.hg_power * dt_avg),
+// viscous work and release. `partial` is scratch.
+struct CycleSums {
+  double kinetic = 0, internal = 0, hourglass = 0, viscous = 0, released = 0;  // [J]
+};
+CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementState& st, double dt_avg,
+                       std::vector<double>& partial);
+
+}  // namespace frag::solver

@@ -1,0 +1,83 @@
+#pragma once
+// The solver's driver: set-up from a frag::Mesh, one cycle as a flat list of
+// phase calls (phases.h), the retry of a failed cycle with a smaller step, the
+// energy balance, and checkpoints. No file I/O besides the checkpoint group
+// it is handed; the tool's main writes the run file (run_output.h).
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "frag/h5.h"
+#include "frag/mesh.h"
+#include "solver/phases.h"
+#include "solver/state.h"
+
+namespace frag::solver {
+
+struct Setup {
+  Params params;
+  std::vector<MaterialModel> models;         // one per mesh material (same order as Mesh::materials)
+  std::vector<BoundaryCondition> boundaries;  // resolved on the mesh's node indices
+  std::vector<double> initial_energy;        // specific internal energy per element [J/kg] (empty: 0)
+};
+
+// A material model from a library entry and the solver's options.
+MaterialModel make_material_model(const frag::Material& m, const Params& prm);
+
+class Simulation {
+ public:
+  Simulation(const frag::Mesh& mesh, Setup setup);
+
+  // Advances one cycle; the step is clamped so that time() lands exactly on
+  // `t_stop`. A cycle that fails is repeated from the same state with half the
+  // step, up to Params::max_retries times; then frag::Error(numerical) naming
+  // the element (global id), its part, the time and the reason.
+  void step(double t_stop);
+  // Cycles until time() >= t_stop.
+  void run_to(double t_stop);
+
+  double time() const { return t_; }
+  long long cycle() const { return cycle_; }
+  double dt_last() const { return dt_prev_; }     // step just taken [s]
+  double dt_next() const { return dt_next_; }     // next step before clamping [s]
+  std::int64_t dt_element() const { return dt_elem_; }  // element that sets the next step
+  int retries() const { return retries_; }        // cycles repeated with a smaller step so far
+  const Energy& energy() const { return energy_; }
+
+  const Params& params() const { return setup_.params; }
+  const Nodes& nodes() const { return nodes_; }
+  const Elements& elements() const { return el_; }
+  const ElementState& state() const { return cur_; }
+  const std::vector<MaterialModel>& models() const { return setup_.models; }
+  const std::vector<std::string>& part_names() const { return part_names_; }
+
+  // Checkpoint: everything the next cycle reads, stored exactly (a restart
+  // continues bit for bit). Written into / read from the group given.
+  void write_checkpoint(const h5::Group& g) const;
+  void read_checkpoint(const h5::Group& g);
+
+ private:
+  void build(const frag::Mesh& mesh);
+  void initialize_state();
+  [[noreturn]] void fail(const FailureInfo& f, double t) const;
+
+  Setup setup_;
+  Nodes nodes_;
+  Elements el_;
+  ElementState cur_, next_;
+  NodeConstraints bc_;
+  MaterialGroups groups_;
+  std::vector<std::string> part_names_;
+  std::vector<std::array<double, 3>> part_velocity_;  // initial velocity of each part [m/s]
+  std::vector<double> partial_;  // block partial sums (scratch, sized once)
+  Energy energy_;
+  double t_ = 0;
+  long long cycle_ = 0;
+  double dt_prev_ = 0;           // step from t^(n-1) to t^n [s]
+  double dt_next_ = 0;           // stable step for the next cycle (safety factor applied) [s]
+  std::int64_t dt_elem_ = -1;
+  int retries_ = 0;
+};
+
+}  // namespace frag::solver

@@ -1,0 +1,145 @@
+#pragma once
+// The solver's data: parameters, nodes, elements and the per-point material
+// history, as structures of arrays (one line per field: meaning and unit).
+//
+// Time centring (leapfrog): at the start of cycle n the nodes hold x^n and
+// v^(n-1/2); the element state holds stress, pressure, energy and history at
+// t^n. A cycle writes the next state into a second ElementState (`next`) and
+// swaps on success, so a cycle that fails (tangled element, non-finite value)
+// is repeated from untouched data with a smaller step.
+//
+// Ids: every node and element keeps its global id (mesh.h5 /nodes/id,
+// /elements/id) for the MPI domain decomposition to come; local indices are
+// int32 inside the kernels.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "frag/materials.h"
+#include "solver/point_history.h"
+#include "solver/burn.h"
+#include "solver/eos.h"
+#include "solver/strength.h"
+
+namespace frag::solver {
+
+enum class HourglassForm { viscous, stiffness };
+
+// Numerical parameters (scene [solver] section), all SI.
+struct Params {
+  double end_time = 100e-6;         // time at which the run stops [s]
+  double dt_factor = 0.67;          // safety factor on the stable time step [-]
+  double dt_initial = 0;            // first step cap [s] (0 = stable step only)
+  double dt_floor = 0;              // a stable step below this is a numerical failure [s] (0 = none)
+  double dt_growth = 1.2;           // largest ratio of one step to the previous [-]
+  HourglassForm hourglass_form = HourglassForm::viscous;
+  double hourglass = 0.05;          // hourglass coefficient [-]
+  double q_linear = 0.06;           // linear artificial viscosity coefficient c_l [-]
+  double q_quadratic = 1.5;         // quadratic artificial viscosity coefficient c_q [-]
+  int max_retries = 4;              // halvings of the step before a failing cycle stops the run
+  bool strength = true;             // deviatoric strength on (false: hydrodynamic only)
+  bool heating = true;              // plastic work heats the metal (JC thermal terms)
+  bool rate_floor = true;           // JC rate term uses max(rate*, 1)
+  std::array<double, 3> initiation_point{0, 0, 0};  // detonation point [m]
+  double initiation_time = 0;       // time of initiation [s]
+};
+
+// Per-material data the kernels use (converted once from frag::Material).
+struct MaterialModel {
+  frag::Material mat;               // the library entry, with the scene's overrides
+  frag::mat::StrengthParams strength;  // strength parameters (solver_materials: strength.h)
+  frag::mat::EosParams eos;         // equation of state (eos.h)
+  frag::mat::BurnParams burn;       // programmed burn (burn.h; explosives only)
+  bool has_strength = false;        // deviatoric stress computed (G > 0 and strength on)
+  bool explosive = false;           // JWL products with programmed burn
+  double unreleased_e = 0;          // E0 / rho0, chemical energy per unit mass before burn [J/kg]
+};
+
+// Nodes: structure of arrays, 3 entries per node for vectors (x, y, z).
+struct Nodes {
+  std::vector<std::int64_t> id;     // global node id [index]
+  std::vector<double> x;            // position x^n, 3 per node [m]
+  std::vector<double> v;            // velocity v^(n-1/2), 3 per node [m/s]
+  std::vector<double> f;            // assembled force at t^n, 3 per node [N]
+  std::vector<double> mass;         // lumped mass (1/8 of each element's mass) [kg]
+  std::vector<double> x_prev;       // position before the cycle (restored if it fails), 3 per node [m]
+  std::vector<double> v_prev;       // velocity before the cycle, 3 per node [m/s]
+  // Node-to-element map (CSR) for the deterministic gather of corner forces:
+  // the corners touching node i are elem_corner[elem_offset[i] .. elem_offset[i+1]),
+  // each stored as 8 * element + corner, in increasing order.
+  std::vector<std::int32_t> elem_offset;  // size n + 1 [index]
+  std::vector<std::int32_t> elem_corner;  // 8 * element + corner [index]
+  std::size_t size() const { return mass.size(); }
+};
+
+// Element state at one time level (two copies: current and next).
+struct ElementState {
+  std::vector<double> vol;          // current volume [m^3]
+  std::vector<double> s;            // deviatoric Cauchy stress, 6 per element (xx yy zz xy yz zx) [Pa]
+  std::vector<double> p;            // pressure, compression positive [Pa]
+  std::vector<double> q;            // artificial bulk viscosity (a pressure) [Pa]
+  std::vector<double> e;            // specific internal energy (released chemical energy included) [J/kg]
+  std::vector<double> c;            // longitudinal sound speed sqrt((K + 4G/3)/rho) [m/s]
+  std::vector<double> len;          // characteristic length, volume over largest face area [m]
+  std::vector<double> d;            // rate of deformation D at the mid-step, 6 per element [1/s]
+  std::vector<double> hg;           // hourglass generalised forces (stiffness form), 12 per element [N]
+  frag::mat::PointHistory hist;     // per-point material history (solver_materials: point_history.h)
+  void resize(std::size_t n);
+};
+
+// Constant element data, and the scratch arrays of a cycle (allocated once).
+struct Elements {
+  std::vector<std::int64_t> id;     // global element id [index]
+  std::vector<std::int32_t> conn;   // node indices, 8 per element, VTK order [index]
+  std::vector<std::int32_t> part;   // part index [index]
+  std::vector<std::int32_t> material;  // material index (into Model::materials) [index]
+  std::vector<double> mass;         // mass (constant: Lagrangian) [kg]
+  std::vector<double> vol0;         // initial volume [m^3]
+  // Scratch, rewritten every cycle
+  std::vector<double> fcorner;      // corner forces of each element, 24 per element (8 corners x 3) [N]
+  std::vector<double> w;            // spin W at the mid-step, 3 per element (W_xy W_yz W_zx) [1/s]
+  std::vector<double> dt_elem;      // stable step of each element [s]
+  std::vector<double> hg_power;     // hourglass power of each element [W]
+  std::vector<double> release;      // chemical energy released in this cycle [J]
+  std::vector<double> qwork;        // work of the artificial viscosity in this cycle [J]
+  std::size_t size() const { return mass.size(); }
+};
+
+// Kinds of boundary condition on a node set (docs/formats.md node sets).
+enum class BcKind { symmetry, rigid_wall, velocity };
+
+struct BoundaryCondition {
+  std::string name;                 // node set name (messages)
+  BcKind kind = BcKind::symmetry;
+  std::vector<std::int32_t> nodes;  // node indices
+  std::array<double, 3> normal{0, 0, 1};    // plane normal (symmetry, rigid wall) [-]
+  std::array<double, 3> velocity{0, 0, 0};  // prescribed velocity (velocity kind) [m/s]
+};
+
+// Boundary conditions resolved per node: for each constrained node, either a
+// prescribed velocity or up to three orthonormal directions of zero velocity.
+struct NodeConstraints {
+  std::vector<std::int32_t> node;   // constrained node index, increasing [index]
+  std::vector<std::uint8_t> nplanes;  // number of orthonormal constrained directions (0..3) [count]
+  std::vector<double> dir;          // constrained directions, 9 per constrained node [-]
+  std::vector<std::uint8_t> prescribed;  // 1: velocity fully prescribed [flag]
+  std::vector<double> vpres;        // prescribed velocity, 3 per constrained node [m/s]
+};
+
+// Energy terms, each summed on its own (physics.md, Solver).
+struct Energy {
+  double kinetic = 0;               // sum 1/2 m v^2 at the mid-step [J]
+  double internal = 0;              // sum m e (released energy included) [J]
+  double hourglass = 0;             // accumulated work against hourglass forces [J]
+  double viscous_work = 0;          // accumulated work of the artificial viscosity (part of internal) [J]
+  double released = 0;              // accumulated chemical energy released by burn (part of internal) [J]
+  double boundary_work = 0;         // accumulated work of boundary reaction forces [J]
+  double particle_kinetic = 0;      // kinetic energy carried by particles (fracture issue) [J]
+  double particle_internal = 0;     // internal energy carried by particles (fracture issue) [J]
+  double initial_total = 0;         // E(0) = KE + IE + HG at the start [J]
+  double error = 0;                 // |E - E(0) - W_b - E_rel| / max(E_rel, KE) [-]
+  double total() const { return kinetic + internal + hourglass + particle_kinetic + particle_internal; }
+};
+
+}  // namespace frag::solver

@@ -1,0 +1,466 @@
+// The phases of a solver cycle (see solver/phases.h for the order and the
+// time centring).
+#include "solver/phases.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "solver/hex8.h"
+#include "solver/materials.h"
+
+namespace frag::solver {
+
+const char* to_string(Failure f) {
+  switch (f) {
+    case Failure::none: return "none";
+    case Failure::jacobian: return "non-positive Jacobian (tangled or inverted element)";
+    case Failure::non_finite: return "non-finite value";
+    case Failure::dt_floor: return "stable time step below the floor";
+  }
+  return "?";
+}
+
+namespace {
+
+using I64 = std::int64_t;
+
+inline bool finite6(const double* a) {
+  return std::isfinite(a[0]) && std::isfinite(a[1]) && std::isfinite(a[2]) && std::isfinite(a[3]) &&
+         std::isfinite(a[4]) && std::isfinite(a[5]);
+}
+
+// Gathers the coordinates (and optionally velocities) of element e's nodes.
+inline void gather(const Nodes& nodes, const std::int32_t* cn, double* x, double* y, double* z) {
+  for (int a = 0; a < 8; ++a) {
+    const double* p = &nodes.x[3 * static_cast<std::size_t>(cn[a])];
+    x[a] = p[0];
+    y[a] = p[1];
+    z[a] = p[2];
+  }
+}
+inline void gather_v(const Nodes& nodes, const std::int32_t* cn, double* x, double* y, double* z) {
+  for (int a = 0; a < 8; ++a) {
+    const double* p = &nodes.v[3 * static_cast<std::size_t>(cn[a])];
+    x[a] = p[0];
+    y[a] = p[1];
+    z[a] = p[2];
+  }
+}
+
+// The earliest failure (lowest element index) of a loop, kept per thread and
+// combined with a min: independent of the thread count.
+struct FirstFailure {
+  I64 element = std::numeric_limits<I64>::max();
+  Failure reason = Failure::none;
+  void add(I64 e, Failure r) {
+    if (e < element) {
+      element = e;
+      reason = r;
+    }
+  }
+};
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+void compute_element_forces(const Params& prm, const Nodes& nodes, Elements& el, const ElementState& cur,
+                            ElementState& next, double dt_prev) {
+  const I64 ne = static_cast<I64>(el.size());
+  const bool stiffness = prm.hourglass_form == HourglassForm::stiffness;
+  const double chg = prm.hourglass;
+#pragma omp parallel for schedule(static)
+  for (I64 e = 0; e < ne; ++e) {
+    const std::int32_t* cn = &el.conn[8 * e];
+    double x[8], y[8], z[8], bx[8], by[8], bz[8];
+    gather(nodes, cn, x, y, z);
+    const double vol = hex8::gradients(x, y, z, bx, by, bz);
+    // Cauchy stress sigma = s - (p + q) I.
+    const double* s = &cur.s[6 * e];
+    const double pq = cur.p[e] + cur.q[e];
+    const double sxx = s[0] - pq, syy = s[1] - pq, szz = s[2] - pq, sxy = s[3], syz = s[4], szx = s[5];
+    double* fc = &el.fcorner[24 * e];
+    for (int a = 0; a < 8; ++a) {
+      fc[3 * a + 0] = -(sxx * bx[a] + sxy * by[a] + szx * bz[a]);
+      fc[3 * a + 1] = -(sxy * bx[a] + syy * by[a] + syz * bz[a]);
+      fc[3 * a + 2] = -(szx * bx[a] + syz * by[a] + szz * bz[a]);
+    }
+    if (chg <= 0) {
+      el.hg_power[e] = 0;
+      continue;
+    }
+    // Flanagan-Belytschko hourglass control: generalised hourglass rates
+    // qh_alpha = sum_a v_a gamma_alpha,a and forces -sum_alpha Q_alpha gamma_alpha,a.
+    double gam[4][8];
+    hex8::hourglass_shapes(x, y, z, bx, by, bz, vol, gam);
+    double vx[8], vy[8], vz[8];
+    gather_v(nodes, cn, vx, vy, vz);
+    const double rho = el.mass[e] / vol;
+    const double c = cur.c[e];
+    const double h = std::cbrt(vol);
+    double Q[4][3];
+    double power = 0;
+    if (!stiffness) {
+      // Viscous form: Q = C rho c V^(2/3) / 4 qh.
+      const double coef = 0.25 * chg * rho * c * h * h;
+      for (int k = 0; k < 4; ++k) {
+        double qx = 0, qy = 0, qz = 0;
+        for (int a = 0; a < 8; ++a) {
+          qx += vx[a] * gam[k][a];
+          qy += vy[a] * gam[k][a];
+          qz += vz[a] * gam[k][a];
+        }
+        Q[k][0] = coef * qx;
+        Q[k][1] = coef * qy;
+        Q[k][2] = coef * qz;
+        power += Q[k][0] * qx + Q[k][1] * qy + Q[k][2] * qz;
+      }
+    } else {
+      // Stiffness form: Q^n = Q^(n-1) + k dt qh, k = C rho c^2 V^(1/3) / 4.
+      const double k_hg = 0.25 * chg * rho * c * c * h;
+      const double* qo = &cur.hg[12 * e];
+      double* qn = &next.hg[12 * e];
+      for (int k = 0; k < 4; ++k) {
+        double qx = 0, qy = 0, qz = 0;
+        for (int a = 0; a < 8; ++a) {
+          qx += vx[a] * gam[k][a];
+          qy += vy[a] * gam[k][a];
+          qz += vz[a] * gam[k][a];
+        }
+        Q[k][0] = qo[3 * k + 0] + k_hg * dt_prev * qx;
+        Q[k][1] = qo[3 * k + 1] + k_hg * dt_prev * qy;
+        Q[k][2] = qo[3 * k + 2] + k_hg * dt_prev * qz;
+        qn[3 * k + 0] = Q[k][0];
+        qn[3 * k + 1] = Q[k][1];
+        qn[3 * k + 2] = Q[k][2];
+        power += Q[k][0] * qx + Q[k][1] * qy + Q[k][2] * qz;
+      }
+    }
+    for (int a = 0; a < 8; ++a) {
+      double fx = 0, fy = 0, fz = 0;
+      for (int k = 0; k < 4; ++k) {
+        fx += Q[k][0] * gam[k][a];
+        fy += Q[k][1] * gam[k][a];
+        fz += Q[k][2] * gam[k][a];
+      }
+      fc[3 * a + 0] -= fx;
+      fc[3 * a + 1] -= fy;
+      fc[3 * a + 2] -= fz;
+    }
+    el.hg_power[e] = power;
+  }
+}
+
+// ---------------------------------------------------------------------------
+void assemble_nodal_forces(Nodes& nodes, const Elements& el) {
+  const I64 nn = static_cast<I64>(nodes.size());
+  const double* fc = el.fcorner.data();
+#pragma omp parallel for schedule(static)
+  for (I64 i = 0; i < nn; ++i) {
+    double fx = 0, fy = 0, fz = 0;
+    for (std::int32_t k = nodes.elem_offset[i]; k < nodes.elem_offset[i + 1]; ++k) {
+      const std::size_t c = 3 * static_cast<std::size_t>(nodes.elem_corner[k]);
+      fx += fc[c];
+      fy += fc[c + 1];
+      fz += fc[c + 2];
+    }
+    nodes.f[3 * i] = fx;
+    nodes.f[3 * i + 1] = fy;
+    nodes.f[3 * i + 2] = fz;
+  }
+  // [halo] MPI: sum nodes.f over the ranks sharing each boundary node here.
+}
+
+void update_velocities(Nodes& nodes, double dt_avg) {
+  const I64 nn = static_cast<I64>(nodes.size());
+#pragma omp parallel for schedule(static)
+  for (I64 i = 0; i < nn; ++i) {
+    const double m = nodes.mass[i];
+    const double s = m > 0 ? dt_avg / m : 0.0;
+    for (int k = 0; k < 3; ++k) nodes.v[3 * i + k] = nodes.v_prev[3 * i + k] + s * nodes.f[3 * i + k];
+  }
+}
+
+double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, std::vector<double>& partial) {
+  const std::size_t n = bc.node.size();
+  const I64 nb = static_cast<I64>(num_blocks(n));
+#pragma omp parallel for schedule(static)
+  for (I64 b = 0; b < nb; ++b) {
+    double work = 0;
+    const std::size_t hi = std::min(n, static_cast<std::size_t>(b + 1) * kBlock);
+    for (std::size_t j = static_cast<std::size_t>(b) * kBlock; j < hi; ++j) {
+      const std::size_t i = static_cast<std::size_t>(bc.node[j]);
+      double* v = &nodes.v[3 * i];
+      const double vf[3] = {v[0], v[1], v[2]};
+      if (bc.prescribed[j]) {
+        for (int k = 0; k < 3; ++k) v[k] = bc.vpres[3 * j + k];
+      } else {
+        for (int p = 0; p < bc.nplanes[j]; ++p) {
+          const double* nrm = &bc.dir[9 * j + 3 * p];
+          const double vn = v[0] * nrm[0] + v[1] * nrm[1] + v[2] * nrm[2];
+          for (int k = 0; k < 3; ++k) v[k] -= vn * nrm[k];
+        }
+      }
+      const double* vp = &nodes.v_prev[3 * i];
+      double w = 0;
+      for (int k = 0; k < 3; ++k) w += (v[k] - vf[k]) * 0.5 * (v[k] + vp[k]);
+      work += nodes.mass[i] * w;
+    }
+    partial[static_cast<std::size_t>(b)] = work;
+  }
+  double total = 0;
+  for (I64 b = 0; b < nb; ++b) total += partial[static_cast<std::size_t>(b)];
+  return total;
+}
+
+void update_positions(Nodes& nodes, double dt) {
+  const I64 n3 = static_cast<I64>(3 * nodes.size());
+#pragma omp parallel for schedule(static)
+  for (I64 k = 0; k < n3; ++k) nodes.x[k] = nodes.x_prev[k] + dt * nodes.v[k];
+  // [halo] MPI: exchange x and v of ghost nodes here, before the element phases.
+}
+
+// ---------------------------------------------------------------------------
+FailureInfo update_kinematics(const Nodes& nodes, Elements& el, ElementState& next, double dt) {
+  const I64 ne = static_cast<I64>(el.size());
+  I64 fail_elem = std::numeric_limits<I64>::max();
+  int fail_reason = 0;
+#pragma omp parallel
+  {
+    FirstFailure ff;
+#pragma omp for schedule(static)
+    for (I64 e = 0; e < ne; ++e) {
+      const std::int32_t* cn = &el.conn[8 * e];
+      double x[8], y[8], z[8], vx[8], vy[8], vz[8], bx[8], by[8], bz[8];
+      gather(nodes, cn, x, y, z);
+      gather_v(nodes, cn, vx, vy, vz);
+      // Mid-step geometry x^(n+1/2) = x^(n+1) - dt/2 v^(n+1/2).
+      double xm[8], ym[8], zm[8];
+      for (int a = 0; a < 8; ++a) {
+        xm[a] = x[a] - 0.5 * dt * vx[a];
+        ym[a] = y[a] - 0.5 * dt * vy[a];
+        zm[a] = z[a] - 0.5 * dt * vz[a];
+      }
+      const double vmid = hex8::gradients(xm, ym, zm, bx, by, bz);
+      // Velocity gradient L_ij = (1/V) sum_a v_ai b_aj (uniform strain).
+      double L[3][3] = {};
+      for (int a = 0; a < 8; ++a) {
+        L[0][0] += vx[a] * bx[a];
+        L[0][1] += vx[a] * by[a];
+        L[0][2] += vx[a] * bz[a];
+        L[1][0] += vy[a] * bx[a];
+        L[1][1] += vy[a] * by[a];
+        L[1][2] += vy[a] * bz[a];
+        L[2][0] += vz[a] * bx[a];
+        L[2][1] += vz[a] * by[a];
+        L[2][2] += vz[a] * bz[a];
+      }
+      const double inv = 1.0 / vmid;
+      double* d = &next.d[6 * e];
+      d[0] = L[0][0] * inv;
+      d[1] = L[1][1] * inv;
+      d[2] = L[2][2] * inv;
+      d[3] = 0.5 * (L[0][1] + L[1][0]) * inv;
+      d[4] = 0.5 * (L[1][2] + L[2][1]) * inv;
+      d[5] = 0.5 * (L[2][0] + L[0][2]) * inv;
+      double* w = &el.w[3 * e];
+      w[0] = 0.5 * (L[0][1] - L[1][0]) * inv;
+      w[1] = 0.5 * (L[1][2] - L[2][1]) * inv;
+      w[2] = 0.5 * (L[2][0] - L[0][2]) * inv;
+      // End-of-step volume and length.
+      const double vol = hex8::gradients(x, y, z, bx, by, bz);
+      next.vol[e] = vol;
+      next.len[e] = vol / hex8::max_face_area(x, y, z);
+      const double jmin = hex8::min_corner_jacobian(x, y, z);
+      if (!(jmin > 0) || !(vol > 0) || !(vmid > 0))
+        ff.add(e, Failure::jacobian);
+      else if (!finite6(d) || !std::isfinite(w[0] + w[1] + w[2]) || !std::isfinite(next.len[e]))
+        ff.add(e, Failure::non_finite);
+    }
+#pragma omp critical(solver_kinematics_failure)
+    if (ff.element < fail_elem) {
+      fail_elem = ff.element;
+      fail_reason = static_cast<int>(ff.reason);
+    }
+  }
+  FailureInfo fi;
+  if (fail_elem != std::numeric_limits<I64>::max()) {
+    fi.element = fail_elem;
+    fi.reason = static_cast<Failure>(fail_reason);
+  }
+  return fi;
+}
+
+// ---------------------------------------------------------------------------
+FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>& models,
+                             const MaterialGroups& groups, Elements& el, const ElementState& cur,
+                             ElementState& next, double t_new, double dt) {
+  I64 fail_elem = std::numeric_limits<I64>::max();
+  int fail_reason = 0;
+  for (std::size_t mi = 0; mi < models.size(); ++mi) {
+    const MaterialModel& mm = models[mi];
+    const std::vector<std::int32_t>& list = groups.elems[mi];
+    const I64 n = static_cast<I64>(list.size());
+    const bool explosive = mm.explosive;
+    const bool strength = mm.has_strength && prm.strength;
+    const double G = strength ? mm.strength.shear_modulus : 0.0;
+    const frag::mat::ViscosityParams vp{prm.q_linear, prm.q_quadratic};
+#pragma omp parallel
+    {
+      FirstFailure ff;
+#pragma omp for schedule(static)
+      for (I64 j = 0; j < n; ++j) {
+        const std::size_t e = static_cast<std::size_t>(list[static_cast<std::size_t>(j)]);
+        const double m = el.mass[e];
+        const double vo = cur.vol[e], vn = next.vol[e];
+        const double rho_o = m / vo, rho = m / vn;
+        const double* d = &next.d[6 * e];
+        const double trd = d[0] + d[1] + d[2];
+        const double len = next.len[e];
+        // Artificial bulk viscosity (compression only), with the longitudinal speed of t^n.
+        const double q = frag::mat::bulk_viscosity(vp, rho, len, cur.c[e], trd);
+        // Programmed burn: F never decreases; the chemical energy of the
+        // newly burnt fraction, (F - F_old) E0 V0, is released into e.
+        double F = cur.hist.burn_fraction[e];
+        double release = 0;
+        if (explosive) {
+          const double fo = F;
+          const double fn = frag::mat::burn_fraction(mm.burn, t_new, cur.hist.lighting_time[e], len,
+                                                     mm.eos.rho0 / rho);
+          F = std::max(fo, fn);
+          release = (F - fo) * mm.eos.E0 * el.vol0[e];
+        }
+        next.hist.burn_fraction[e] = F;
+        // Deviatoric stress: Jaumann rotation, elastic trial, JC radial return, heating.
+        double* s = &next.s[6 * e];
+        const double* so = &cur.s[6 * e];
+        double eps_p = cur.hist.eps_p[e], rate = 0, temp = cur.hist.temperature[e];
+        double dev_work = 0;  // per unit volume [J/m^3]
+        if (strength) {
+          for (int k = 0; k < 6; ++k) s[k] = so[k];
+          dev_work = frag::mat::update_deviatoric_point(mm.strength, dt, d, &el.w[3 * e], rho, s, eps_p, rate,
+                                                        temp)
+                         .dev_work;
+        } else {
+          for (int k = 0; k < 6; ++k) s[k] = 0;
+        }
+        next.hist.eps_p[e] = eps_p;
+        next.hist.eps_p_rate[e] = rate;
+        next.hist.temperature[e] = temp;
+        // Energy equation with the pressure time-centred and implicit (eos.h).
+        // For JWL the products' energy includes the not yet released part
+        // (1 - F) E0/rho0, constant over the step, so that F P_JWL is
+        // LS-DYNA's programmed-burn pressure while e holds released energy only.
+        const double unrel = explosive ? (1.0 - F) * mm.unreleased_e : 0.0;
+        const auto es = frag::mat::update_energy_point(mm.eos, cur.e[e] + release / m + unrel, cur.p[e], rho_o,
+                                                       rho, q, dev_work, F);
+        const double en = es.e - unrel;
+        next.e[e] = en;
+        next.p[e] = es.p;
+        next.q[e] = q;
+        el.release[e] = release;
+        el.qwork[e] = -q * (vn - vo);
+        const double c2 = frag::mat::longitudinal_sound_speed2(
+            frag::mat::eos_sound_speed2(mm.eos, rho, en + unrel), G, rho);
+        next.c[e] = std::sqrt(c2);
+        if (!std::isfinite(es.p) || !std::isfinite(en) || !std::isfinite(q) || !std::isfinite(next.c[e]) ||
+            !finite6(s))
+          ff.add(static_cast<I64>(e), Failure::non_finite);
+      }
+#pragma omp critical(solver_materials_failure)
+      if (ff.element < fail_elem) {
+        fail_elem = ff.element;
+        fail_reason = static_cast<int>(ff.reason);
+      }
+    }
+  }
+  FailureInfo fi;
+  if (fail_elem != std::numeric_limits<I64>::max()) {
+    fi.element = fail_elem;
+    fi.reason = static_cast<Failure>(fail_reason);
+  }
+  return fi;
+}
+
+// ---------------------------------------------------------------------------
+StableDt compute_stable_dt(const Params& prm, Elements& el, const ElementState& st) {
+  const std::size_t ne = el.size();
+  const I64 nb = static_cast<I64>(num_blocks(ne));
+  const frag::mat::ViscosityParams vp{prm.q_linear, prm.q_quadratic};
+  StableDt best{std::numeric_limits<double>::infinity(), -1};
+#pragma omp parallel
+  {
+    StableDt mine{std::numeric_limits<double>::infinity(), -1};
+#pragma omp for schedule(static)
+    for (I64 b = 0; b < nb; ++b) {
+      const std::size_t hi = std::min(ne, static_cast<std::size_t>(b + 1) * kBlock);
+      for (std::size_t e = static_cast<std::size_t>(b) * kBlock; e < hi; ++e) {
+        const double* d = &st.d[6 * e];
+        const double trd = d[0] + d[1] + d[2];
+        const double l = st.len[e], c = st.c[e];
+        const double dte = l / frag::mat::effective_wave_speed(vp, c, l, trd);
+        el.dt_elem[e] = dte;
+        if (dte < mine.dt || (dte == mine.dt && static_cast<I64>(e) < mine.element)) {
+          mine.dt = dte;
+          mine.element = static_cast<I64>(e);
+        }
+      }
+    }
+#pragma omp critical(solver_stable_dt)
+    if (mine.dt < best.dt || (mine.dt == best.dt && mine.element < best.element && mine.element >= 0)) best = mine;
+  }
+  // [halo] MPI: global minimum of dt (with its element's global id) here.
+  return best;
+}
+
+// ---------------------------------------------------------------------------
+CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementState& st, double dt_avg,
+                       std::vector<double>& partial) {
+  CycleSums out;
+  // Elements: 4 sums per block.
+  const std::size_t ne = el.size();
+  const I64 nbe = static_cast<I64>(num_blocks(ne));
+#pragma omp parallel for schedule(static)
+  for (I64 b = 0; b < nbe; ++b) {
+    double ie = 0, hg = 0, qw = 0, rel = 0;
+    const std::size_t hi = std::min(ne, static_cast<std::size_t>(b + 1) * kBlock);
+    for (std::size_t e = static_cast<std::size_t>(b) * kBlock; e < hi; ++e) {
+      ie += el.mass[e] * st.e[e];
+      hg += el.hg_power[e];
+      qw += el.qwork[e];
+      rel += el.release[e];
+    }
+    double* p = &partial[4 * static_cast<std::size_t>(b)];
+    p[0] = ie;
+    p[1] = hg;
+    p[2] = qw;
+    p[3] = rel;
+  }
+  for (I64 b = 0; b < nbe; ++b) {
+    const double* p = &partial[4 * static_cast<std::size_t>(b)];
+    out.internal += p[0];
+    out.hourglass += p[1];
+    out.viscous += p[2];
+    out.released += p[3];
+  }
+  out.hourglass *= dt_avg;
+  const std::size_t nn = nodes.size();
+  const I64 nbn = static_cast<I64>(num_blocks(nn));
+#pragma omp parallel for schedule(static)
+  for (I64 b = 0; b < nbn; ++b) {
+    double ke = 0;
+    const std::size_t hi = std::min(nn, static_cast<std::size_t>(b + 1) * kBlock);
+    for (std::size_t i = static_cast<std::size_t>(b) * kBlock; i < hi; ++i) {
+      const double* v = &nodes.v[3 * i];
+      ke += 0.5 * nodes.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    }
+    partial[static_cast<std::size_t>(b)] = ke;
+  }
+  for (I64 b = 0; b < nbn; ++b) out.kinetic += partial[static_cast<std::size_t>(b)];
+  // [halo] MPI: global sums of the energy terms here.
+  return out;
+}
+
+}  // namespace frag::solver

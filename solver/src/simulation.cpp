@@ -1,0 +1,420 @@
+// The solver's driver: set-up, the cycle, retries, energy balance, checkpoints.
+#include "solver/simulation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <utility>
+
+#include "frag/error.h"
+#include "solver/hex8.h"
+#include "solver/materials.h"
+
+namespace frag::solver {
+
+namespace {
+
+template <class T>
+void resize_all(std::size_t n, std::initializer_list<std::vector<T>*> v) {
+  for (auto* p : v) p->assign(n, T{});
+}
+
+std::string fmt_time(double t) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.6g us", t * 1e6);
+  return b;
+}
+
+}  // namespace
+
+void ElementState::resize(std::size_t n) {
+  resize_all<double>(n, {&vol, &p, &q, &e, &c, &len});
+  s.assign(6 * n, 0.0);
+  d.assign(6 * n, 0.0);
+  hg.assign(12 * n, 0.0);
+  hist.resize(n, 294.0);
+}
+
+MaterialModel make_material_model(const frag::Material& m, const Params& prm) {
+  MaterialModel mm;
+  mm.mat = m;
+  frag::mat::StrengthOptions opt;
+  opt.heating = prm.heating;
+  opt.rate_floor = prm.rate_floor;
+  mm.strength = frag::mat::strength_params(m, opt);
+  mm.has_strength = prm.strength && mm.strength.shear_modulus > 0;
+  mm.eos = frag::mat::eos_params(m);
+  mm.explosive = m.eos == frag::EosKind::jwl;
+  if (mm.explosive) {
+    const double xd[3] = {prm.initiation_point[0], prm.initiation_point[1], prm.initiation_point[2]};
+    mm.burn = frag::mat::burn_params(m, xd, prm.initiation_time);
+    mm.unreleased_e = mm.eos.E0 / mm.eos.rho0;
+  }
+  return mm;
+}
+
+Simulation::Simulation(const frag::Mesh& mesh, Setup setup) : setup_(std::move(setup)) {
+  build(mesh);
+  initialize_state();
+}
+
+// ---------------------------------------------------------------------------
+void Simulation::build(const frag::Mesh& mesh) {
+  if (mesh.type != frag::ElementType::hex8)
+    throw input_error("solver: the mesh has quadrilateral elements; only 3D hexahedral meshes are supported");
+  const std::size_t nn = mesh.num_nodes(), ne = mesh.num_elements();
+  if (nn > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 8) ||
+      ne > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max() / 8))
+    throw input_error("solver: mesh too large for 32-bit local indices");
+  if (setup_.models.size() != mesh.materials.size())
+    throw Error(ExitCode::internal, "solver: " + std::to_string(setup_.models.size()) + " material models for " +
+                                        std::to_string(mesh.materials.size()) + " mesh materials");
+  for (const auto& p : mesh.parts) {
+    part_names_.push_back(p.name);
+    part_velocity_.push_back(p.velocity);
+  }
+  for (auto p : mesh.part)
+    if (p < 0 || static_cast<std::size_t>(p) >= mesh.parts.size())
+      throw input_error("solver: an element has part index " + std::to_string(p) + ", expected 0.." +
+                        std::to_string(static_cast<long long>(mesh.parts.size()) - 1));
+
+  // Nodes.
+  nodes_.id = mesh.node_id.size() == nn ? mesh.node_id : std::vector<std::int64_t>(nn);
+  if (mesh.node_id.size() != nn)
+    for (std::size_t i = 0; i < nn; ++i) nodes_.id[i] = static_cast<std::int64_t>(i);
+  nodes_.x = mesh.x;
+  resize_all<double>(3 * nn, {&nodes_.v, &nodes_.f, &nodes_.x_prev, &nodes_.v_prev});
+  nodes_.mass.assign(nn, 0.0);
+
+  // Elements.
+  el_.id = mesh.elem_id;
+  el_.part = mesh.part;
+  el_.material = mesh.material;
+  el_.mass = mesh.mass;
+  el_.conn.resize(8 * ne);
+  for (std::size_t k = 0; k < 8 * ne; ++k) {
+    const auto c = mesh.conn[k];
+    if (c < 0 || static_cast<std::size_t>(c) >= nn)
+      throw input_error("solver: element " + std::to_string(k / 8) + " refers to node " + std::to_string(c) +
+                        ", expected 0.." + std::to_string(nn - 1));
+    el_.conn[k] = static_cast<std::int32_t>(c);
+  }
+  el_.vol0.resize(ne);
+  for (std::size_t e = 0; e < ne; ++e) {
+    double x[8], y[8], z[8], bx[8], by[8], bz[8];
+    for (int a = 0; a < 8; ++a) {
+      const double* p = &nodes_.x[3 * static_cast<std::size_t>(el_.conn[8 * e + a])];
+      x[a] = p[0];
+      y[a] = p[1];
+      z[a] = p[2];
+    }
+    el_.vol0[e] = hex8::gradients(x, y, z, bx, by, bz);
+    if (!(hex8::min_corner_jacobian(x, y, z) > 0))
+      throw input_error("solver: element " + std::to_string(el_.id[e]) + " (part '" +
+                        part_names_.at(static_cast<std::size_t>(el_.part[e])) +
+                        "') has a non-positive corner Jacobian in the initial mesh");
+    if (!(el_.mass[e] > 0))
+      throw input_error("solver: element " + std::to_string(el_.id[e]) + " has non-positive mass");
+  }
+  resize_all<double>(24 * ne, {&el_.fcorner});
+  resize_all<double>(3 * ne, {&el_.w});
+  resize_all<double>(ne, {&el_.dt_elem, &el_.hg_power, &el_.release, &el_.qwork});
+
+  // Lumped masses (serial: a fixed summation order) and the node-to-element map.
+  std::vector<std::int32_t> count(nn, 0);
+  for (std::size_t e = 0; e < ne; ++e)
+    for (int a = 0; a < 8; ++a) {
+      const auto i = static_cast<std::size_t>(el_.conn[8 * e + a]);
+      nodes_.mass[i] += 0.125 * el_.mass[e];
+      ++count[i];
+    }
+  nodes_.elem_offset.assign(nn + 1, 0);
+  for (std::size_t i = 0; i < nn; ++i) nodes_.elem_offset[i + 1] = nodes_.elem_offset[i] + count[i];
+  nodes_.elem_corner.resize(8 * ne);
+  std::vector<std::int32_t> pos(nodes_.elem_offset.begin(), nodes_.elem_offset.end() - 1);
+  for (std::size_t e = 0; e < ne; ++e)
+    for (int a = 0; a < 8; ++a) {
+      const auto i = static_cast<std::size_t>(el_.conn[8 * e + a]);
+      nodes_.elem_corner[static_cast<std::size_t>(pos[i]++)] = static_cast<std::int32_t>(8 * e + a);
+    }
+
+  // Material groups.
+  groups_.elems.assign(setup_.models.size(), {});
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto m = el_.material[e];
+    if (m < 0 || static_cast<std::size_t>(m) >= setup_.models.size())
+      throw input_error("solver: element " + std::to_string(el_.id[e]) + " has material index " +
+                        std::to_string(m));
+    groups_.elems[static_cast<std::size_t>(m)].push_back(static_cast<std::int32_t>(e));
+  }
+
+  // Boundary conditions per node: prescribed velocity wins; planes are
+  // orthonormalised (a node on two symmetry planes moves along their line).
+  std::map<std::int32_t, std::vector<const BoundaryCondition*>> by_node;
+  for (const auto& b : setup_.boundaries)
+    for (auto i : b.nodes) {
+      if (i < 0 || static_cast<std::size_t>(i) >= nn)
+        throw input_error("solver: boundary '" + b.name + "' refers to node " + std::to_string(i));
+      by_node[i].push_back(&b);
+    }
+  for (const auto& [i, list] : by_node) {
+    bc_.node.push_back(i);
+    const BoundaryCondition* vel = nullptr;
+    for (auto* b : list)
+      if (b->kind == BcKind::velocity) vel = b;
+    std::array<double, 9> dirs{};
+    int nd = 0;
+    if (!vel) {
+      for (auto* b : list) {
+        double u[3] = {b->normal[0], b->normal[1], b->normal[2]};
+        for (int k = 0; k < nd; ++k) {
+          const double dot = u[0] * dirs[3 * k] + u[1] * dirs[3 * k + 1] + u[2] * dirs[3 * k + 2];
+          for (int c = 0; c < 3; ++c) u[c] -= dot * dirs[3 * k + c];
+        }
+        const double len = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]);
+        if (len > 1e-8 && nd < 3) {
+          for (int c = 0; c < 3; ++c) dirs[3 * nd + c] = u[c] / len;
+          ++nd;
+        }
+      }
+    }
+    bc_.nplanes.push_back(static_cast<std::uint8_t>(nd));
+    bc_.dir.insert(bc_.dir.end(), dirs.begin(), dirs.end());
+    bc_.prescribed.push_back(vel ? 1 : 0);
+    for (int c = 0; c < 3; ++c) bc_.vpres.push_back(vel ? vel->velocity[c] : 0.0);
+  }
+
+  partial_.assign(std::max({4 * num_blocks(ne), num_blocks(nn), num_blocks(bc_.node.size()), std::size_t{1}}),
+                  0.0);
+}
+
+// ---------------------------------------------------------------------------
+void Simulation::initialize_state() {
+  const Params& prm = setup_.params;
+  const std::size_t ne = el_.size(), nn = nodes_.size();
+  cur_.resize(ne);
+  for (std::size_t e = 0; e < ne; ++e) {
+    const MaterialModel& mm = setup_.models[static_cast<std::size_t>(el_.material[e])];
+    const frag::Material& mat = mm.mat;
+    cur_.hist.temperature[e] = mat.room_temperature;
+    double x[8], y[8], z[8];
+    double cx = 0, cy = 0, cz = 0;
+    for (int a = 0; a < 8; ++a) {
+      const double* p = &nodes_.x[3 * static_cast<std::size_t>(el_.conn[8 * e + a])];
+      x[a] = p[0];
+      y[a] = p[1];
+      z[a] = p[2];
+      cx += 0.125 * p[0];
+      cy += 0.125 * p[1];
+      cz += 0.125 * p[2];
+    }
+    if (mm.explosive) {
+      // Lighting time by line of sight from the initiation point (exact for a convex charge).
+      const double xc[3] = {cx, cy, cz};
+      cur_.hist.lighting_time[e] = frag::mat::lighting_time(mm.burn, xc);
+    }
+    cur_.vol[e] = el_.vol0[e];
+    cur_.len[e] = el_.vol0[e] / hex8::max_face_area(x, y, z);
+    cur_.e[e] = setup_.initial_energy.empty() ? 0.0 : setup_.initial_energy.at(e);
+    const double rho = el_.mass[e] / el_.vol0[e];
+    const double unrel = mm.explosive ? mm.unreleased_e : 0.0;
+    cur_.p[e] = frag::mat::eos_pressure(mm.eos, rho, cur_.e[e] + unrel, 0.0);
+    const double G = mm.has_strength ? mm.strength.shear_modulus : 0.0;
+    cur_.c[e] = std::sqrt(
+        frag::mat::longitudinal_sound_speed2(frag::mat::eos_sound_speed2(mm.eos, rho, cur_.e[e] + unrel), G, rho));
+  }
+  next_ = cur_;
+
+  // Initial velocities: each part's velocity, mass-weighted at nodes shared by parts.
+  std::vector<double> mv(3 * nn, 0.0);
+  for (std::size_t e = 0; e < ne; ++e) {
+    const auto& vp = part_velocity_.at(static_cast<std::size_t>(el_.part[e]));
+    for (int a = 0; a < 8; ++a) {
+      const auto i = static_cast<std::size_t>(el_.conn[8 * e + a]);
+      for (int c = 0; c < 3; ++c) mv[3 * i + c] += 0.125 * el_.mass[e] * vp[c];
+    }
+  }
+  for (std::size_t i = 0; i < nn; ++i)
+    for (int c = 0; c < 3; ++c) nodes_.v[3 * i + c] = nodes_.mass[i] > 0 ? mv[3 * i + c] / nodes_.mass[i] : 0.0;
+  nodes_.v_prev = nodes_.v;
+  apply_boundary_conditions(nodes_, bc_, partial_);
+  nodes_.v_prev = nodes_.v;
+
+  // First step and the initial energies.
+  const StableDt sd = compute_stable_dt(prm, el_, cur_);
+  dt_next_ = prm.dt_factor * sd.dt;
+  if (prm.dt_initial > 0) dt_next_ = std::min(dt_next_, prm.dt_initial);
+  dt_elem_ = sd.element;
+  const CycleSums s = sum_energies(nodes_, el_, cur_, 0.0, partial_);
+  energy_ = Energy{};
+  energy_.kinetic = s.kinetic;
+  energy_.internal = s.internal;
+  energy_.initial_total = energy_.total();
+}
+
+// ---------------------------------------------------------------------------
+void Simulation::fail(const FailureInfo& f, double t) const {
+  std::ostringstream m;
+  const auto e = static_cast<std::size_t>(f.element);
+  m << "numerical failure at t = " << fmt_time(t) << " (cycle " << cycle_ + 1 << "): element "
+    << (e < el_.size() ? el_.id[e] : -1) << " (part '"
+    << (e < el_.size() && !part_names_.empty() ? part_names_.at(static_cast<std::size_t>(el_.part[e])) : "?")
+    << "'): " << to_string(f.reason);
+  if (f.reason != Failure::dt_floor)
+    m << "; the cycle was repeated " << setup_.params.max_retries << " times with a halved time step";
+  throw numerical_error(m.str());
+}
+
+void Simulation::step(double t_stop) {
+  const Params& prm = setup_.params;
+  if (!(t_stop > t_)) return;
+  double dt = std::min(dt_next_, t_stop - t_);
+  // Avoid a sliver of a step just before t_stop: split the remainder in two.
+  if (t_stop - t_ - dt > 0 && t_stop - t_ - dt < 0.25 * dt) dt = 0.5 * (t_stop - t_);
+  const double dt_planned = dt;
+
+  compute_element_forces(prm, nodes_, el_, cur_, next_, dt_prev_);
+  assemble_nodal_forces(nodes_, el_);
+  std::swap(nodes_.x, nodes_.x_prev);  // x_prev = x^n
+  std::swap(nodes_.v, nodes_.v_prev);  // v_prev = v^(n-1/2)
+  double dt_avg = 0, wb = 0;
+  for (int attempt = 0;; ++attempt) {
+    dt_avg = 0.5 * (dt_prev_ + dt);
+    update_velocities(nodes_, dt_avg);
+    wb = apply_boundary_conditions(nodes_, bc_, partial_);
+    update_positions(nodes_, dt);
+    FailureInfo fi = update_kinematics(nodes_, el_, next_, dt);
+    if (!fi.failed()) fi = update_materials(prm, setup_.models, groups_, el_, cur_, next_, t_ + dt, dt);
+    if (!fi.failed()) break;
+    if (attempt >= prm.max_retries) {
+      std::swap(nodes_.x, nodes_.x_prev);
+      std::swap(nodes_.v, nodes_.v_prev);
+      fail(fi, t_ + dt);
+    }
+    dt *= 0.5;
+    ++retries_;
+  }
+
+  // Commit.
+  std::swap(cur_, next_);
+  t_ = (dt == t_stop - t_) ? t_stop : t_ + dt;
+  ++cycle_;
+  dt_prev_ = dt;
+  const StableDt sd = compute_stable_dt(prm, el_, cur_);
+  const double base = dt < dt_planned ? dt : std::max(dt, dt_next_);
+  dt_next_ = std::min(prm.dt_factor * sd.dt, prm.dt_growth * base);
+  dt_elem_ = sd.element;
+  if (prm.dt_floor > 0 && prm.dt_factor * sd.dt < prm.dt_floor) fail({Failure::dt_floor, sd.element}, t_);
+
+  const CycleSums s = sum_energies(nodes_, el_, cur_, dt_avg, partial_);
+  energy_.kinetic = s.kinetic;
+  energy_.internal = s.internal;
+  energy_.hourglass += s.hourglass;
+  energy_.viscous_work += s.viscous;
+  energy_.released += s.released;
+  energy_.boundary_work += wb;
+  const double den = std::max(energy_.released, energy_.kinetic);
+  const double num = std::fabs(energy_.total() - energy_.initial_total - energy_.boundary_work - energy_.released);
+  energy_.error = den > 0 ? num / den : 0.0;
+}
+
+void Simulation::run_to(double t_stop) {
+  while (t_ < t_stop) step(t_stop);
+}
+
+// ---------------------------------------------------------------------------
+void Simulation::write_checkpoint(const h5::Group& g) const {
+  g.set_attr("time", t_);
+  g.set_attr("cycle", static_cast<long long>(cycle_));
+  g.set_attr("dt_prev", dt_prev_);
+  g.set_attr("dt_next", dt_next_);
+  g.set_attr("dt_element", static_cast<long long>(dt_elem_));
+  g.set_attr("retries", static_cast<long long>(retries_));
+  g.set_attr("num_nodes", static_cast<long long>(nodes_.size()));
+  g.set_attr("num_elements", static_cast<long long>(el_.size()));
+  const std::vector<double> en{energy_.kinetic,      energy_.internal,         energy_.hourglass,
+                               energy_.viscous_work, energy_.released,         energy_.boundary_work,
+                               energy_.particle_kinetic, energy_.particle_internal, energy_.initial_total,
+                               energy_.error};
+  g.set_attr("energy", en);
+  const h5::WriteOptions raw{false};
+  g.write_rows<double>("x", nodes_.x, 3, "m", raw);
+  g.write_rows<double>("v", nodes_.v, 3, "m/s", raw);
+  g.write<double>("vol", cur_.vol, "m^3", raw);
+  g.write_rows<double>("s", cur_.s, 6, "Pa", raw);
+  g.write<double>("p", cur_.p, "Pa", raw);
+  g.write<double>("q", cur_.q, "Pa", raw);
+  g.write<double>("e", cur_.e, "J/kg", raw);
+  g.write<double>("c", cur_.c, "m/s", raw);
+  g.write<double>("len", cur_.len, "m", raw);
+  g.write_rows<double>("d", cur_.d, 6, "1/s", raw);
+  g.write_rows<double>("hg", cur_.hg, 12, "N", raw);
+  const auto& h = cur_.hist;
+  g.write<double>("eps_p", h.eps_p, "1", raw);
+  g.write<double>("eps_p_rate", h.eps_p_rate, "1/s", raw);
+  g.write<double>("temperature", h.temperature, "K", raw);
+  g.write<double>("damage", h.damage, "1", raw);
+  g.write<double>("fracture_factor", h.fracture_factor, "1", raw);
+  g.write<double>("burn_fraction", h.burn_fraction, "1", raw);
+  g.write<double>("lighting_time", h.lighting_time, "s", raw);
+}
+
+void Simulation::read_checkpoint(const h5::Group& g) {
+  if (g.attr_int("num_nodes") != static_cast<long long>(nodes_.size()) ||
+      g.attr_int("num_elements") != static_cast<long long>(el_.size()))
+    throw input_error(g.where("") + ": checkpoint is for another mesh (node or element count differs)");
+  auto rd = [&](const std::string& name, std::vector<double>& dst, long long cols, const char* units) {
+    auto v = g.read<double>(name, h5::Expect{cols == 1 ? std::vector<long long>{-1}
+                                                       : std::vector<long long>{-1, cols},
+                                             units});
+    if (v.size() != dst.size())
+      throw input_error(g.where(name) + ": has " + std::to_string(v.size()) + " values, expected " +
+                        std::to_string(dst.size()));
+    dst = std::move(v);
+  };
+  t_ = g.attr_double("time");
+  cycle_ = g.attr_int("cycle");
+  dt_prev_ = g.attr_double("dt_prev");
+  dt_next_ = g.attr_double("dt_next");
+  dt_elem_ = g.attr_int("dt_element");
+  retries_ = static_cast<int>(g.attr_int("retries"));
+  const auto en = g.attr_doubles("energy");
+  if (en.size() != 10) throw input_error(g.where("energy") + ": expected 10 values");
+  energy_.kinetic = en[0];
+  energy_.internal = en[1];
+  energy_.hourglass = en[2];
+  energy_.viscous_work = en[3];
+  energy_.released = en[4];
+  energy_.boundary_work = en[5];
+  energy_.particle_kinetic = en[6];
+  energy_.particle_internal = en[7];
+  energy_.initial_total = en[8];
+  energy_.error = en[9];
+  rd("x", nodes_.x, 3, "m");
+  rd("v", nodes_.v, 3, "m/s");
+  rd("vol", cur_.vol, 1, "m^3");
+  rd("s", cur_.s, 6, "Pa");
+  rd("p", cur_.p, 1, "Pa");
+  rd("q", cur_.q, 1, "Pa");
+  rd("e", cur_.e, 1, "J/kg");
+  rd("c", cur_.c, 1, "m/s");
+  rd("len", cur_.len, 1, "m");
+  rd("d", cur_.d, 6, "1/s");
+  rd("hg", cur_.hg, 12, "N");
+  auto& h = cur_.hist;
+  rd("eps_p", h.eps_p, 1, "1");
+  rd("eps_p_rate", h.eps_p_rate, 1, "1/s");
+  rd("temperature", h.temperature, 1, "K");
+  rd("damage", h.damage, 1, "1");
+  rd("fracture_factor", h.fracture_factor, 1, "1");
+  rd("burn_fraction", h.burn_fraction, 1, "1");
+  rd("lighting_time", h.lighting_time, 1, "s");
+  next_ = cur_;
+  nodes_.x_prev = nodes_.x;
+  nodes_.v_prev = nodes_.v;
+}
+
+}  // namespace frag::solver
