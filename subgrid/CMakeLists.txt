@@ -8,7 +8,8 @@ add_library(subgrid_lib STATIC
   src/powerlaw.cpp
   src/split.cpp
   src/aspect.cpp
-  src/subgrid.cpp)
+  src/subgrid.cpp
+  src/params.cpp)
 target_include_directories(subgrid_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(subgrid_lib PUBLIC common Eigen3::Eigen GSL::gsl OpenMP::OpenMP_CXX)
 

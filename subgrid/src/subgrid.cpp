@@ -351,4 +351,19 @@ DebrisFile run_subgrid(const FragmentsIn& fr, const ParticlesIn& pa, const Mater
   return out;
 }
 
+DebrisFile run_subgrid(const FragmentSet& s, const Params& prm, const std::string& where) {
+  const Fragments& f = s.fragments;
+  FragmentsIn fr{f.mass, f.center, f.velocity, f.n_elements, f.aspect_ratio, {}, f.material};
+  const Particles& p = s.particles;
+  ParticlesIn pa{p.mass, p.x, p.v, p.internal_energy, p.conversion_strain_rate, p.relative_kinetic_energy,
+                 p.material};
+  MaterialsIn mat{s.materials.density, s.materials.sound_speed};
+  DebrisFile d = run_subgrid(fr, pa, mat, prm, where);
+  for (std::size_t i = 0; i < f.size() && i < f.symmetry_planes.size(); ++i) d.debris.symmetry_planes[i] = f.symmetry_planes[i];
+  d.materials = s.materials;
+  d.symmetry_planes = s.symmetry_planes;
+  d.lumped = s.lumped;
+  return d;
+}
+
 }  // namespace frag::subgrid

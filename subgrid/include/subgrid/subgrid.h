@@ -63,6 +63,11 @@ void check_params(const Params& p, const std::string& prefix = "");
 DebrisFile run_subgrid(const FragmentsIn& fr, const ParticlesIn& pa, const MaterialsIn& mat, const Params& prm,
                        const std::string& where = "input");
 
+// The same over a fragments file's content (frag::FragmentSet): fragments use
+// n_elements, center, velocity, aspect_ratio, material, symmetry_planes; the
+// materials table, symmetry planes and lumped class are copied to the result.
+DebrisFile run_subgrid(const FragmentSet& set, const Params& prm, const std::string& where);
+
 // The histogram of `values` in log bins, `per_decade` bins per decade on whole decades.
 LogHistogram log_histogram(std::span<const double> values, int per_decade = 10);
 
