@@ -1,0 +1,213 @@
+#pragma once
+// Equations of state: Mie-Gruneisen with a linear Us-up Hugoniot reference
+// (metals), JWL (detonation products, with the programmed-burn fraction F) and
+// the ideal gas (verification problems); and the internal-energy update of
+// one step, coupled to the pressure.
+//
+// Conventions: density rho [kg/m^3]; e the SPECIFIC internal energy [J/kg]
+// for every EOS (JWL's E per unit initial volume is rho0 e); pressure p [Pa],
+// compression positive; c2 the squared bulk (isentropic) sound speed
+// dp/drho|_s = dp/drho|_e + (p / rho^2) dp/de|_rho [m^2/s^2].
+//
+// Every EOS here is linear in e at fixed density, p = a(rho) + b(rho) e (times
+// F for JWL). The *_linear functions return (a, b); the energy update uses
+// this to solve its implicit pressure exactly (see update_energy_point).
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <span>
+
+#include "frag/materials.h"
+
+namespace frag::mat {
+
+struct EosParams {
+  frag::EosKind kind = frag::EosKind::ideal_gas;
+  double rho0 = 0;       // reference density [kg/m^3]
+  // Mie-Gruneisen
+  double c0 = 0;         // Us-up intercept, bulk sound speed at rho0 [m/s]
+  double s = 0;          // Us-up slope [-]
+  double gamma0 = 0;     // Gruneisen coefficient, with Gamma rho = gamma0 rho0 [-]
+  double eta_max = 0;    // largest compression eta = 1 - rho0/rho taken on the Hugoniot; beyond it p_H and e_H
+                         // continue linearly (guards the pole at eta = 1/s) [-]
+  // JWL
+  double A = 0, B = 0;   // [Pa]
+  double R1 = 0, R2 = 0, omega = 0;  // [-]
+  double E0 = 0;         // detonation energy per unit initial volume [J/m^3]
+  // Ideal gas
+  double gamma = 0;      // ratio of specific heats [-]
+  // Guards
+  double p_min = -std::numeric_limits<double>::infinity();  // pressure never below this [Pa]:
+                         // MG the tension (spall) cut-off, JWL and gas 0 (no tension)
+  double c2_min = 0;     // floor on c2 [m^2/s^2] (MG: (0.1 c0)^2; JWL, gas: 0)
+};
+
+// From a library material. Throws frag::Error (bad_input) naming the material
+// and the field when a value its EOS needs is missing or invalid.
+EosParams eos_params(const frag::Material& m);
+
+// Pressure as a + b e at fixed density.
+struct EosLinear {
+  double a = 0;  // [Pa]
+  double b = 0;  // [Pa kg/J] = [kg/m^3]
+};
+
+// --- Mie-Gruneisen, linear Us-up reference (as LS-DYNA's *EOS_GRUNEISEN with
+// S2 = S3 = a = 0, and Autodyn's "Shock" EOS) --------------------------------
+//   eta = 1 - rho0/rho, mu = rho/rho0 - 1.
+//   Compression (eta >= 0): p = p_H + Gamma0 rho0 (e - e_H),
+//     p_H = rho0 c0^2 eta / (1 - s eta)^2,  e_H = p_H eta / (2 rho0)
+//     (the Rankine-Hugoniot state of the linear Us = c0 + s u_p fit: on the
+//     Hugoniot, p_H = rho0 Us u_p and e_H = u_p^2 / 2).
+//   Expansion (eta < 0): p = rho0 c0^2 mu + Gamma0 rho0 e.
+//   Both branches give p = 0, dp/drho = c0^2 at rho0, e = 0.
+//   Tension cut-off: p >= p_min (the spall pressure).
+inline EosLinear mie_gruneisen_linear(const EosParams& q, double rho, double* da_drho = nullptr) {
+  const double eta = 1.0 - q.rho0 / rho;
+  const double b = q.gamma0 * q.rho0;
+  if (eta < 0.0) {
+    if (da_drho) *da_drho = q.c0 * q.c0;
+    return {q.rho0 * q.c0 * q.c0 * (rho / q.rho0 - 1.0), b};
+  }
+  const double ec = std::min(eta, q.eta_max);
+  const double k = q.rho0 * q.c0 * q.c0;
+  const double w = 1.0 - q.s * ec;
+  const double pH0 = k * ec / (w * w);
+  const double dpH = k * (1.0 + q.s * ec) / (w * w * w);      // dp_H/deta
+  const double eH0 = pH0 * ec / (2.0 * q.rho0);
+  const double deH = (dpH * ec + pH0) / (2.0 * q.rho0);       // de_H/deta
+  const double x = eta - ec;                                  // > 0 only beyond eta_max
+  const double pH = pH0 + dpH * x, eH = eH0 + deH * x;
+  if (da_drho) *da_drho = (q.rho0 / (rho * rho)) * (dpH - b * deH);
+  return {pH - b * eH, b};
+}
+
+inline double mie_gruneisen_pressure(const EosParams& q, double rho, double e) {
+  const EosLinear l = mie_gruneisen_linear(q, rho);
+  return std::max(l.a + l.b * e, q.p_min);
+}
+
+// Squared bulk sound speed of Mie-Gruneisen [m^2/s^2] (p before the cut-off).
+inline double mie_gruneisen_sound_speed2(const EosParams& q, double rho, double e) {
+  double da = 0.0;
+  const EosLinear l = mie_gruneisen_linear(q, rho, &da);
+  const double p = l.a + l.b * e;
+  return std::max(da + p * l.b / (rho * rho), q.c2_min);
+}
+
+// --- JWL, detonation products ------------------------------------------------
+//   P = A (1 - w/(R1 V)) e^(-R1 V) + B (1 - w/(R2 V)) e^(-R2 V) + w E / V,
+//   V = rho0/rho, E = rho0 e (per unit initial volume); w E / V = w rho e.
+//   Programmed burn: the pressure is F P (F the burn fraction, burn.h).
+//   Sound speed: c2 = -(V^2/rho0) dP/dV|_E + w P / rho, for the fully burnt
+//   products whatever F is (the larger value; conservative for the time step).
+//   Guard: P >= p_min = 0.
+inline EosLinear jwl_linear(const EosParams& q, double rho) {
+  const double V = q.rho0 / rho;
+  const double a = q.A * (1.0 - q.omega / (q.R1 * V)) * std::exp(-q.R1 * V) +
+                   q.B * (1.0 - q.omega / (q.R2 * V)) * std::exp(-q.R2 * V);
+  return {a, q.omega * rho};
+}
+
+inline double jwl_pressure(const EosParams& q, double rho, double e, double F = 1.0) {
+  const EosLinear l = jwl_linear(q, rho);
+  return std::max(F * l.a + F * l.b * e, q.p_min);
+}
+
+inline double jwl_sound_speed2(const EosParams& q, double rho, double e) {
+  const double V = q.rho0 / rho;
+  const double E = q.rho0 * e;
+  const double x1 = std::exp(-q.R1 * V), x2 = std::exp(-q.R2 * V);
+  const double p = q.A * (1.0 - q.omega / (q.R1 * V)) * x1 + q.B * (1.0 - q.omega / (q.R2 * V)) * x2 +
+                   q.omega * E / V;
+  const double dpdV = q.A * x1 * (q.omega / (q.R1 * V * V) - q.R1 + q.omega / V) +
+                      q.B * x2 * (q.omega / (q.R2 * V * V) - q.R2 + q.omega / V) - q.omega * E / (V * V);
+  return std::max(-(V * V / q.rho0) * dpdV + q.omega * p / rho, q.c2_min);
+}
+
+// --- Ideal gas: p = (gamma - 1) rho e; c2 = gamma p / rho; p >= p_min = 0 ----
+inline EosLinear ideal_gas_linear(const EosParams& q, double rho) { return {0.0, (q.gamma - 1.0) * rho}; }
+inline double ideal_gas_pressure(const EosParams& q, double rho, double e) {
+  return std::max((q.gamma - 1.0) * rho * e, q.p_min);
+}
+inline double ideal_gas_sound_speed2(const EosParams& q, double rho, double e) {
+  return std::max(q.gamma * (q.gamma - 1.0) * e, q.c2_min);
+}
+
+// --- Any kind (one switch per call; the batch functions switch once) ---------
+// F: burn fraction, used by JWL only.
+inline EosLinear eos_linear(const EosParams& q, double rho, double F = 1.0) {
+  switch (q.kind) {
+    case frag::EosKind::mie_gruneisen: return mie_gruneisen_linear(q, rho);
+    case frag::EosKind::jwl: {
+      const EosLinear l = jwl_linear(q, rho);
+      return {F * l.a, F * l.b};
+    }
+    case frag::EosKind::ideal_gas: return ideal_gas_linear(q, rho);
+  }
+  return {};
+}
+inline double eos_pressure(const EosParams& q, double rho, double e, double F = 1.0) {
+  const EosLinear l = eos_linear(q, rho, F);
+  return std::max(l.a + l.b * e, q.p_min);
+}
+inline double eos_sound_speed2(const EosParams& q, double rho, double e) {
+  switch (q.kind) {
+    case frag::EosKind::mie_gruneisen: return mie_gruneisen_sound_speed2(q, rho, e);
+    case frag::EosKind::jwl: return jwl_sound_speed2(q, rho, e);
+    case frag::EosKind::ideal_gas: return ideal_gas_sound_speed2(q, rho, e);
+  }
+  return 0.0;
+}
+
+// Batch: p[i], c2[i] from rho[i], e[i] (and burn[i]; empty = 1).
+void evaluate_eos(const EosParams& q, std::span<const double> rho, std::span<const double> e,
+                  std::span<const double> burn, std::span<double> p, std::span<double> c2);
+
+// --- Internal energy of one step ---------------------------------------------
+// Energy equation per unit mass, from the work of pressure, deviatoric stress
+// and viscosity (v = 1/rho the specific volume):
+//   e_{n+1} = e_n + dev_work v_mid - (p_{n+1/2} + q) (v_{n+1} - v_n),
+//   p_{n+1/2} = (p_n + p_{n+1}) / 2,  v_mid = (v_n + v_{n+1}) / 2,
+// dev_work = 1/2 (s_n + s_{n+1}) : D dt per unit volume (strength.h), q the
+// artificial viscosity of the step (viscosity.h). The pressure is time-centred
+// (trapezoidal) and p_{n+1} = a(rho_{n+1}) + b(rho_{n+1}) e_{n+1} is implicit;
+// since every EOS here is linear in e this is solved exactly, no iteration:
+//   e* = e_n + dev_work v_mid - (p_n/2 + q) dv,
+//   e_{n+1} = (e* - a dv/2) / (1 + b dv/2),  p_{n+1} = a + b e_{n+1}.
+// (This is what the predictor-corrector of Wilkins' HEMP and LULESH converges
+// to.) If p_{n+1} falls below p_min, p_{n+1} = p_min and e_{n+1} = e* - p_min dv/2.
+// With |b dv/2| >= 1/2 (a step far too long) the explicit p(rho_{n+1}, e*) is used.
+struct EnergyStep {
+  double e = 0;  // e_{n+1} [J/kg]
+  double p = 0;  // p_{n+1} [Pa]
+};
+inline EnergyStep update_energy_point(const EosParams& q, double e_n, double p_n, double rho_n, double rho_np1,
+                                      double visc, double dev_work, double F = 1.0) {
+  const double vn = 1.0 / rho_n, v1 = 1.0 / rho_np1;
+  const double dv = v1 - vn;
+  const double e_star = e_n + dev_work * 0.5 * (vn + v1) - (0.5 * p_n + visc) * dv;
+  const EosLinear l = eos_linear(q, rho_np1, F);
+  const double den = 1.0 + 0.5 * l.b * dv;
+  EnergyStep r;
+  if (den > 0.5) {
+    r.e = (e_star - 0.5 * l.a * dv) / den;
+    r.p = l.a + l.b * r.e;
+  } else {
+    r.e = e_star;
+    r.p = l.a + l.b * e_star;
+  }
+  if (r.p < q.p_min) {
+    r.p = q.p_min;
+    r.e = e_star - 0.5 * q.p_min * dv;
+  }
+  return r;
+}
+
+// Batch over n points: e (in e_n, out e_{n+1}), p (in p_n, out p_{n+1}),
+// rho_old, rho_new, visc, dev_work, burn (empty = 1), c2 (out, at the new state).
+void update_energy(const EosParams& q, std::span<double> e, std::span<double> p, std::span<const double> rho_old,
+                   std::span<const double> rho_new, std::span<const double> visc,
+                   std::span<const double> dev_work, std::span<const double> burn, std::span<double> c2);
+
+}  // namespace frag::mat

@@ -1,0 +1,190 @@
+// Strength: see solver/strength.h.
+#include "solver/strength.h"
+
+#include <string>
+
+#include "frag/error.h"
+#include "frag/materials.h"
+
+namespace frag::mat {
+
+namespace {
+
+void require(bool ok, const frag::Material& m, const char* field, const std::string& expected) {
+  if (!ok)
+    throw frag::input_error("material '" + m.name + "': field '" + field + "' " + expected +
+                            " (needed by the strength model)");
+}
+
+}  // namespace
+
+StrengthParams strength_params(const frag::Material& m, const StrengthOptions& opt) {
+  StrengthParams p;
+  p.heating = opt.heating;
+  p.rate_floor = opt.rate_floor;
+  p.shear_modulus = std::isfinite(m.shear_modulus) ? m.shear_modulus : 0.0;
+  require(p.shear_modulus >= 0, m, "shear_modulus", "must be >= 0 Pa");
+  if (m.strength != frag::StrengthKind::johnson_cook) return p;  // elastic (G > 0) or none
+  p.johnson_cook = true;
+  require(p.shear_modulus > 0, m, "shear_modulus", "must be > 0 Pa for Johnson-Cook strength");
+  require(std::isfinite(m.jc_A) && m.jc_A >= 0, m, "jc_A", "must be a finite stress >= 0 Pa");
+  require(std::isfinite(m.jc_B) && m.jc_B >= 0, m, "jc_B", "must be a finite stress >= 0 Pa");
+  require(std::isfinite(m.jc_n) && m.jc_n > 0, m, "jc_n", "must be > 0");
+  require(std::isfinite(m.jc_C) && m.jc_C >= 0, m, "jc_C", "must be >= 0");
+  require(std::isfinite(m.jc_m) && m.jc_m > 0, m, "jc_m", "must be > 0");
+  require(std::isfinite(m.ref_strain_rate) && m.ref_strain_rate > 0, m, "ref_strain_rate", "must be > 0 1/s");
+  require(std::isfinite(m.room_temperature) && m.room_temperature > 0, m, "room_temperature", "must be > 0 K");
+  require(std::isfinite(m.melt_temperature) && m.melt_temperature > m.room_temperature, m, "melt_temperature",
+          "must be above room_temperature");
+  require(std::isfinite(m.taylor_quinney) && m.taylor_quinney >= 0 && m.taylor_quinney <= 1, m, "taylor_quinney",
+          "must lie in [0, 1]");
+  if (opt.heating)
+    require(std::isfinite(m.specific_heat) && m.specific_heat > 0, m, "specific_heat",
+            "must be > 0 J/(kg K) when plastic heating is on");
+  p.A = m.jc_A;
+  p.B = m.jc_B;
+  p.n = m.jc_n;
+  p.C = m.jc_C;
+  p.m = m.jc_m;
+  p.ref_strain_rate = m.ref_strain_rate;
+  p.room_temperature = m.room_temperature;
+  p.melt_temperature = m.melt_temperature;
+  p.specific_heat = m.specific_heat;
+  p.taylor_quinney = m.taylor_quinney;
+  return p;
+}
+
+void jc_flow_stress(const StrengthParams& p, std::span<const double> eps_p, std::span<const double> rate,
+                    std::span<const double> T, std::span<double> out) {
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = jc_flow_stress(p, eps_p[i], rate[i], T[i]);
+}
+
+ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p, double T, double dt,
+                              double rate_guess) {
+  ReturnResult r;
+  const double G3 = 3.0 * p.shear_modulus;
+  const double theta = jc_thermal_factor(p, T);
+  if (theta <= 0.0) {  // molten: no deviatoric stress
+    r.delta = q_tr / G3;
+    r.sigma_y = 0.0;
+    return r;
+  }
+  // Yield check with zero plastic rate in this step.
+  const double sig0 = jc_flow_stress(p, eps_p, 0.0, T);
+  if (q_tr <= sig0) {
+    r.sigma_y = q_tr;
+    return r;
+  }
+  // sigma_y(delta) and its derivative; rate* = delta / (dt eps0).
+  const double inv_rate = 1.0 / (dt * p.ref_strain_rate);
+  auto flow = [&](double delta, double& dsig) {
+    const double e = eps_p + delta;
+    const double ep = e > 0.0 ? std::pow(e, p.n) : 0.0;
+    const double strain = p.A + p.B * ep;
+    const double dstrain = e > 0.0 ? p.B * p.n * ep / e : std::numeric_limits<double>::infinity();
+    const double rs = delta * inv_rate;
+    double rate = 1.0, drate = 0.0;
+    if (p.rate_floor) {
+      if (rs > 1.0) {
+        rate = 1.0 + p.C * std::log(rs);
+        drate = p.C / delta;
+      }
+    } else {
+      const double v = 1.0 + p.C * std::log(std::max(rs, std::numeric_limits<double>::min()));
+      if (v > 0.0) {
+        rate = v;
+        drate = p.C / delta;
+      } else {
+        rate = 0.0;
+      }
+    }
+    dsig = theta * (dstrain * rate + strain * drate);
+    return theta * strain * rate;
+  };
+  double lo = 0.0, hi = q_tr / G3;
+  // First guess: the increment at the previous step's plastic rate.
+  double dsig = 0.0;
+  double sig_guess = flow(std::max(rate_guess, 0.0) * dt, dsig);
+  double delta = std::clamp((q_tr - sig_guess) / G3, 0.0, hi);
+  if (!(delta > lo && delta < hi)) delta = 0.5 * (lo + hi);
+  double sig = 0.0;
+  const double tol = p.tolerance * q_tr;
+  for (int it = 1; it <= p.max_iterations; ++it) {
+    r.iterations = it;
+    sig = flow(delta, dsig);
+    const double g = q_tr - G3 * delta - sig;
+    if (std::abs(g) <= tol) break;
+    if (g > 0.0)
+      lo = delta;
+    else
+      hi = delta;
+    const double dg = -G3 - dsig;  // < 0
+    double next = std::isfinite(dg) ? delta - g / dg : 0.5 * (lo + hi);
+    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
+    if (hi - lo <= 1e-15 * hi) {
+      delta = next;
+      sig = flow(delta, dsig);
+      break;
+    }
+    delta = next;
+  }
+  r.delta = delta;
+  r.sigma_y = sig;
+  return r;
+}
+
+PointStepResult update_deviatoric_point(const StrengthParams& p, double dt, const double* d, const double* w,
+                                        double rho, double* s, double& eps_p, double& eps_p_rate,
+                                        double& temperature) {
+  PointStepResult out;
+  const double G = p.shear_modulus;
+  if (G <= 0.0 || dt <= 0.0) {
+    for (int k = 0; k < 6; ++k) s[k] = 0.0;
+    eps_p_rate = 0.0;
+    return out;
+  }
+  // 1. Jaumann rotation of the deviatoric stress.
+  jaumann_rotate6(s, w, dt);
+  double s_rot[6];
+  for (int k = 0; k < 6; ++k) s_rot[k] = s[k];
+  // 2. Elastic trial.
+  double dd[6];
+  deviator6(d, dd);
+  for (int k = 0; k < 6; ++k) s[k] += 2.0 * G * dt * dd[k];
+  // 3.-4. Yield check and radial return.
+  const double rate_prev = eps_p_rate;
+  eps_p_rate = 0.0;
+  if (p.johnson_cook) {
+    const double q_tr = von_mises6(s);
+    const ReturnResult rr = jc_radial_return(p, q_tr, eps_p, temperature, dt, rate_prev);
+    if (rr.delta > 0.0) {
+      const double f = q_tr > 0.0 ? rr.sigma_y / q_tr : 0.0;
+      for (int k = 0; k < 6; ++k) s[k] *= f;
+      eps_p += rr.delta;
+      eps_p_rate = rr.delta / dt;
+      // 5. Plastic work and heating.
+      out.plastic_work = rr.sigma_y * rr.delta;
+      if (p.heating && rho > 0.0)
+        temperature += p.taylor_quinney * out.plastic_work / (rho * p.specific_heat);
+    }
+  }
+  double s_mid[6];
+  for (int k = 0; k < 6; ++k) s_mid[k] = 0.5 * (s_rot[k] + s[k]);
+  out.dev_work = ddot6(s_mid, d) * dt;
+  return out;
+}
+
+void update_deviatoric_stress(const StrengthParams& p, double dt, std::span<const double> d,
+                              std::span<const double> w, std::span<const double> rho, std::span<double> s,
+                              const HistorySpan& h, std::span<double> dev_work, std::span<double> plastic_work) {
+  const std::size_t n = rho.size();
+  const bool want_wp = !plastic_work.empty();
+  for (std::size_t i = 0; i < n; ++i) {
+    const PointStepResult r = update_deviatoric_point(p, dt, &d[6 * i], &w[3 * i], rho[i], &s[6 * i], h.eps_p[i],
+                                                      h.eps_p_rate[i], h.temperature[i]);
+    dev_work[i] = r.dev_work;
+    if (want_wp) plastic_work[i] = r.plastic_work;
+  }
+}
+
+}  // namespace frag::mat
