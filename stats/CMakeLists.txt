@@ -5,7 +5,7 @@ add_library(stats_lib STATIC
   src/spray.cpp
 )
 target_include_directories(stats_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(stats_lib PUBLIC common)
+target_link_libraries(stats_lib PUBLIC common PRIVATE subgrid_lib)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(stats main.cpp)

@@ -1,6 +1,9 @@
 // Maximum-likelihood fits, KS distances and the pile-up measure (see fits.h).
 #include "stats/fits.h"
 
+#include "subgrid/pileup.h"
+#include "subgrid/powerlaw.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -28,46 +31,6 @@ Sorted sorted_at_least(const Population& p, double m_lo) {
     s.w.push_back(p.weight[i]);
   }
   return s;
-}
-
-// KS distance between the weighted empirical CDF of s (from index `from`) and
-// the power-law CDF 1 - (m/m_lo)^(1-alpha).
-double ks_to_power_law(const Sorted& s, std::size_t from, double m_lo, double alpha) {
-  double W = 0;
-  for (std::size_t j = from; j < s.m.size(); ++j) W += s.w[j];
-  double c = 0, d = 0;
-  for (std::size_t j = from; j < s.m.size();) {
-    const double mj = s.m[j];
-    const double model = 1 - std::pow(mj / m_lo, 1 - alpha);
-    d = std::max(d, std::abs(model - c / W));  // just below mj
-    while (j < s.m.size() && s.m[j] == mj) c += s.w[j++];
-    d = std::max(d, std::abs(model - c / W));  // at mj
-  }
-  return d;
-}
-
-PowerLawFit power_law_on(const Sorted& s, std::size_t from, double m_lo) {
-  PowerLawFit f;
-  f.lower = m_lo;
-  double W = 0, W2 = 0, L = 0;
-  for (std::size_t j = from; j < s.m.size(); ++j) {
-    W += s.w[j];
-    W2 += s.w[j] * s.w[j];
-    L += s.w[j] * std::log(s.m[j] / m_lo);
-  }
-  f.n_used = W;
-  f.n_eff = effective_count(W, W2);
-  if (f.n_eff < 2 || !(L > 0)) {
-    f.note = "fewer than 2 pieces above the lower mass, or all at it";
-    return f;
-  }
-  f.alpha = 1 + W / L;
-  f.b = f.alpha - 1;
-  f.alpha_se = f.b / std::sqrt(f.n_eff);
-  f.b_se = f.alpha_se;
-  f.ks = ks_to_power_law(s, from, m_lo, f.alpha);
-  f.ok = true;
-  return f;
 }
 
 }  // namespace
@@ -114,7 +77,59 @@ double mott_log_likelihood(const Population& p, double m_lo, double mu) {
 
 double mott_n_above(const MottFit& f, double m) { return f.n0 * std::exp(-std::sqrt(m / f.mu)); }
 
-// ---- power law ----
+// ---- power law (subgrid's fit, with weights) ----
+
+namespace {
+// The pieces >= m_lo as repeated values: weight w becomes round(c w) copies.
+struct Expanded {
+  std::vector<double> values;  // masses, repeated [kg]
+  double c = 1;                // copies per unit weight [-]
+  double w = 0, w2 = 0;        // sum of weights and of their squares over the pieces used
+  std::string note;            // non-empty: weights not usable
+};
+Expanded expand(const Population& p, double m_lo) {
+  Expanded e;
+  for (double c : {1.0, 2.0}) {
+    bool integral = true;
+    for (std::size_t i = 0; i < p.size() && integral; ++i)
+      if (p.mass[i] >= m_lo) integral = std::abs(c * p.weight[i] - std::round(c * p.weight[i])) < 1e-9;
+    if (integral) {
+      e.c = c;
+      break;
+    }
+    if (c == 2.0) e.note = "weights are not multiples of 1/2";
+  }
+  if (!e.note.empty()) return e;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (!(p.mass[i] >= m_lo) || !(p.weight[i] > 0)) continue;
+    e.w += p.weight[i];
+    e.w2 += p.weight[i] * p.weight[i];
+    e.values.insert(e.values.end(), static_cast<std::size_t>(std::llround(e.c * p.weight[i])), p.mass[i]);
+  }
+  return e;
+}
+
+PowerLawFit from_subgrid(const subgrid::PowerLawFit& s, const Population& p, double c) {
+  PowerLawFit f;
+  f.lower = s.m_lo;
+  if (!std::isfinite(s.alpha) || s.n_tail == 0) {
+    f.note = "too few pieces above the lower mass for a power law";
+    return f;
+  }
+  double w = 0, w2 = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (p.mass[i] >= s.m_lo && p.weight[i] > 0) w += p.weight[i], w2 += p.weight[i] * p.weight[i];
+  f.alpha = s.alpha;
+  f.b = s.b;
+  f.n_used = static_cast<double>(s.n_tail) / c;
+  f.n_eff = effective_count(w, w2);
+  f.alpha_se = f.b_se = f.b / std::sqrt(f.n_eff);
+  f.ks = s.ks_distance;
+  f.ok = f.n_eff >= 2;
+  if (!f.ok) f.note = "fewer than 2 independent pieces above the lower mass";
+  return f;
+}
+}  // namespace
 
 PowerLawFit fit_power_law(const Population& p, double m_lo) {
   if (!(m_lo > 0)) {
@@ -122,27 +137,25 @@ PowerLawFit fit_power_law(const Population& p, double m_lo) {
     f.note = "the lower mass of a power law must be positive";
     return f;
   }
-  return power_law_on(sorted_at_least(p, m_lo), 0, m_lo);
+  const Expanded e = expand(p, m_lo);
+  if (!e.note.empty()) {
+    PowerLawFit f;
+    f.note = e.note;
+    return f;
+  }
+  return from_subgrid(subgrid::fit_power_law_above(e.values, m_lo), p, e.c);
 }
 
 PowerLawFit fit_power_law_csn(const Population& p, double min_lower, std::size_t min_tail) {
-  const Sorted s = sorted_at_least(p, std::max(min_lower, std::numeric_limits<double>::min()));
-  PowerLawFit best;
-  best.note = "no candidate lower mass leaves enough pieces above it";
-  best.ks = std::numeric_limits<double>::infinity();
-  // Candidates: the distinct masses that leave at least min_tail pieces above
-  // (at most ~256 of them, evenly by index: the KS minimum is broad).
-  std::vector<std::size_t> starts;
-  for (std::size_t j = 0; j < s.m.size(); ++j)
-    if ((j == 0 || s.m[j] != s.m[j - 1]) && s.m.size() - j >= std::max<std::size_t>(min_tail, 2)) starts.push_back(j);
-  const std::size_t stride = std::max<std::size_t>(1, starts.size() / 256);
-  for (std::size_t c = 0; c < starts.size(); c += stride) {
-    const std::size_t j = starts[c];
-    PowerLawFit f = power_law_on(s, j, s.m[j]);
-    if (f.ok && f.ks < best.ks) best = f;
+  const Expanded e = expand(p, min_lower);
+  if (!e.note.empty()) {
+    PowerLawFit f;
+    f.note = e.note;
+    return f;
   }
-  if (!best.ok) best.ks = 0;
-  return best;
+  const double mean_copies = e.values.empty() || e.w <= 0 ? 1.0 : e.values.size() / (e.w * e.w / e.w2);
+  const auto tail = static_cast<std::size_t>(std::ceil(min_tail * mean_copies));
+  return from_subgrid(subgrid::fit_power_law(e.values, tail), p, e.c);
 }
 
 double power_law_n_above(const PowerLawFit& f, double m) { return f.n_used * std::pow(m / f.lower, -f.b); }
@@ -198,26 +211,33 @@ TopRatio top_log_ratio(const Population& a, const Population& b, int n) {
   return t;
 }
 
-// ---- pile-up ----
+// ---- pile-up (subgrid's measure, with weights) ----
 
-PileUp pile_up(const Population& p, double element_mass, double fit_factor) {
+PileUp pile_up(const Population& p, double element_mass, std::size_t min_tail) {
   PileUp u;
   u.element_mass = element_mass;
-  if (!(element_mass > 0) || !(fit_factor >= 2)) {
-    u.note = "needs a positive element mass and a fit bound of at least 2 element masses";
+  if (!(element_mass > 0)) {
+    u.note = "needs a positive element mass";
     return u;
   }
-  const double lo = element_mass / 2, hi = 2 * element_mass, m_fit = fit_factor * element_mass;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.mass[i] >= lo && p.mass[i] < hi) u.observed += p.weight[i];
-  u.fit = fit_power_law(p, m_fit);
-  if (!u.fit.ok) {
-    u.note = "power law above " + std::to_string(fit_factor) + " element masses: " + u.fit.note;
+  const Expanded e = expand(p, 0.0);
+  if (!e.note.empty()) {
+    u.note = e.note;
     return u;
   }
-  u.predicted = u.fit.n_used * (std::pow(lo / m_fit, -u.fit.b) - std::pow(hi / m_fit, -u.fit.b));
-  u.ratio = u.predicted > 0 ? u.observed / u.predicted : 0.0;
-  u.ok = u.predicted > 0;
+  const double mean_copies = e.values.empty() || e.w <= 0 ? 1.0 : e.values.size() / (e.w * e.w / e.w2);
+  subgrid::PowerLawFit sf;
+  const subgrid::PileUp s = subgrid::pileup_measure(e.values, element_mass,
+                                                    static_cast<std::size_t>(std::ceil(min_tail * mean_copies)), &sf);
+  u.fit = from_subgrid(sf, p, e.c);
+  u.observed = s.observed / e.c;
+  if (!u.fit.ok || !std::isfinite(s.ratio)) {
+    u.note = "power law above 2 element masses: " + (u.fit.note.empty() ? std::string("no finite prediction") : u.fit.note);
+    return u;
+  }
+  u.predicted = s.predicted / e.c;
+  u.ratio = s.ratio;
+  u.ok = true;
   return u;
 }
 

@@ -41,7 +41,12 @@ double mott_n_above(const MottFit& f, double m);
 
 // Power law: density p(m) ~ m^(-alpha) for m >= m_lo, N(>m) ~ m^(-b), b = alpha - 1.
 //   alpha = 1 + W / sum w_i ln(m_i / m_lo),  se(alpha) = (alpha - 1) / sqrt(n_eff)
-// (Clauset, Shalizi & Newman 2009, eqs. 3.1 and 3.2, with weights).
+// (Clauset, Shalizi & Newman 2009, eqs. 3.1 and 3.2). The fit itself is
+// subgrid's (subgrid/powerlaw.h, one copy in the project): weighted pieces
+// are handed to it as repeated values (all weights times the smallest c in
+// {1, 2} that makes them integers; a common factor changes neither alpha nor
+// the KS distance), and the counts and the standard error are then taken
+// back to the weights and to n_eff.
 struct PowerLawFit {
   bool ok = false;
   std::string note;
@@ -50,13 +55,13 @@ struct PowerLawFit {
   double alpha_se = 0;   // [-]
   double b = 0;          // cumulative slope alpha - 1 [-]
   double b_se = 0;       // [-]
-  double n_used = 0;     // W [count]
+  double n_used = 0;     // W: weight of the pieces >= m_lo [count]
   double n_eff = 0;      // [-]
   double ks = 0;         // Kolmogorov-Smirnov distance of the tail to the fit [-]
 };
 PowerLawFit fit_power_law(const Population& p, double m_lo);
 // m_lo chosen among the piece masses >= min_lower by the smallest KS
-// distance, with at least min_tail pieces above it (CSN 2009, section 3.3).
+// distance, with at least min_tail pieces (by weight) above it (CSN 2009, section 3.3).
 PowerLawFit fit_power_law_csn(const Population& p, double min_lower, std::size_t min_tail = 10);
 double power_law_n_above(const PowerLawFit& f, double m);
 
@@ -84,10 +89,10 @@ struct TopRatio {
 TopRatio top_log_ratio(const Population& a, const Population& b, int n);
 
 // The pile-up at the element mass m_e: the count in [m_e/2, 2 m_e] over
-// the count that a power law fitted to the pieces above fit_factor x m_e
-// (default 2 m_e: the pieces above the window) predicts there,
-//   predicted = N(>=m_fit) ((m_e/2 / m_fit)^(-b) - (2 m_e / m_fit)^(-b)).
-// 1 means no pile-up.
+// the count that the power law fitted to the pieces above 2 m_e (lower
+// bound by KS, at least min_tail pieces) predicts there,
+//   predicted = N(>=m_lo) ((m_e/2 / m_lo)^(-b) - (2 m_e / m_lo)^(-b)).
+// 1 means no pile-up. subgrid's measure (subgrid/pileup.h), with weights.
 struct PileUp {
   bool ok = false;
   std::string note;
@@ -95,8 +100,8 @@ struct PileUp {
   double observed = 0;      // weight of the pieces in [m_e/2, 2 m_e] [count]
   double predicted = 0;     // power-law count there [count]
   double ratio = 0;         // observed / predicted [-]
-  PowerLawFit fit;          // the fit above fit_factor x m_e
+  PowerLawFit fit;          // the fit above 2 m_e
 };
-PileUp pile_up(const Population& p, double element_mass, double fit_factor = 2.0);
+PileUp pile_up(const Population& p, double element_mass, std::size_t min_tail = 10);
 
 }  // namespace frag::stats
