@@ -158,10 +158,24 @@ TEST(ProgrammedBurn, FrontRunsAtDetonationVelocity) {
   EXPECT_NEAR(burn_fraction(b, 0.0, 1.0, h, b.V_cj), 1.0, 1e-12);
   EXPECT_NEAR(burn_fraction(b, 0.0, 1.0, h, 1.0 - 0.5 * (1 - b.V_cj)), 0.5, 1e-12);
   // Burnt stays burnt when the products expand.
-  std::vector<double> rho_low(n, 0.1 * m.density);
+  std::vector<double> rho_low(n, 0.1 * m.density), dF(n, -1.0);
   const std::vector<double> before = hist.burn_fraction;
-  update_burn(b, t2, m.density, hl, rho_low, hist.span());
+  update_burn(b, t2, m.density, hl, rho_low, hist.span(), dF);
   EXPECT_EQ(hist.burn_fraction, before);
+  for (double x : dF) EXPECT_EQ(x, 0.0);
+  // The increments sum to the burn fraction: energy deposited sum dF E0 V0 is E0 V0 once all is burnt.
+  PointHistory h2;
+  h2.resize(n, 294.0);
+  set_lighting_times(b, xc, h2.lighting_time);
+  std::vector<double> total(n, 0.0);
+  for (int k = 1; k <= 500; ++k) {
+    update_burn(b, k * (0.5 / b.D) / 400, m.density, hl, rho, h2.span(), dF);
+    for (std::size_t i = 0; i < n; ++i) total[i] += dF[i];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    EXPECT_EQ(h2.burn_fraction[i], 1.0);
+    EXPECT_NEAR(total[i], 1.0, 1e-12);
+  }
   for (double f : hist.burn_fraction) EXPECT_TRUE(f >= 0.0 && f <= 1.0);
 }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <vector>
 
 #include "frag/error.h"
@@ -46,6 +47,8 @@ TEST(MieGruneisen, HugoniotPoints) {
     const double rho = q.rho0 * us / (us - up);
     const double p = mie_gruneisen_pressure(q, rho, 0.5 * up * up);
     EXPECT_NEAR(p / (ref::num(r["pressure_GPa"], "P") * 1e9), 1.0, tol) << "u_p " << up;
+    std::printf("[measured] Hugoniot u_p %.0f m/s: P = %.4f GPa (reference %.2f)\n", up, p / 1e9,
+                ref::num(r["pressure_GPa"], "P"));
     EXPECT_EQ(eos_pressure(q, rho, 0.5 * up * up), p);
   }
 }
@@ -111,6 +114,8 @@ TEST(Jwl, ChapmanJouguetState) {
   const double Pcj = ref::num(t["P_cj_GPa"], "P_cj") * 1e9;
   const double rho = q.rho0 / V;
   EXPECT_NEAR(jwl_pressure(q, rho, E / q.rho0) / Pcj, 1.0, ref::tol("jwl_cj"));
+  std::printf("[measured] JWL P(V_CJ, E_CJ) = %.4f GPa, P(V_CJ, E0) = %.4f GPa (P_CJ 29.5)\n",
+              jwl_pressure(q, rho, E / q.rho0) / 1e9, jwl_pressure(q, rho, q.E0 / q.rho0) / 1e9);
   EXPECT_GT(std::abs(jwl_pressure(q, rho, q.E0 / q.rho0) / Pcj - 1.0), 0.02);
   // The CJ energy is the Hugoniot energy of the products: E0 + P_CJ (1 - V_CJ) / 2.
   EXPECT_NEAR((q.E0 + Pcj * (1 - V) / 2) / E, 1.0, 1e-3);
@@ -156,6 +161,8 @@ TEST(Jwl, HundredfoldExpansionStaysFinitePositive) {
   EXPECT_NEAR(V, 100.0, 1e-9);
   const double rho = q.rho0 / V, p = P(V, E);
   EXPECT_NEAR(jwl_sound_speed2(q, rho, E / q.rho0) / ((1 + q.omega) * p / rho), 1.0, 1e-9);
+  std::printf("[measured] JWL isentrope at V = 100: P = %.4e Pa, c = %.1f m/s\n", p,
+              std::sqrt(jwl_sound_speed2(q, rho, E / q.rho0)));
 }
 
 TEST(IdealGas, PressureAndSoundSpeed) {
@@ -219,6 +226,8 @@ TEST(EnergyUpdate, IdealGasIsentropeSecondOrder) {
   const double e1 = run(50), e2 = run(100);
   EXPECT_LT(e2, 1e-4);
   EXPECT_GT(std::log2(e1 / e2), 1.9);
+  std::printf("[measured] ideal-gas isentrope error %.2e (50 steps), %.2e (100 steps), order %.2f\n", e1, e2,
+              std::log2(e1 / e2));
 }
 
 TEST(EnergyUpdate, CutOffKeepsEnergyConsistent) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -143,6 +144,8 @@ TEST_P(UniaxialStrainPath, FollowsEquation1) {
   }
   EXPECT_GT(checked, steps / 2);
   EXPECT_LT(worst, tol) << "largest relative departure from (1) along the path";
+  std::printf("[measured] uniaxial strain rate* %g T %g K: largest |q/(1) - 1| over %d steps with eps_p > 0.01 = %.3e, final eps_p %.4f\n",
+              c.rate_star, c.T, checked, worst, eps);
   EXPECT_GT(anchors, 0);
   // The plastic strain rate at the end is the imposed deviatoric rate.
   EXPECT_NEAR(eps_rate / (c.rate_star * p.ref_strain_rate), 1.0, 0.01);
@@ -173,6 +176,8 @@ TEST(DeviatoricUpdate, HeatingFromPlasticWork) {
   const double rise = T - p.room_temperature;
   EXPECT_GT(rise, 50.0);  // a real rise: about 0.9 * 300 MPa * 0.5 / (7890 * 452)
   EXPECT_NEAR(rise / (p.taylor_quinney * wp / (rho * p.specific_heat)), 1.0, ref::tol("heating"));
+  std::printf("[measured] heating: dT = %.3f K, 0.9 W_p/(rho c_p) = %.3f K, ratio - 1 = %.2e\n", rise,
+              p.taylor_quinney * wp / (rho * p.specific_heat), rise / (p.taylor_quinney * wp / (rho * p.specific_heat)) - 1);
   // Thermal softening: the hot point carries less stress than the cold one.
   EXPECT_LT(von_mises6(s), von_mises6(s2));
   EXPECT_EQ(T2, p.room_temperature);
@@ -195,7 +200,7 @@ TEST(DeviatoricUpdate, RadialReturnLandsOnYieldSurface) {
     for (double& x : d) x = scale * u(gen);
     for (double& x : w) x = scale * u(gen);
     const double dt = 1e-7 * (1.0 + u(gen));
-    double eps0 = 0.5 * (1.0 + u(gen)), eps = eps0, er = 1e3, T = 294 + 700 * (1 + u(gen));
+    double eps0 = trial % 4 == 0 ? 0.0 : 0.5 * (1.0 + u(gen)), eps = eps0, er = 1e3, T = 294 + 700 * (1 + u(gen));
     const double T0 = T;
     // The trial state, as the kernel forms it.
     double tr[6];

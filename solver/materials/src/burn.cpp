@@ -32,11 +32,15 @@ void set_lighting_times(const BurnParams& b, std::span<const double> x, std::spa
 }
 
 void update_burn(const BurnParams& b, double t, double rho0, std::span<const double> h, std::span<const double> rho,
-                 const HistorySpan& hist) {
+                 const HistorySpan& hist, std::span<double> dF) {
+  const bool want = !dF.empty();
   for (std::size_t i = 0; i < rho.size(); ++i) {
-    if (hist.burn_fraction[i] >= 1.0) continue;
-    const double F = burn_fraction(b, t, hist.lighting_time[i], h[i], rho0 / rho[i]);
-    hist.burn_fraction[i] = std::max(hist.burn_fraction[i], F);
+    const double old = hist.burn_fraction[i];
+    if (old < 1.0) {
+      const double F = burn_fraction(b, t, hist.lighting_time[i], h[i], rho0 / rho[i]);
+      hist.burn_fraction[i] = std::max(old, F);
+    }
+    if (want) dF[i] = hist.burn_fraction[i] - old;
   }
 }
 

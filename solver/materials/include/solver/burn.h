@@ -63,7 +63,17 @@ void set_lighting_times(const BurnParams& b, std::span<const double> x, std::spa
 
 // Batch: burn fraction at time t for points with element length h (n) [m],
 // density rho (n) [kg/m^3], reference density rho0; F = max(F_old, F(t)).
+// dF (n, out; may be empty): the increase of F in this call [-].
+//
+// Energy of the explosive, two conventions (the solver picks one):
+//  (a) deposit: the products start with e = 0 and receive dF E0 / rho0 each
+//      step; the energy released is sum dF E0 V0 (V0 the initial volume), the
+//      "explosive energy released" term of physics.md's energy balance, and
+//      E(0) holds no chemical energy. At F = 1 the point holds E0, so the CJ
+//      check of eos.h applies. This is the one physics.md's energy error needs.
+//  (b) LS-DYNA's: e = E0 / rho0 from the start, pressure F P_JWL; the energy
+//      is then in E(0) and must not be counted again as released.
 void update_burn(const BurnParams& b, double t, double rho0, std::span<const double> h, std::span<const double> rho,
-                 const HistorySpan& hist);
+                 const HistorySpan& hist, std::span<double> dF = {});
 
 }  // namespace frag::mat
