@@ -2,6 +2,7 @@
 #include "stats/distribution.h"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -11,8 +12,14 @@
 namespace frag::stats {
 
 void Population::append(const Population& o) {
+  // velocities are kept only while every piece has one
+  const bool v = velocity.size() == 3 * mass.size() && o.velocity.size() == 3 * o.mass.size();
   mass.insert(mass.end(), o.mass.begin(), o.mass.end());
   weight.insert(weight.end(), o.weight.begin(), o.weight.end());
+  if (v)
+    velocity.insert(velocity.end(), o.velocity.begin(), o.velocity.end());
+  else
+    velocity.clear();
 }
 
 double Population::total_weight() const { return std::accumulate(weight.begin(), weight.end(), 0.0); }
@@ -101,16 +108,27 @@ RankCurve top_n(const Population& p, int n) {
 
 // ---- mirroring ----
 
+double MirrorGeometry::copies() const { return k * std::pow(2.0, std::popcount(axial_planes)); }
+
+MirrorGeometry sector_geometry(double sector_angle) {
+  MirrorGeometry g;
+  g.k = sectors_in_cylinder(sector_angle);
+  g.sector_planes = g.k > 1 ? 3u : 0u;
+  return g;
+}
+
 std::string MirrorSummary::how() const {
   std::ostringstream s;
-  if (k == 1) {
+  if (copies == 1) {
     s << "full cylinder modelled: no mirroring";
     return s.str();
   }
-  s << "sector of 360/" << k << " deg: " << interior << " pieces touching no symmetry plane counted " << k
-    << " times; " << one_plane << " touching one plane taken as halves of pieces of twice their mass, counted "
-    << k / 2 << " times; " << two_planes << " touching both planes closed into rings of " << k
-    << " times their mass, counted once";
+  s << "model = 1/" << copies << " of the cylinder";
+  if (k > 1) s << " (sector of 360/" << k << " deg)";
+  s << ": " << interior << " pieces touching no symmetry plane counted " << copies << " times; " << one_plane
+    << " touching one sector plane taken as halves of pieces of twice their mass; " << two_planes
+    << " touching both sector planes closed into rings of " << k << " times their mass; " << axial
+    << " touching an axial plane mirrored across it (twice the mass, half the count)";
   return s.str();
 }
 
@@ -125,42 +143,42 @@ double sectors_in_cylinder(double sector_angle) {
   return kr;
 }
 
-Population mirror_to_full(std::span<const double> mass, std::span<const std::uint8_t> planes, double sector_angle,
-                          MirrorSummary* summary) {
+Population mirror_to_full(std::span<const double> mass, std::span<const std::uint32_t> planes,
+                          const MirrorGeometry& g, MirrorSummary* summary) {
   if (!planes.empty() && planes.size() != mass.size())
     throw input_error("symmetry-plane flags: " + std::to_string(planes.size()) + " rows for " +
                       std::to_string(mass.size()) + " pieces");
-  const double k = sectors_in_cylinder(sector_angle);
   MirrorSummary s;
-  s.k = k;
+  s.k = g.k;
+  s.copies = g.copies();
+  const std::uint32_t known = g.sector_planes | g.axial_planes;
   Population p;
   p.mass.reserve(mass.size());
   p.weight.reserve(mass.size());
   for (std::size_t i = 0; i < mass.size(); ++i) {
-    const std::uint8_t b = planes.empty() ? 0 : (planes[i] & (plane_start | plane_end));
-    if (b != 0 && k == 1)
-      throw input_error("piece " + std::to_string(i) +
-                        " is flagged as touching a symmetry plane, but the run models the full cylinder");
-    if (b == 0) {
-      p.add(mass[i], k);
-      ++s.interior;
-    } else if (b == (plane_start | plane_end)) {
-      p.add(mass[i] * k, 1.0);
-      ++s.two_planes;
-    } else {
-      p.add(mass[i] * 2, k / 2);
-      ++s.one_plane;
-    }
+    const std::uint32_t b = planes.empty() ? 0u : planes[i];
+    if (b & ~known)
+      throw input_error("piece " + std::to_string(i) + " is flagged as touching symmetry plane bits " +
+                        std::to_string(b & ~known) + ", which the model does not have (planes " +
+                        std::to_string(known) + ")");
+    const int ns = std::popcount(b & g.sector_planes), na = std::popcount(b & g.axial_planes);
+    double f = ns == 0 ? 1.0 : ns == 1 ? 2.0 : g.k;  // two sector planes: a ring of k sectors
+    if (ns > 2) throw input_error("piece " + std::to_string(i) + " touches more than two sector planes");
+    f *= std::pow(2.0, na);
+    p.add(mass[i] * f, s.copies / f);
+    if (ns == 0 && na == 0) ++s.interior;
+    if (ns == 1) ++s.one_plane;
+    if (ns == 2) ++s.two_planes;
+    if (na > 0) ++s.axial;
   }
   if (summary) *summary = s;
   return p;
 }
 
-Population replicate_to_full(std::span<const double> mass, double sector_angle) {
-  const double k = sectors_in_cylinder(sector_angle);
+Population replicate_to_full(std::span<const double> mass, const MirrorGeometry& g) {
   Population p;
   p.mass.assign(mass.begin(), mass.end());
-  p.weight.assign(mass.size(), k);
+  p.weight.assign(mass.size(), g.copies());
   return p;
 }
 

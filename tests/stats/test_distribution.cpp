@@ -73,8 +73,8 @@ TEST(Mirror, HandBuiltSectorPiecesBecomeFullCylinderPieces) {
              fw = t.col("full_weight");
   for (std::size_t i = 0; i < deg.size(); ++i) {
     const double mass[1] = {m[i]};
-    const std::uint8_t pl[1] = {static_cast<std::uint8_t>(planes[i])};
-    const Population p = mirror_to_full(mass, pl, deg[i] * frag::units::pi / 180);
+    const std::uint32_t pl[1] = {static_cast<std::uint32_t>(planes[i])};
+    const Population p = mirror_to_full(mass, pl, sector_geometry(deg[i] * frag::units::pi / 180));
     ASSERT_EQ(p.size(), 1u);
     EXPECT_DOUBLE_EQ(p.mass[0], fm[i]) << "row " << i;
     EXPECT_DOUBLE_EQ(p.weight[0], fw[i]) << "row " << i;
@@ -85,9 +85,9 @@ TEST(Mirror, HandBuiltSectorPiecesBecomeFullCylinderPieces) {
 
 TEST(Mirror, SummaryCountsAndMassAreKeptForASector) {
   const std::vector<double> m{1, 2, 3, 0.5, 0.25};
-  const std::vector<std::uint8_t> pl{0, 1, 2, 3, 4 /* bit 2 is not a plane: ignored */};
+  const std::vector<std::uint32_t> pl{0, 1, 2, 3, 0};
   MirrorSummary s;
-  const Population p = mirror_to_full(m, pl, frag::units::pi / 2, &s);
+  const Population p = mirror_to_full(m, pl, sector_geometry(frag::units::pi / 2), &s);
   EXPECT_EQ(s.k, 4);
   EXPECT_EQ(s.interior, 2u);
   EXPECT_EQ(s.one_plane, 2u);
@@ -96,18 +96,33 @@ TEST(Mirror, SummaryCountsAndMassAreKeptForASector) {
   EXPECT_NE(s.how().find("360/4"), std::string::npos);
 }
 
+TEST(Mirror, AxialPlaneHalvesTheLength) {
+  // A 90 degree sector of half the length (plane 2 normal to the axis): 8 copies.
+  MirrorGeometry g = sector_geometry(frag::units::pi / 2);
+  g.axial_planes = 4;
+  const std::vector<double> m{1, 1, 1, 1};
+  const std::vector<std::uint32_t> pl{0, 4, 5, 7};
+  const Population p = mirror_to_full(m, pl, g);
+  EXPECT_EQ(g.copies(), 8);
+  EXPECT_EQ(p.mass, (std::vector<double>{1, 2, 4, 8}));    // interior; axial; axial + one side; ring x 2
+  EXPECT_EQ(p.weight, (std::vector<double>{8, 4, 2, 1}));
+  EXPECT_NEAR(p.total_mass(), 8 * 4, 1e-12);
+}
+
 TEST(Mirror, RejectsInconsistentInput) {
   const std::vector<double> m{1};
-  const std::vector<std::uint8_t> pl{1};
+  const std::vector<std::uint32_t> pl{1}, bit2{4};
   // a full cylinder has no symmetry plane to touch
-  EXPECT_THROW(mirror_to_full(m, pl, 2 * frag::units::pi), frag::Error);
+  EXPECT_THROW(mirror_to_full(m, pl, sector_geometry(2 * frag::units::pi)), frag::Error);
+  // a plane the model does not have
+  EXPECT_THROW(mirror_to_full(m, bit2, sector_geometry(frag::units::pi / 2)), frag::Error);
   // 100 degrees does not divide the circle
-  EXPECT_THROW(mirror_to_full(m, {}, 100 * frag::units::pi / 180), frag::Error);
+  EXPECT_THROW(sector_geometry(100 * frag::units::pi / 180), frag::Error);
   // one flag per piece
-  const std::vector<std::uint8_t> two{0, 0};
-  EXPECT_THROW(mirror_to_full(m, two, frag::units::pi / 2), frag::Error);
+  const std::vector<std::uint32_t> two{0, 0};
+  EXPECT_THROW(mirror_to_full(m, two, sector_geometry(frag::units::pi / 2)), frag::Error);
   try {
-    mirror_to_full(m, {}, 100 * frag::units::pi / 180);
+    sector_geometry(100 * frag::units::pi / 180);
   } catch (const frag::Error& e) {
     EXPECT_EQ(e.code(), frag::ExitCode::bad_input);
     EXPECT_NE(std::string(e.what()).find("360"), std::string::npos);

@@ -24,6 +24,7 @@ inline double from_grains(double grains) { return grains * units::grain; }
 struct Population {
   std::vector<double> mass;    // mass of each piece [kg]
   std::vector<double> weight;  // pieces of the full cylinder it stands for [count] (1 for a full run)
+  std::vector<double> velocity;  // 3 per piece [m/s]; empty when not known (kernels other than spray ignore it)
 
   std::size_t size() const { return mass.size(); }
   void add(double m, double w) {
@@ -61,38 +62,47 @@ RankCurve top_n(const Population& p, int n);
 
 // ---- sector to full cylinder (physics.md, stats) ----
 //
-// A 3D sector of angle theta = 2 pi / k between two symmetry planes stands
-// for the whole cylinder. Plane bits (same convention as fragments.h5's
-// /fragments/symmetry_planes): bit 0 the plane at the start of the sector,
-// bit 1 the plane at its end; other bits are ignored.
-//   - touching no plane: a piece of mass m, counted k times;
-//   - touching one plane: half of a piece of mass 2m (mirrored once across
-//     that plane); the k sectors hold k halves, so it counts k/2 times;
-//   - touching both planes: mirrored across each plane, and the images
-//     across theirs, the piece closes into a ring through all k sectors:
-//     one piece of mass k m. (For k = 4 this is also what mirroring once per
-//     plane gives, 4m counted once; for k != 4 it is the only consistent
-//     count, and the total mass k m is kept in every case.)
-// A full 3D run (k = 1) must have no plane bits set. The total mass of the
-// result is always k times the input's.
-enum PlaneBits : std::uint8_t { plane_start = 1, plane_end = 2 };
+// A model with symmetry planes stands for the whole cylinder. The planes are
+// those of the input file (/symmetry_planes; a piece's bit i says it touches
+// plane i): planes through the axis bound a sector of angle theta = 2 pi / k,
+// a plane normal to the axis halves the length. The whole holds M = k 2^a
+// copies of the model (a the number of axial planes). A piece of mass m
+//   - touching no plane stands for M pieces of mass m;
+//   - touching one sector plane is half of a piece of mass 2m (mirrored once
+//     across that plane): M/2 pieces of 2m;
+//   - touching both sector planes closes, mirrored across each and the images
+//     across theirs, into a ring through all k sectors: a piece of k m (for
+//     k = 4 the same as mirroring once per plane, 4m; for k != 4 the only
+//     count that keeps the ring one piece), M/k of them;
+//   - touching an axial plane: mirrored across it, twice the mass, half the count.
+// The total mass of the result is always M times the model's.
+struct MirrorGeometry {
+  double k = 1;                     // sectors in the full cylinder, 2 pi / theta [-]
+  std::uint32_t sector_planes = 0;  // bits of the planes through the axis (the sector's sides) [flag]
+  std::uint32_t axial_planes = 0;   // bits of the planes normal to the axis [flag]
+  double copies() const;            // M = k 2^(axial planes) [-]
+};
+// The plain sector: k = 2 pi / angle, planes 0 and 1 its sides, no axial plane.
+MirrorGeometry sector_geometry(double sector_angle);
 
 struct MirrorSummary {
-  double k = 1;                  // sectors in the full cylinder, 2 pi / theta [-]
+  double copies = 1;             // M [-]
+  double k = 1;                  // sectors [-]
   std::size_t interior = 0;      // pieces touching no plane
-  std::size_t one_plane = 0;     // pieces touching one plane
-  std::size_t two_planes = 0;    // pieces touching both planes (rings)
+  std::size_t one_plane = 0;     // touching one sector plane
+  std::size_t two_planes = 0;    // touching both sector planes (rings)
+  std::size_t axial = 0;         // touching an axial plane
   std::string how() const;       // one sentence for the summary and the files
 };
 
 // k from the sector angle; bad_input unless 2 pi / theta is an integer (to 1e-6).
 double sectors_in_cylinder(double sector_angle);
-// Pieces of the sector -> pieces of the full cylinder. `planes` may be empty (no bits).
-Population mirror_to_full(std::span<const double> mass, std::span<const std::uint8_t> planes,
-                          double sector_angle, MirrorSummary* summary = nullptr);
-// Pieces that cannot touch a plane in a way that joins them to their image
-// (particles, sub-grid children): each counts k times.
-Population replicate_to_full(std::span<const double> mass, double sector_angle);
+// Pieces of the model -> pieces of the full cylinder. `planes` may be empty
+// (no bits); a bit outside the geometry's planes is a bad_input error.
+Population mirror_to_full(std::span<const double> mass, std::span<const std::uint32_t> planes,
+                          const MirrorGeometry& g, MirrorSummary* summary = nullptr);
+// Pieces that do not join their images (particles, sub-grid children): each counts M times.
+Population replicate_to_full(std::span<const double> mass, const MirrorGeometry& g);
 
 // ---- ensembles ----
 
