@@ -71,7 +71,7 @@ void compute_element_forces(const Params& prm, const Nodes& nodes, Elements& el,
   const I64 ne = static_cast<I64>(el.size());
   const bool stiffness = prm.hourglass_form == HourglassForm::stiffness;
   const double chg = prm.hourglass;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ne > kParallelMin)
   for (I64 e = 0; e < ne; ++e) {
     const std::int32_t* cn = &el.conn[8 * e];
     double x[8], y[8], z[8], bx[8], by[8], bz[8];
@@ -157,7 +157,7 @@ void compute_element_forces(const Params& prm, const Nodes& nodes, Elements& el,
 void assemble_nodal_forces(Nodes& nodes, const Elements& el) {
   const I64 nn = static_cast<I64>(nodes.size());
   const double* fc = el.fcorner.data();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nn > kParallelMin)
   for (I64 i = 0; i < nn; ++i) {
     double fx = 0, fy = 0, fz = 0;
     for (std::int32_t k = nodes.elem_offset[i]; k < nodes.elem_offset[i + 1]; ++k) {
@@ -175,7 +175,7 @@ void assemble_nodal_forces(Nodes& nodes, const Elements& el) {
 
 void update_velocities(Nodes& nodes, double dt_avg) {
   const I64 nn = static_cast<I64>(nodes.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nn > kParallelMin)
   for (I64 i = 0; i < nn; ++i) {
     const double m = nodes.mass[i];
     const double s = m > 0 ? dt_avg / m : 0.0;
@@ -186,7 +186,7 @@ void update_velocities(Nodes& nodes, double dt_avg) {
 double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, std::vector<double>& partial) {
   const std::size_t n = bc.node.size();
   const I64 nb = static_cast<I64>(num_blocks(n));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
   for (I64 b = 0; b < nb; ++b) {
     double work = 0;
     const std::size_t hi = std::min(n, static_cast<std::size_t>(b + 1) * kBlock);
@@ -217,7 +217,7 @@ double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, std::v
 
 void update_positions(Nodes& nodes, double dt) {
   const I64 n3 = static_cast<I64>(3 * nodes.size());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n3 > 3 * kParallelMin)
   for (I64 k = 0; k < n3; ++k) nodes.x[k] = nodes.x_prev[k] + dt * nodes.v[k];
   // [halo] MPI: exchange x and v of ghost nodes here, before the element phases.
 }
@@ -227,7 +227,7 @@ FailureInfo update_kinematics(const Nodes& nodes, Elements& el, ElementState& ne
   const I64 ne = static_cast<I64>(el.size());
   I64 fail_elem = std::numeric_limits<I64>::max();
   int fail_reason = 0;
-#pragma omp parallel
+#pragma omp parallel if (ne > kParallelMin)
   {
     FirstFailure ff;
 #pragma omp for schedule(static)
@@ -307,7 +307,7 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
     const bool strength = mm.has_strength && prm.strength;
     const double G = strength ? mm.strength.shear_modulus : 0.0;
     const frag::mat::ViscosityParams vp{prm.q_linear, prm.q_quadratic};
-#pragma omp parallel
+#pragma omp parallel if (n > kParallelMin)
     {
       FirstFailure ff;
 #pragma omp for schedule(static)
@@ -390,7 +390,7 @@ StableDt compute_stable_dt(const Params& prm, Elements& el, const ElementState& 
   const I64 nb = static_cast<I64>(num_blocks(ne));
   const frag::mat::ViscosityParams vp{prm.q_linear, prm.q_quadratic};
   StableDt best{std::numeric_limits<double>::infinity(), -1};
-#pragma omp parallel
+#pragma omp parallel if (ne > kParallelMin)
   {
     StableDt mine{std::numeric_limits<double>::infinity(), -1};
 #pragma omp for schedule(static)
@@ -422,7 +422,7 @@ CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementStat
   // Elements: 4 sums per block.
   const std::size_t ne = el.size();
   const I64 nbe = static_cast<I64>(num_blocks(ne));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ne > kParallelMin)
   for (I64 b = 0; b < nbe; ++b) {
     double ie = 0, hg = 0, qw = 0, rel = 0;
     const std::size_t hi = std::min(ne, static_cast<std::size_t>(b + 1) * kBlock);
@@ -448,7 +448,7 @@ CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementStat
   out.hourglass *= dt_avg;
   const std::size_t nn = nodes.size();
   const I64 nbn = static_cast<I64>(num_blocks(nn));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nn > kParallelMin)
   for (I64 b = 0; b < nbn; ++b) {
     double ke = 0;
     const std::size_t hi = std::min(nn, static_cast<std::size_t>(b + 1) * kBlock);

@@ -56,7 +56,7 @@ MaterialModel make_material_model(const frag::Material& m, const Params& prm) {
   return mm;
 }
 
-Simulation::Simulation(const frag::Mesh& mesh, Setup setup) : setup_(std::move(setup)) {
+Simulation::Simulation(const frag::Mesh& mesh, SolverSetup setup) : setup_(std::move(setup)) {
   build(mesh);
   initialize_state();
 }

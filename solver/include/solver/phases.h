@@ -37,6 +37,9 @@ struct FailureInfo {
 // Fixed blocks for the deterministic parallel loops and sums.
 inline constexpr std::size_t kBlock = 512;
 inline std::size_t num_blocks(std::size_t n) { return (n + kBlock - 1) / kBlock; }
+// Loops over fewer entities than this run on one thread (the fork costs more);
+// the results are the same either way.
+inline constexpr long long kParallelMin = 2048;
 
 // Elements grouped by material, so that each material law runs over a batch
 // with its parameters hoisted (no per-element dispatch). Built at set-up.

@@ -15,7 +15,7 @@
 
 namespace frag::solver {
 
-struct Setup {
+struct SolverSetup {
   Params params;
   std::vector<MaterialModel> models;         // one per mesh material (same order as Mesh::materials)
   std::vector<BoundaryCondition> boundaries;  // resolved on the mesh's node indices
@@ -27,7 +27,7 @@ MaterialModel make_material_model(const frag::Material& m, const Params& prm);
 
 class Simulation {
  public:
-  Simulation(const frag::Mesh& mesh, Setup setup);
+  Simulation(const frag::Mesh& mesh, SolverSetup setup);
 
   // Advances one cycle; the step is clamped so that time() lands exactly on
   // `t_stop`. A cycle that fails is repeated from the same state with half the
@@ -62,7 +62,7 @@ class Simulation {
   void initialize_state();
   [[noreturn]] void fail(const FailureInfo& f, double t) const;
 
-  Setup setup_;
+  SolverSetup setup_;
   Nodes nodes_;
   Elements el_;
   ElementState cur_, next_;

@@ -63,14 +63,18 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
                               double rate_guess) {
   ReturnResult r;
   const double G3 = 3.0 * p.shear_modulus;
-  const double theta = jc_thermal_factor(p, T);
+  // Thermal bracket, fixed over the step (temperature explicit).
+  const double ts = jc_homologous_temperature(p, T);
+  const double theta = ts <= 0.0 ? 1.0 : (ts >= 1.0 ? 0.0 : 1.0 - std::pow(ts, p.m));
   if (theta <= 0.0) {  // molten: no deviatoric stress
     r.delta = q_tr / G3;
     r.sigma_y = 0.0;
     return r;
   }
-  // Yield check with zero plastic rate in this step.
-  const double sig0 = jc_flow_stress(p, eps_p, 0.0, T);
+  // Yield check with zero plastic rate in this step: rate bracket 1 with the
+  // floor, 0 without it.
+  const double e0 = std::max(eps_p, 0.0);
+  const double sig0 = p.rate_floor ? theta * (p.A + p.B * std::pow(e0, p.n)) : 0.0;
   if (q_tr <= sig0) {
     r.sigma_y = q_tr;
     return r;
@@ -78,7 +82,7 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
   // sigma_y(delta) and its derivative; rate* = delta / (dt eps0).
   const double inv_rate = 1.0 / (dt * p.ref_strain_rate);
   auto flow = [&](double delta, double& dsig) {
-    const double e = eps_p + delta;
+    const double e = e0 + delta;
     const double ep = e > 0.0 ? std::pow(e, p.n) : 0.0;
     const double strain = p.A + p.B * ep;
     const double dstrain = e > 0.0 ? p.B * p.n * ep / e : std::numeric_limits<double>::infinity();
@@ -101,13 +105,14 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
     dsig = theta * (dstrain * rate + strain * drate);
     return theta * strain * rate;
   };
-  double lo = 0.0, hi = q_tr / G3;
-  // First guess: the increment at the previous step's plastic rate.
-  double dsig = 0.0;
-  double sig_guess = flow(std::max(rate_guess, 0.0) * dt, dsig);
-  double delta = std::clamp((q_tr - sig_guess) / G3, 0.0, hi);
-  if (!(delta > lo && delta < hi)) delta = 0.5 * (lo + hi);
-  double sig = 0.0;
+  // Bracket: g(0) > 0; with the floor sigma_y >= sig0, so the perfectly
+  // plastic increment (q_tr - sig0)/3G is an upper bound; without it q_tr/3G.
+  double lo = 0.0, hi = (q_tr - sig0) / G3;
+  // First guess: the increment at the previous step's plastic rate (steady
+  // flow converges in one or two iterations), else the upper bound.
+  double delta = rate_guess * dt;
+  if (!(delta > lo && delta < hi)) delta = hi;
+  double sig = 0.0, dsig = 0.0;
   const double tol = p.tolerance * q_tr;
   for (int it = 1; it <= p.max_iterations; ++it) {
     r.iterations = it;

@@ -1,0 +1,133 @@
+#pragma once
+// Helpers of the solver tests: structured box meshes built directly as
+// frag::Mesh, set-ups from the built-in materials library, reference data
+// from data/*.toml.
+#include <toml++/toml.h>
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "frag/materials.h"
+#include "frag/mesh.h"
+#include "solver/simulation.h"
+
+namespace solver_test {
+
+// A box [0,lx] x [0,ly] x [0,lz] of nx x ny x nz hexahedra, one part per
+// material name; `material_of(cx, cy, cz)` picks each element's material
+// (index into `materials`) from its centroid; densities from the library,
+// or `density_of` when given. Node sets "xmin" ... "zmax" (kind symmetry,
+// outward normals).
+inline frag::Mesh make_box(int nx, int ny, int nz, double lx, double ly, double lz,
+                           const std::vector<std::string>& materials,
+                           std::function<int(double, double, double)> material_of = {},
+                           std::function<double(double, double, double)> density_of = {}) {
+  frag::Mesh m;
+  m.type = frag::ElementType::hex8;
+  m.domain = frag::MeshDomain::full3d;
+  m.sector_angle = 2 * M_PI;
+  const auto& lib = frag::MaterialLibrary::builtin();
+  auto nid = [&](int i, int j, int k) { return (static_cast<long long>(k) * (ny + 1) + j) * (nx + 1) + i; };
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) {
+        m.x.push_back(lx * i / nx);
+        m.x.push_back(ly * j / ny);
+        m.x.push_back(lz * k / nz);
+        m.node_id.push_back(nid(i, j, k));
+      }
+  const double vol = (lx / nx) * (ly / ny) * (lz / nz);
+  long long e = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i, ++e) {
+        const long long c[8] = {nid(i, j, k),     nid(i + 1, j, k),     nid(i + 1, j + 1, k),     nid(i, j + 1, k),
+                                nid(i, j, k + 1), nid(i + 1, j, k + 1), nid(i + 1, j + 1, k + 1), nid(i, j + 1, k + 1)};
+        m.conn.insert(m.conn.end(), c, c + 8);
+        m.elem_id.push_back(e);
+        const double cx = lx * (i + 0.5) / nx, cy = ly * (j + 0.5) / ny, cz = lz * (k + 0.5) / nz;
+        const int mat = material_of ? material_of(cx, cy, cz) : 0;
+        m.material.push_back(mat);
+        m.part.push_back(mat);
+        m.volume.push_back(vol);
+        const double rho = density_of ? density_of(cx, cy, cz) : lib.get(materials.at(mat)).density;
+        m.mass.push_back(rho * vol);
+        m.min_scaled_jacobian.push_back(1.0);
+        m.aspect_ratio.push_back(1.0);
+      }
+  m.materials = materials;
+  for (const auto& name : materials) {
+    frag::PartInfo p;
+    p.name = name;
+    p.material = name;
+    m.parts.push_back(p);
+  }
+  auto add_set = [&](const std::string& name, int axis, int value, std::array<double, 3> normal) {
+    frag::NodeSet s;
+    s.name = name;
+    s.kind = "symmetry";
+    s.normal = normal;
+    for (int k = 0; k <= nz; ++k)
+      for (int j = 0; j <= ny; ++j)
+        for (int i = 0; i <= nx; ++i) {
+          const int ijk[3] = {i, j, k};
+          if (ijk[axis] == value) s.nodes.push_back(nid(i, j, k));
+        }
+    m.nodesets.push_back(s);
+  };
+  add_set("xmin", 0, 0, {-1, 0, 0});
+  add_set("xmax", 0, nx, {1, 0, 0});
+  add_set("ymin", 1, 0, {0, -1, 0});
+  add_set("ymax", 1, ny, {0, 1, 0});
+  add_set("zmin", 2, 0, {0, 0, -1});
+  add_set("zmax", 2, nz, {0, 0, 1});
+  return m;
+}
+
+// A boundary condition on one of the mesh's node sets.
+inline frag::solver::BoundaryCondition bc(const frag::Mesh& m, const std::string& set,
+                                          frag::solver::BcKind kind = frag::solver::BcKind::symmetry,
+                                          std::array<double, 3> velocity = {0, 0, 0}) {
+  const frag::NodeSet* s = m.find_nodeset(set);
+  frag::solver::BoundaryCondition b;
+  b.name = set;
+  b.kind = kind;
+  b.normal = s->normal;
+  b.velocity = velocity;
+  for (auto i : s->nodes) b.nodes.push_back(static_cast<std::int32_t>(i));
+  return b;
+}
+
+// Symmetry planes on the four sides of a column along z.
+inline std::vector<frag::solver::BoundaryCondition> column_sides(const frag::Mesh& m) {
+  return {bc(m, "xmin"), bc(m, "xmax"), bc(m, "ymin"), bc(m, "ymax")};
+}
+
+inline frag::solver::SolverSetup setup_for(const frag::Mesh& m, const frag::solver::Params& prm) {
+  frag::solver::SolverSetup s;
+  s.params = prm;
+  for (const auto& name : m.materials)
+    s.models.push_back(frag::solver::make_material_model(frag::MaterialLibrary::builtin().get(name), prm));
+  return s;
+}
+
+inline toml::table load_data(const std::string& name) {
+  return toml::parse_file(std::string(SOLVER_TEST_DATA) + "/" + name);
+}
+inline double num(const toml::table& t, const std::string& path) {
+  auto v = t.at_path(path).value<double>();
+  if (!v) throw std::runtime_error("test data: missing number " + path);
+  return *v;
+}
+
+// Centroid z of element e (current positions).
+inline double centroid_z(const frag::solver::Simulation& s, std::size_t e) {
+  double z = 0;
+  for (int a = 0; a < 8; ++a) z += s.nodes().x[3 * static_cast<std::size_t>(s.elements().conn[8 * e + a]) + 2];
+  return z / 8;
+}
+
+}  // namespace solver_test
