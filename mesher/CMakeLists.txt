@@ -5,3 +5,7 @@ target_link_libraries(mesher_lib PUBLIC common PRIVATE gmsh::gmsh)
 
 add_executable(mesher main.cpp)
 target_link_libraries(mesher PRIVATE mesher_lib common CLI11::CLI11)
+
+# Benchmark (not a test): bench_mesher [SCENE] [--size S]
+add_executable(bench_mesher bench_mesher.cpp)
+target_link_libraries(bench_mesher PRIVATE mesher_lib common)

@@ -46,7 +46,7 @@ SectionSpec spec_mesh() {
               {"size", KeyKind::number, Dim::length, "", "target element size (around and along; radial in a solid core)"},
               {"wall_elements", KeyKind::integer, Dim::none, "10", "elements through the thickness of each hollow part"},
               {"axial_size", KeyKind::number, Dim::length, "", "element size along z (default: size)", true},
-              {"core_ratio", KeyKind::number, Dim::none, "0.5",
+              {"core_ratio", KeyKind::number, Dim::none, "0.6",
                "O-grid of a solid core: half-width of the central block over the core radius (0.2 to 0.8)"},
               {"max_memory", KeyKind::number, Dim::bytes, "\"8 GB\"",
                "refuse (before meshing) a resolution whose estimated memory is above this"},

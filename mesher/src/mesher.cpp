@@ -105,10 +105,13 @@ Layout make_layout(const Scene& sc, const Options& o) {
   double theta = sc.sector_angle();
   L.sub_sectors = std::max(1, static_cast<int>(std::ceil(theta / (kPi / 2) - 1e-9)));
   L.phi = theta / L.sub_sectors;
-  // Divisions around: from the mean radius of the outermost hollow part, or the core radius.
+  // Divisions around: the target size at the innermost hollow radius (the bore, where a
+  // casing meets its fill), else at the core radius. For the paper's cylinder at 2 mm this
+  // gives 120 around and about 410,000 (Test 2) and 660,000 (Test 5) elements, the
+  // paper's counts; the wall elements are 2 mm around at the bore and 3 mm outside.
   double r_ref = 0;
   for (auto& p : parts)
-    if (p.inner_radius > tol && p.outer_radius >= r_ref) r_ref = 0.5 * (p.inner_radius + p.outer_radius);
+    if (p.inner_radius > tol && (r_ref == 0 || p.inner_radius < r_ref)) r_ref = p.inner_radius;
   if (r_ref == 0) r_ref = core_r;
   L.n_c = std::max(1, static_cast<int>(std::lround(r_ref * (L.phi / 2) / o.size)));
   if (L.has_core) {

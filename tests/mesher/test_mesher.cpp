@@ -177,7 +177,7 @@ TEST(Mesher, TopologyEulerCharacteristicNoOrphansNoDuplicatesConformingInterface
 TEST(Mesher, SectorMassTimesKEqualsTheFullMesh) {
   // Sizes chosen so that sector and full cylinder put nodes at the same angles:
   // the element masses then add up to the same polygonal volume.
-  const double rref = 0.5 * (Ri + Ro);
+  const double rref = Ri;  // the mesher sizes the divisions around at the bore
   for (int k : {8, 3}) {
     double h = k == 8 ? rref * kPi / 32 : rref * kPi / 24;
     std::string size = std::to_string(h);

@@ -25,7 +25,7 @@ struct Options {
   double size = 0;          // target element size [m] (scene [mesh] size unless overridden)
   double axial_size = 0;    // element size along z [m]
   int wall_elements = 10;   // elements through each hollow part
-  double core_ratio = 0.55; // O-grid central block half-width over the core radius
+  double core_ratio = 0.6;  // O-grid central block half-width over the core radius
   double max_memory = 8e9;  // refuse resolutions whose estimate is above this [B]
 };
 
