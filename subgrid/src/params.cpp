@@ -1,6 +1,7 @@
 #include "subgrid/params.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 #include "frag/error.h"
@@ -57,6 +58,10 @@ Params resolve_params(const Section& section, long long scene_seed,
   // A number: override (with its unit) or the scene's; nullopt when optional and absent.
   auto number = [&](const std::string& key) -> std::optional<double> {
     if (const std::string* t = over(key)) {
+      // A plain number is SI (as in the scene); otherwise a quantity with its unit.
+      char* end = nullptr;
+      const double plain = std::strtod(t->c_str(), &end);
+      if (!t->empty() && end && *end == '\0') return plain;
       try {
         return units::parse_quantity(*t, dim_of(key), what(key));
       } catch (const Error& e) {
