@@ -1,6 +1,7 @@
 // bench_solver_materials: cost of the material point kernels per point, the
 // figures behind the solver's budget per element-cycle. Prints; asserts nothing.
 //   bench_solver_materials [points] [repeats]
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -40,13 +41,19 @@ frag::Material compb() {
   return m;
 }
 
+// Best of five timings of `repeats` calls (the machine is shared: the best is
+// the least disturbed), in ns per point.
 template <class F>
 double ns_per_point(std::size_t n, int repeats, F&& f) {
   f();  // warm
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int r = 0; r < repeats; ++r) f();
-  const auto t1 = std::chrono::steady_clock::now();
-  return std::chrono::duration<double, std::nano>(t1 - t0).count() / (double(n) * repeats);
+  double best = 1e300;
+  for (int trial = 0; trial < 5; ++trial) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int r = 0; r < repeats; ++r) f();
+    const auto t1 = std::chrono::steady_clock::now();
+    best = std::min(best, std::chrono::duration<double, std::nano>(t1 - t0).count() / (double(n) * repeats));
+  }
+  return best;
 }
 
 }  // namespace
@@ -58,7 +65,7 @@ int main(int argc, char** argv) {
   const StrengthParams sp = strength_params(mi);
   const EosParams ep = eos_params(mi), jp = eos_params(mb);
   const DamageParams dp = damage_params(mi);
-  const double dt = 2e-8;
+  const double dt = 2.5e-7;  // 2 mm iron elements: 0.67 * 2 mm / 5.1 km/s
 
   // An expanding ring's wall: hoop stretching at ~2e4 /s with a little shear and spin, already yielding.
   std::vector<double> d(6 * n), w(3 * n), rho(n, 7600.0), s(6 * n), work(n), p(n), c2(n), visc(n, 0.0),
@@ -76,6 +83,14 @@ int main(int argc, char** argv) {
   for (int k = 0; k < 200; ++k) update_deviatoric_stress(sp, dt, d, w, rho, s, h.span(), work);
 
   const double t_dev = ns_per_point(n, repeats, [&] { update_deviatoric_stress(sp, dt, d, w, rho, s, h.span(), work); });
+  StrengthParams elastic = sp;
+  elastic.johnson_cook = false;
+  std::vector<double> s_el = s;
+  PointHistory h_el = h;
+  const double t_el = ns_per_point(n, repeats, [&] {
+    std::fill(s_el.begin(), s_el.end(), 0.0);
+    update_deviatoric_stress(elastic, dt, d, w, rho, s_el, h_el.span(), work);
+  });
   // Iterations of the return at these states.
   double iters = 0;
   for (std::size_t i = 0; i < n; i += 97) {
@@ -105,9 +120,10 @@ int main(int argc, char** argv) {
   double sink = 0;
   const double t_dt = ns_per_point(n, repeats, [&] { sink += stable_time_step(vp, sp.shear_modulus, rho, len, c2, trd); });
 
-  std::printf("bench_solver_materials: %zu points x %d repeats, one thread\n", n, repeats);
+  std::printf("bench_solver_materials: %zu points x %d repeats, best of 5, one thread\n", n, repeats);
   std::printf("  update_deviatoric_stress (JC, all points plastic) : %7.1f ns/point, %.2f return iterations/point\n",
               t_dev, iters);
+ std::printf("  update_deviatoric_stress (elastic, no yield)       : %7.1f ns/point (rotation, trial, work)\n", t_el);
   std::printf("  update_energy, Mie-Gruneisen                       : %7.1f ns/point\n", t_mg);
   std::printf("  update_energy, JWL                                 : %7.1f ns/point\n", t_jwl);
   std::printf("  update_damage, Johnson-Cook                        : %7.1f ns/point\n", t_dmg);

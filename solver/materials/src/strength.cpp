@@ -63,9 +63,10 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
                               double rate_guess) {
   ReturnResult r;
   const double G3 = 3.0 * p.shear_modulus;
-  // Thermal bracket, fixed over the step (temperature explicit).
+  // Thermal bracket, fixed over the step (temperature explicit). Powers are
+  // taken as exp(n log x) (cheaper than std::pow, same accuracy to ~1e-15).
   const double ts = jc_homologous_temperature(p, T);
-  const double theta = ts <= 0.0 ? 1.0 : (ts >= 1.0 ? 0.0 : 1.0 - std::pow(ts, p.m));
+  const double theta = ts <= 0.0 ? 1.0 : (ts >= 1.0 ? 0.0 : 1.0 - std::exp(p.m * std::log(ts)));
   if (theta <= 0.0) {  // molten: no deviatoric stress
     r.delta = q_tr / G3;
     r.sigma_y = 0.0;
@@ -74,27 +75,56 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
   // Yield check with zero plastic rate in this step: rate bracket 1 with the
   // floor, 0 without it.
   const double e0 = std::max(eps_p, 0.0);
-  const double sig0 = p.rate_floor ? theta * (p.A + p.B * std::pow(e0, p.n)) : 0.0;
+  const double ep0 = e0 > 0.0 ? std::exp(p.n * std::log(e0)) : 0.0;  // e0^n
+  const double sig0 = p.rate_floor ? theta * (p.A + p.B * ep0) : 0.0;
   if (q_tr <= sig0) {
     r.sigma_y = q_tr;
     return r;
   }
   // sigma_y(delta) and its derivative; rate* = delta / (dt eps0).
+  // Powers and logarithms of the iterates: each evaluation starts from the
+  // last one taken exactly (first e0^n above), and when the relative change x
+  // is below 2e-3 uses the binomial series of (1 + x)^n (truncation
+  // C(n,5) x^5 < 1e-15) and that of log1p (truncation x^6/6 < 1e-17): the
+  // Newton iterates after the first cost no transcendental.
   const double inv_rate = 1.0 / (dt * p.ref_strain_rate);
+  const double ln_inv_rate = std::log(inv_rate);
+  const double n = p.n;
+  const double c2 = (n - 1.0) / 2.0, c3 = (n - 2.0) / 3.0, c4 = (n - 3.0) / 4.0;
+  double base_e = e0, base_ep = ep0;  // last exact e and e^n
+  double base_d = -1.0, base_ln = 0.0;  // last exact delta and ln(delta)
+  auto pow_n = [&](double e) {
+    if (base_e > 0.0) {
+      const double x = (e - base_e) / base_e;
+      if (std::abs(x) < 2e-3) return base_ep * (1.0 + n * x * (1.0 + c2 * x * (1.0 + c3 * x * (1.0 + c4 * x))));
+    }
+    base_e = e;
+    base_ep = e > 0.0 ? std::exp(n * std::log(e)) : 0.0;
+    return base_ep;
+  };
+  auto log_delta = [&](double delta) {
+    if (base_d > 0.0) {
+      const double y = (delta - base_d) / base_d;
+      if (std::abs(y) < 2e-3) return base_ln + y * (1.0 + y * (-0.5 + y * (1.0 / 3.0 + y * (-0.25 + y * 0.2))));
+    }
+    base_d = delta;
+    base_ln = std::log(delta);
+    return base_ln;
+  };
   auto flow = [&](double delta, double& dsig) {
     const double e = e0 + delta;
-    const double ep = e > 0.0 ? std::pow(e, p.n) : 0.0;
+    const double ep = pow_n(e);
     const double strain = p.A + p.B * ep;
-    const double dstrain = e > 0.0 ? p.B * p.n * ep / e : std::numeric_limits<double>::infinity();
+    const double dstrain = e > 0.0 ? p.B * n * ep / e : std::numeric_limits<double>::infinity();
     const double rs = delta * inv_rate;
     double rate = 1.0, drate = 0.0;
     if (p.rate_floor) {
       if (rs > 1.0) {
-        rate = 1.0 + p.C * std::log(rs);
+        rate = 1.0 + p.C * (log_delta(delta) + ln_inv_rate);
         drate = p.C / delta;
       }
     } else {
-      const double v = 1.0 + p.C * std::log(std::max(rs, std::numeric_limits<double>::min()));
+      const double v = delta > 0.0 ? 1.0 + p.C * (log_delta(delta) + ln_inv_rate) : 0.0;
       if (v > 0.0) {
         rate = v;
         drate = p.C / delta;
