@@ -97,15 +97,19 @@ TEST(JohnsonCook, BadMaterialNamesTheField) {
 // temperature with heating off: after yield the von Mises stress follows (1)
 // at the plastic rate (2/3) rate, and crosses the anchors of materials.md.
 struct PathCase {
-  double rate_star;  // nominal plastic strain rate (2/3) eps_dot / eps0
-  double T;          // [K]
+  double rate_star;         // nominal plastic strain rate (2/3) eps_dot / eps0
+  double T;                 // [K]
+  bool rate_floor = true;   // max(rate*, 1) in (1); off: (1) as written, softening below eps0
 };
 
 class UniaxialStrainPath : public ::testing::TestWithParam<PathCase> {};
 
 TEST_P(UniaxialStrainPath, FollowsEquation1) {
   const PathCase c = GetParam();
-  const StrengthParams p = iron(false);
+  StrengthParams p = iron(false);
+  p.rate_floor = c.rate_floor;
+  // What (1) gives at this rate: with the floor, rate* below 1 counts as 1.
+  const double rate_in_1 = c.rate_floor ? std::max(c.rate_star, 1.0) : c.rate_star;
   const double rate = 1.5 * c.rate_star * p.ref_strain_rate;  // eps_dot_xx [1/s]
   const double total = 0.8;                                    // final eps_xx [-]
   const int steps = 8000;
@@ -122,7 +126,7 @@ TEST_P(UniaxialStrainPath, FollowsEquation1) {
     // Uniaxial strain keeps s = q (2/3, -1/3, -1/3) with no shear.
     EXPECT_NEAR(s[1], s[2], 1e-9 * q);
     if (eps > 0.01) {
-      const double want = jc_equation_1(eps, c.rate_star, c.T);
+      const double want = jc_equation_1(eps, rate_in_1, c.T);
       worst = std::max(worst, std::abs(q / want - 1.0));
       ++checked;
     }
@@ -144,15 +148,18 @@ TEST_P(UniaxialStrainPath, FollowsEquation1) {
   }
   EXPECT_GT(checked, steps / 2);
   EXPECT_LT(worst, tol) << "largest relative departure from (1) along the path";
-  std::printf("[measured] uniaxial strain rate* %g T %g K: largest |q/(1) - 1| over %d steps with eps_p > 0.01 = %.3e, final eps_p %.4f\n",
-              c.rate_star, c.T, checked, worst, eps);
-  EXPECT_GT(anchors, 0);
+  std::printf("[measured] uniaxial strain rate* %g T %g K floor %d: largest |q/(1) - 1| over %d steps with eps_p > 0.01 = %.3e, final eps_p %.4f\n",
+              c.rate_star, c.T, int(c.rate_floor), checked, worst, eps);
+  if (c.rate_star >= 1.0) {
+    EXPECT_GT(anchors, 0);  // the anchors of materials.md are at rate* 1 and 1e4
+  }
   // The plastic strain rate at the end is the imposed deviatoric rate.
   EXPECT_NEAR(eps_rate / (c.rate_star * p.ref_strain_rate), 1.0, 0.01);
 }
 
 INSTANTIATE_TEST_SUITE_P(Anchors, UniaxialStrainPath,
-                         ::testing::Values(PathCase{1.0, 294.0}, PathCase{1.0e4, 294.0}, PathCase{1.0e4, 600.0}));
+                         ::testing::Values(PathCase{1.0, 294.0}, PathCase{1.0e4, 294.0}, PathCase{1.0e4, 600.0},
+                                           PathCase{1.0e-2, 294.0, true}, PathCase{1.0e-2, 294.0, false}));
 
 // With heating on, the temperature rise is beta times the plastic work over
 // rho c_p, the plastic work taken independently as the deviatoric work done on
