@@ -88,11 +88,10 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
   // C(n,5) x^5 < 1e-15) and that of log1p (truncation x^6/6 < 1e-17): the
   // Newton iterates after the first cost no transcendental.
   const double inv_rate = 1.0 / (dt * p.ref_strain_rate);
-  const double ln_inv_rate = std::log(inv_rate);
   const double n = p.n;
   const double c2 = (n - 1.0) / 2.0, c3 = (n - 2.0) / 3.0, c4 = (n - 3.0) / 4.0;
   double base_e = e0, base_ep = ep0;  // last exact e and e^n
-  double base_d = -1.0, base_ln = 0.0;  // last exact delta and ln(delta)
+  double base_d = -1.0, base_ln = 0.0;  // last exact delta and ln(delta / (dt eps0))
   auto pow_n = [&](double e) {
     if (base_e > 0.0) {
       const double x = (e - base_e) / base_e;
@@ -102,13 +101,13 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
     base_ep = e > 0.0 ? std::exp(n * std::log(e)) : 0.0;
     return base_ep;
   };
-  auto log_delta = [&](double delta) {
+  auto log_rate = [&](double delta) {  // ln rate* = ln(delta / (dt eps0))
     if (base_d > 0.0) {
       const double y = (delta - base_d) / base_d;
       if (std::abs(y) < 2e-3) return base_ln + y * (1.0 + y * (-0.5 + y * (1.0 / 3.0 + y * (-0.25 + y * 0.2))));
     }
     base_d = delta;
-    base_ln = std::log(delta);
+    base_ln = std::log(delta * inv_rate);
     return base_ln;
   };
   auto flow = [&](double delta, double& dsig) {
@@ -120,11 +119,11 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
     double rate = 1.0, drate = 0.0;
     if (p.rate_floor) {
       if (rs > 1.0) {
-        rate = 1.0 + p.C * (log_delta(delta) + ln_inv_rate);
+        rate = 1.0 + p.C * log_rate(delta);
         drate = p.C / delta;
       }
     } else {
-      const double v = delta > 0.0 ? 1.0 + p.C * (log_delta(delta) + ln_inv_rate) : 0.0;
+      const double v = delta > 0.0 ? 1.0 + p.C * log_rate(delta) : 0.0;
       if (v > 0.0) {
         rate = v;
         drate = p.C / delta;
@@ -173,11 +172,12 @@ PointStepResult update_deviatoric_point(const StrengthParams& p, double dt, cons
                                         double& temperature) {
   PointStepResult out;
   const double G = p.shear_modulus;
-  if (G <= 0.0 || dt <= 0.0) {
+  if (G <= 0.0) {  // no strength: no deviatoric stress
     for (int k = 0; k < 6; ++k) s[k] = 0.0;
     eps_p_rate = 0.0;
     return out;
   }
+  if (!(dt > 0.0)) return out;  // an empty step changes nothing
   // 1. Jaumann rotation of the deviatoric stress.
   jaumann_rotate6(s, w, dt);
   double s_rot[6];
