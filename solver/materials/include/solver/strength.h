@@ -112,9 +112,13 @@ void jc_flow_stress(const StrengthParams& p, std::span<const double> eps_p, std:
 //     strain increment: find delta >= 0 with
 //        g(delta) = q_tr - 3 G delta - sigma_y(eps_p,n + delta, delta/dt, T_n) = 0,
 //     by Newton's method safeguarded by bisection on the bracket
-//     [0, q_tr/(3G)] (g is decreasing; g(0) > 0 >= g(q_tr/3G)); iterated to
-//     |g| <= tolerance * q_tr, typically 3-6 iterations. Temperature is
-//     explicit: T_n in the return, heating added after.
+//     [0, (q_tr - sigma_0)/(3G)] (g is decreasing; g(0) > 0 >= g at the
+//     upper end, the perfectly plastic increment; without the rate floor the
+//     upper end is q_tr/(3G)); iterated to |g| <= tolerance * q_tr. The first
+//     iterate is the previous step's rate times dt (pass the history's
+//     eps_p_rate in): steady flow converges in 2-3 evaluations, those after
+//     the first mostly without transcendentals (series, see strength.cpp);
+//     from a zero guess 3-9 (9 at low rates, where the log term is steep). Temperature is explicit: T_n in the return, heating added after.
 //     s = s_tr sigma_y / q_tr, so sqrt(3/2 s:s) equals the flow stress of the
 //     updated history to round-off. At T* = 1 (molten) s = 0.
 //  5. dW_p = sigma_y delta; with heating T += beta dW_p / (rho c_p).
@@ -133,7 +137,8 @@ struct ReturnResult {
 ReturnResult jc_radial_return(const StrengthParams& p, double q_trial, double eps_p, double T, double dt,
                               double rate_guess);
 
-// One point (s, d: 6 values; w: 3 values).
+// One point (s, d: 6 values; w: 3 values). eps_p_rate on entry: the previous
+// step's rate (the return's first guess; 0 works, at the cost of iterations).
 PointStepResult update_deviatoric_point(const StrengthParams& p, double dt, const double* d, const double* w,
                                         double rho, double* s, double& eps_p, double& eps_p_rate,
                                         double& temperature);
