@@ -1,0 +1,238 @@
+// fragfind as a function: read the run, find the fragments at each asked
+// time, write fragments.h5 (+ XDMF, CSV), print the summary. See driver.h.
+#include "fragfind/driver.h"
+
+#include <cstdio>
+#include <iostream>
+#include <optional>
+
+#include "frag/error.h"
+#include "frag/output.h"
+#include "frag/progress.h"
+#include "frag/scene.h"
+#include "frag/units.h"
+#include "fragfind/fragfind.h"
+
+namespace frag::fragfind {
+namespace {
+
+std::string times_dir(std::size_t i) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "times/%06zu", i);
+  return buf;
+}
+
+// "none" | "all" | "above:N" -> minimum element count for the optimal box (-1 none).
+long long parse_obb(const std::string& s, const std::string& where) {
+  if (s == "none") return -1;
+  if (s == "all") return 0;
+  if (s.rfind("above:", 0) == 0) {
+    try {
+      std::size_t pos = 0;
+      long long n = std::stoll(s.substr(6), &pos);
+      if (pos == s.size() - 6 && n >= 0) return n;
+    } catch (const std::exception&) {
+    }
+  }
+  throw usage_error(where + ": '" + s + "': expected none, all or above:N (N elements, N >= 0)");
+}
+
+// A quantity from the command line: a plain number is SI, else "20 us", "1 grain".
+double quantity(const std::string& text, units::Dim d, const std::string& what) {
+  try {
+    std::size_t pos = 0;
+    const double v = std::stod(text, &pos);
+    if (pos == text.size()) return v;
+  } catch (const std::exception&) {
+  }
+  return units::parse_quantity(text, d, what);
+}
+
+std::string xdmf_path_for(const std::string& out, const std::string& suffix) {
+  std::string base = out;
+  if (base.size() > 3 && base.substr(base.size() - 3) == ".h5") base.resize(base.size() - 3);
+  return base + suffix + ".xdmf";
+}
+
+std::string file_name_only(const std::string& path) {
+  auto p = path.find_last_of('/');
+  return p == std::string::npos ? path : path.substr(p + 1);
+}
+
+}  // namespace
+
+int run_fragfind(const Options& o, RunRecord rec) {
+  // 1. Open the run: schema, mesh, the list of output times.
+  auto f = h5::File::open_read(o.input);
+  check_run_schema(f);
+  if (!f.has("mesh")) throw input_error(f.where("mesh") + ": missing (the run's mesh group)");
+  const Mesh mesh = read_mesh(f.open_group("mesh"));
+  const auto list = list_snapshots(f);
+  if (list.empty()) throw input_error("file '" + o.input + "': /snapshots holds no output time");
+  std::vector<std::size_t> ks;
+  for (const auto& t : o.times)
+    ks.push_back(find_snapshot(list, quantity(t, units::Dim::time, "--time"), o.input));
+  if (ks.empty()) ks.push_back(list.size() - 1);
+
+  // 2. The scene (given, or recorded in the run) and the parameters: the
+  //    command line over the scene's [fragfind] section over the defaults.
+  std::optional<Scene> scene;
+  if (!o.scene.empty()) {
+    scene = Scene::load(o.scene);
+  } else if (f.has("provenance")) {
+    auto pg = f.open_group("provenance");
+    if (pg.has_attr("scene_text") && !pg.attr_string("scene_text").empty())
+      scene = Scene::parse(pg.attr_string("scene_text"), "embedded:" + o.input);
+  }
+  Params p;
+  std::string connectivity = "face", obb = "none";
+  double threshold = 1.0, lump = 0;
+  if (scene) {
+    const Section& s = scene->section("fragfind");
+    connectivity = s.string("connectivity");
+    threshold = s.number("damage_threshold");
+    lump = s.number("lump_below");
+    obb = s.string("obb");
+    if (s.has("parts")) p.parts = s.string_list("parts");
+    if (s.has("materials")) p.materials = s.string_list("materials");
+    rec.scene_text = scene->text();
+    rec.scene_source = scene->source();
+  }
+  if (!o.connectivity.empty()) connectivity = o.connectivity;
+  if (o.damage_threshold) threshold = *o.damage_threshold;
+  if (!o.lump_below.empty()) lump = quantity(o.lump_below, units::Dim::mass, "--lump-below");
+  if (!o.obb.empty()) obb = o.obb;
+  if (!o.parts.empty()) p.parts = o.parts;
+  if (!o.materials.empty()) p.materials = o.materials;
+  p.connectivity = connectivity_from_string(connectivity);
+  if (!(threshold > 0)) throw usage_error("--damage-threshold: " + std::to_string(threshold) + ": expected > 0");
+  if (!(lump >= 0)) throw usage_error("--lump-below: expected a mass >= 0");
+  p.damage_threshold = threshold;
+  p.damage_required = o.damage_threshold.has_value() || threshold < 1.0;
+  p.lump_below = lump;
+  p.obb_min_elements = parse_obb(obb, "--obb");
+  p.hulls = !o.no_hulls;
+  const Selection sel = select_debris(mesh, p, o.input);
+  const MaterialTable mats =
+      material_table(mesh, scene ? scene->materials() : MaterialLibrary::builtin());
+  for (std::size_t i = 0; i < mats.name.size(); ++i)
+    if (sel.material[i] && !(mats.density[i] > 0))
+      warn("material '" + mats.name[i] + "' is not in the materials library: its density and sound speed are NaN");
+
+  auto join = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (std::size_t i = 0; i < v.size(); ++i) s += (i ? "," : "") + v[i];
+    return s;
+  };
+  rec.add_option("input", o.input);
+  {
+    std::string ts;
+    for (auto k : ks) ts += (ts.empty() ? "" : ",") + std::to_string(list[k].time);
+    rec.add_option("times", ts);
+  }
+  rec.add_option("connectivity", connectivity);
+  rec.add_option("damage_threshold", threshold);
+  rec.add_option("damage_required", p.damage_required ? "true" : "false");
+  rec.add_option("lump_below", lump);
+  rec.add_option("obb", obb);
+  rec.add_option("hulls", p.hulls ? "true" : "false");
+  rec.add_option("parts", join(p.parts));
+  rec.add_option("materials", join(p.materials));
+  rec.add_option("csv", o.csv);
+  rec.add_input(o.input);
+  info("fragfind options:\n" + rec.options_text());
+
+  // 3. Claim the output (refused now if it exists without --force or is the input).
+  AtomicOutput out(o.output, o.force, {o.input});
+  if (!o.csv.empty() && same_file(o.csv, o.input)) throw output_error("--csv '" + o.csv + "' is the input");
+
+  // 4. The fragments at each time.
+  SnapshotRequest req;
+  req.required = {"nodes/position", "nodes/velocity", "elements/status"};
+  if (p.damage_required) req.required.push_back("elements/damage");
+  else req.optional.push_back("elements/damage");
+  req.optional.push_back("particles");
+  req.read_all_present = false;
+  std::vector<FragmentSet> sets;
+  std::vector<std::vector<std::int64_t>> parent;
+  Snapshot last;
+  for (std::size_t i = 0; i < ks.size(); ++i) {
+    Snapshot snap = read_snapshot(f, ks[i], mesh, req);
+    FragmentSet s = find_fragments(mesh, snap, sel, p, mats, o.input);
+    s.snapshot = ks[i];
+    parent.push_back(i ? parents(sets.back(), s) : std::vector<std::int64_t>(s.fragments.size(), -1));
+    sets.push_back(std::move(s));
+    if (i + 1 == ks.size()) last = std::move(snap);
+  }
+
+  // 5. Write: schema, record, the last set at the root, each under /times when
+  //    several, the geometry for the XDMF file.
+  {
+    auto g = h5::File::create(out.temp_path());
+    write_fragments_schema(g);
+    rec.write(g);
+    write_fragment_set(g, sets.back());
+    if (sets.size() > 1)
+      for (std::size_t i = 0; i < sets.size(); ++i) {
+        auto gt = g.create_group(times_dir(i));
+        write_fragment_set(gt, sets[i]);
+        gt.write<std::int64_t>("parent", parent[i], "index");
+      }
+    auto geo = g.create_group("geometry");
+    geo.create_group("nodes").write_rows<double>("position", last.x, 3, "m");
+    geo.create_group("elements").write_rows<std::int64_t>("connectivity", mesh.conn,
+                                                           static_cast<std::size_t>(mesh.npe()), "index");
+  }
+  out.commit();
+
+  // 6. Side files: XDMF beside the output, the CSV.
+  {
+    const std::string h5name = file_name_only(o.output);
+    XdmfGrid grid;
+    grid.name = "fragments";
+    grid.time = sets.back().time;
+    grid.geometry_path = "/geometry/nodes/position";
+    grid.topology_path = "/geometry/elements/connectivity";
+    grid.num_nodes = mesh.num_nodes();
+    grid.num_elements = mesh.num_elements();
+    grid.type = mesh.type;
+    grid.fields.push_back({"fragment", "/element_fragment", false, 1, "Int", 8});
+    write_text_atomic(xdmf_path_for(o.output, ""), xdmf_text(h5name, {grid}));
+    XdmfGrid pg;
+    pg.name = "particles";
+    pg.time = sets.back().time;
+    pg.points = true;
+    pg.geometry_path = "/particles/position";
+    pg.num_nodes = pg.num_elements = sets.back().particles.size();
+    pg.fields.push_back({"mass", "/particles/mass", true, 1, "Float", 8});
+    pg.fields.push_back({"velocity", "/particles/velocity", true, 3, "Float", 8});
+    if (pg.num_nodes > 0) write_text_atomic(xdmf_path_for(o.output, "_particles"), xdmf_text(h5name, {pg}));
+  }
+  if (!o.csv.empty()) write_text_atomic(o.csv, csv_text(sets.back()));
+
+  // 7. Summary on stdout.
+  for (std::size_t i = 0; i < sets.size(); ++i) {
+    std::cout << summary_text(sets[i]);
+    if (i > 0) {
+      // How the set changed: fragments of the previous time that split, and new ones.
+      std::vector<int> children(sets[i - 1].fragments.size(), 0);
+      long long orphans = 0;
+      for (auto q : parent[i]) {
+        if (q >= 0) ++children[static_cast<std::size_t>(q)];
+        else ++orphans;
+      }
+      long long split = 0, gone = 0;
+      for (int c : children) {
+        if (c > 1) ++split;
+        if (c == 0) ++gone;
+      }
+      std::cout << "since the previous time: " << sets[i - 1].fragments.size() << " -> " << sets[i].fragments.size()
+                << " fragments; " << split << " split, " << gone << " no longer a fragment, " << orphans
+                << " without a parent\n";
+    }
+    std::cout << '\n';
+  }
+  return 0;
+}
+
+}  // namespace frag::fragfind
