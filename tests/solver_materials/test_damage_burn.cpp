@@ -217,7 +217,15 @@ TEST(MaterialsLibrary, BuiltinIronAndCompBGiveTheAnchors) {
   auto t = ref::data()["composition_b"];
   EXPECT_NEAR(jwl_pressure(j, j.rho0 / ref::num(t["V_cj"], "V"), ref::num(t["E_cj"], "E") / j.rho0) / 29.5e9, 1.0,
               ref::tol("jwl_cj"));
-  EXPECT_NO_THROW(eos_params(lib.get("ideal_gas")));
-  EXPECT_NO_THROW(strength_params(lib.get("ofhc_copper")));
-  EXPECT_NO_THROW(strength_params(lib.get("steel_4340")));
+  // Every material of the library gives valid parameters for each model it names.
+  const double x0[3] = {0, 0, 0};
+  for (const std::string& name : lib.names()) {
+    const frag::Material& m = lib.get(name);
+    EXPECT_NO_THROW(eos_params(m)) << name;
+    EXPECT_NO_THROW(strength_params(m)) << name;
+    EXPECT_NO_THROW(damage_params(m)) << name;
+    if (m.is_explosive()) {
+      EXPECT_NO_THROW(burn_params(m, x0)) << name;
+    }
+  }
 }
