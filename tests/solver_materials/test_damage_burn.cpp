@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <vector>
 
@@ -21,8 +22,10 @@ TEST(JohnsonCookDamage, ModifiedSetAnchors) {
   for (auto& row : *rows) {
     auto r = toml::node_view<const toml::node>(row);
     const double t = ref::num(r["triaxiality"], "triaxiality");
-    EXPECT_NEAR(jc_fracture_strain(d, t, d.ref_strain_rate, d.room_temperature), ref::num(r["eps_f"], "eps_f"), tol)
-        << "triaxiality " << t;
+    const double ef = jc_fracture_strain(d, t, d.ref_strain_rate, d.room_temperature);
+    EXPECT_NEAR(ef, ref::num(r["eps_f"], "eps_f"), tol) << "triaxiality " << t;
+    std::printf("[measured] JC fracture strain at triaxiality %.4f: %.4f (reference %.3f)\n", t, ef,
+                ref::num(r["eps_f"], "eps_f"));
   }
 }
 

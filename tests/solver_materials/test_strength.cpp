@@ -44,6 +44,8 @@ TEST(JohnsonCook, AnchorsOfMaterialsMd) {
     const double T = ref::num(r["temperature"], "temperature"), want = ref::num(r["stress_MPa"], "stress") * 1e6;
     const double got = jc_flow_stress(p, eps, rs * p.ref_strain_rate, T);
     EXPECT_NEAR(got / want, 1.0, tol) << "eps_p " << eps << " rate* " << rs << " T " << T;
+    std::printf("[measured] JC eps_p %.1f rate* %g T %.0f K: %.3f MPa (reference %.2f)\n", eps, rs, T, got / 1e6,
+                want / 1e6);
   }
 }
 
