@@ -385,7 +385,7 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
 }
 
 // ---------------------------------------------------------------------------
-StableDt compute_stable_dt(const Params& prm, Elements& el, const ElementState& st) {
+StableDt compute_stable_dt(const Params& prm, const Elements& el, const ElementState& st) {
   const std::size_t ne = el.size();
   const I64 nb = static_cast<I64>(num_blocks(ne));
   const frag::mat::ViscosityParams vp{prm.q_linear, prm.q_quadratic};
@@ -401,7 +401,6 @@ StableDt compute_stable_dt(const Params& prm, Elements& el, const ElementState& 
         const double trd = d[0] + d[1] + d[2];
         const double l = st.len[e], c = st.c[e];
         const double dte = l / frag::mat::effective_wave_speed(vp, c, l, trd);
-        el.dt_elem[e] = dte;
         if (dte < mine.dt || (dte == mine.dt && static_cast<I64>(e) < mine.element)) {
           mine.dt = dte;
           mine.element = static_cast<I64>(e);

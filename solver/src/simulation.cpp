@@ -1,6 +1,8 @@
 // The solver's driver: set-up, the cycle, retries, energy balance, checkpoints.
 #include "solver/simulation.h"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -30,11 +32,11 @@ std::string fmt_time(double t) {
 
 }  // namespace
 
-void ElementState::resize(std::size_t n) {
+void ElementState::resize(std::size_t n, bool stiffness_hourglass) {
   resize_all<double>(n, {&vol, &p, &q, &e, &c, &len});
   s.assign(6 * n, 0.0);
   d.assign(6 * n, 0.0);
-  hg.assign(12 * n, 0.0);
+  hg.assign(stiffness_hourglass ? 12 * n : 0, 0.0);
   hist.resize(n, 294.0);
 }
 
@@ -121,7 +123,7 @@ void Simulation::build(const frag::Mesh& mesh) {
   }
   resize_all<double>(24 * ne, {&el_.fcorner});
   resize_all<double>(3 * ne, {&el_.w});
-  resize_all<double>(ne, {&el_.dt_elem, &el_.hg_power, &el_.release, &el_.qwork});
+  resize_all<double>(ne, {&el_.hg_power, &el_.release, &el_.qwork});
 
   // Lumped masses (serial: a fixed summation order) and the node-to-element map.
   std::vector<std::int32_t> count(nn, 0);
@@ -195,7 +197,7 @@ void Simulation::build(const frag::Mesh& mesh) {
 void Simulation::initialize_state() {
   const Params& prm = setup_.params;
   const std::size_t ne = el_.size(), nn = nodes_.size();
-  cur_.resize(ne);
+  cur_.resize(ne, prm.hourglass_form == HourglassForm::stiffness);
   for (std::size_t e = 0; e < ne; ++e) {
     const MaterialModel& mm = setup_.models[static_cast<std::size_t>(el_.material[e])];
     const frag::Material& mat = mm.mat;
@@ -276,8 +278,16 @@ void Simulation::step(double t_stop) {
   if (t_stop - t_ - dt > 0 && t_stop - t_ - dt < 0.25 * dt) dt = 0.5 * (t_stop - t_);
   const double dt_planned = dt;
 
+  double t0 = omp_get_wtime(), t1;
+  auto lap = [&](double& acc) {
+    t1 = omp_get_wtime();
+    acc += t1 - t0;
+    t0 = t1;
+  };
   compute_element_forces(prm, nodes_, el_, cur_, next_, dt_prev_);
+  lap(times_.forces);
   assemble_nodal_forces(nodes_, el_);
+  lap(times_.assemble);
   std::swap(nodes_.x, nodes_.x_prev);  // x_prev = x^n
   std::swap(nodes_.v, nodes_.v_prev);  // v_prev = v^(n-1/2)
   double dt_avg = 0, wb = 0;
@@ -286,8 +296,11 @@ void Simulation::step(double t_stop) {
     update_velocities(nodes_, dt_avg);
     wb = apply_boundary_conditions(nodes_, bc_, partial_);
     update_positions(nodes_, dt);
+    lap(times_.nodes);
     FailureInfo fi = update_kinematics(nodes_, el_, next_, dt);
+    lap(times_.kinematics);
     if (!fi.failed()) fi = update_materials(prm, setup_.models, groups_, el_, cur_, next_, t_ + dt, dt);
+    lap(times_.materials);
     if (!fi.failed()) break;
     if (attempt >= prm.max_retries) {
       std::swap(nodes_.x, nodes_.x_prev);
@@ -307,6 +320,7 @@ void Simulation::step(double t_stop) {
   const double base = dt < dt_planned ? dt : std::max(dt, dt_next_);
   dt_next_ = std::min(prm.dt_factor * sd.dt, prm.dt_growth * base);
   dt_elem_ = sd.element;
+  lap(times_.dt);
   if (prm.dt_floor > 0 && prm.dt_factor * sd.dt < prm.dt_floor) fail({Failure::dt_floor, sd.element}, t_);
 
   const CycleSums s = sum_energies(nodes_, el_, cur_, dt_avg, partial_);
@@ -319,6 +333,7 @@ void Simulation::step(double t_stop) {
   const double den = std::max(energy_.released, energy_.kinetic);
   const double num = std::fabs(energy_.total() - energy_.initial_total - energy_.boundary_work - energy_.released);
   energy_.error = den > 0 ? num / den : 0.0;
+  lap(times_.energy);
 }
 
 void Simulation::run_to(double t_stop) {
@@ -351,7 +366,7 @@ void Simulation::write_checkpoint(const h5::Group& g) const {
   g.write<double>("c", cur_.c, "m/s", raw);
   g.write<double>("len", cur_.len, "m", raw);
   g.write_rows<double>("d", cur_.d, 6, "1/s", raw);
-  g.write_rows<double>("hg", cur_.hg, 12, "N", raw);
+  if (!cur_.hg.empty()) g.write_rows<double>("hg", cur_.hg, 12, "N", raw);
   const auto& h = cur_.hist;
   g.write<double>("eps_p", h.eps_p, "1", raw);
   g.write<double>("eps_p_rate", h.eps_p_rate, "1/s", raw);
@@ -403,7 +418,7 @@ void Simulation::read_checkpoint(const h5::Group& g) {
   rd("c", cur_.c, 1, "m/s");
   rd("len", cur_.len, 1, "m");
   rd("d", cur_.d, 6, "1/s");
-  rd("hg", cur_.hg, 12, "N");
+  if (!cur_.hg.empty()) rd("hg", cur_.hg, 12, "N");
   auto& h = cur_.hist;
   rd("eps_p", h.eps_p, 1, "1");
   rd("eps_p_rate", h.eps_p_rate, 1, "1/s");

@@ -23,27 +23,40 @@ inline constexpr int kRole[8][8] = {
 };
 
 // FB eq. (79) for node 0 with role permutation r: dV/dx_0 from the y and z
-// coordinates (the other components by cyclic exchange of x, y, z).
-inline double fb_term(const double* y, const double* z, const int* r) {
-  const double y1 = y[r[1]], y2 = y[r[2]], y3 = y[r[3]], y4 = y[r[4]], y5 = y[r[5]], y7 = y[r[7]];
-  const double z1 = z[r[1]], z2 = z[r[2]], z3 = z[r[3]], z4 = z[r[4]], z5 = z[r[5]], z7 = z[r[7]];
+// coordinates (the other components by cyclic exchange of x, y, z). The role
+// table is a template argument so that every index is a constant.
+template <int K>
+inline double fb_term(const double* y, const double* z) {
+  constexpr int r1 = kRole[K][1], r2 = kRole[K][2], r3 = kRole[K][3], r4 = kRole[K][4], r5 = kRole[K][5],
+                r7 = kRole[K][7];
+  const double y1 = y[r1], y2 = y[r2], y3 = y[r3], y4 = y[r4], y5 = y[r5], y7 = y[r7];
+  const double z1 = z[r1], z2 = z[r2], z3 = z[r3], z4 = z[r4], z5 = z[r5], z7 = z[r7];
   return (y1 * ((z5 - z2) - (z3 - z4)) + y2 * (z1 - z3) + y3 * ((z2 - z7) - (z4 - z1)) +
           y4 * ((z7 - z5) - (z1 - z3)) + y5 * (z4 - z1) + y7 * (z3 - z4)) *
          (1.0 / 12.0);
 }
 
+template <int K>
+inline void fb_node(const double* x, const double* y, const double* z, double* bx, double* by, double* bz) {
+  bx[K] = fb_term<K>(y, z);
+  by[K] = fb_term<K>(z, x);
+  bz[K] = fb_term<K>(x, y);
+}
+
 // Uniform-strain gradients b_a = dV/dx_a (b = the integral of grad N_a over
 // the element) and the exact volume of the trilinear hexahedron. Returns V.
 inline double gradients(const double* x, const double* y, const double* z, double* bx, double* by, double* bz) {
-  double v = 0;
-  for (int k = 0; k < 8; ++k) {
-    const int* r = kRole[k];
-    bx[k] = fb_term(y, z, r);
-    by[k] = fb_term(z, x, r);
-    bz[k] = fb_term(x, y, r);
-    v += x[k] * bx[k];
-  }
-  return v;  // V = sum_a x_a bx_a (V is homogeneous of degree one in the x coordinates)
+  fb_node<0>(x, y, z, bx, by, bz);
+  fb_node<1>(x, y, z, bx, by, bz);
+  fb_node<2>(x, y, z, bx, by, bz);
+  fb_node<3>(x, y, z, bx, by, bz);
+  fb_node<4>(x, y, z, bx, by, bz);
+  fb_node<5>(x, y, z, bx, by, bz);
+  fb_node<6>(x, y, z, bx, by, bz);
+  fb_node<7>(x, y, z, bx, by, bz);
+  double v = 0;  // V = sum_a x_a bx_a (V is homogeneous of degree one in the x coordinates)
+  for (int k = 0; k < 8; ++k) v += x[k] * bx[k];
+  return v;
 }
 
 // Hourglass base vectors h_alpha at the nodes: eta zeta, zeta xi, xi eta, xi eta zeta.

@@ -85,7 +85,7 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
                              const MaterialGroups& groups, Elements& el, const ElementState& cur,
                              ElementState& next, double t_new, double dt);
 
-// Stable step of every element (el.dt_elem) from the length and the
+// Stable step of every element from the length and the
 // longitudinal sound speed with the viscosity correction,
 //   dt_e = l / (Q + sqrt(Q^2 + c^2)),  Q = c_l c + c_q^2 l |tr D| (compression),
 // and the smallest, with its element (ties: lowest index).
@@ -93,7 +93,7 @@ struct StableDt {
   double dt = 0;            // smallest dt_e (no safety factor) [s]
   std::int64_t element = -1;  // element that sets it [index]
 };
-StableDt compute_stable_dt(const Params& prm, Elements& el, const ElementState& st);
+StableDt compute_stable_dt(const Params& prm, const Elements& el, const ElementState& st);
 
 // Sums over elements and nodes for the energy balance: kinetic (nodes.v),
 // internal (st.e), and this cycle's hourglass work (el.hg_power * dt_avg),

@@ -25,6 +25,12 @@ struct SolverSetup {
 // A material model from a library entry and the solver's options.
 MaterialModel make_material_model(const frag::Material& m, const Params& prm);
 
+// Wall time spent in each phase (seconds, accumulated over cycles).
+struct PhaseTimes {
+  double forces = 0, assemble = 0, nodes = 0, kinematics = 0, materials = 0, dt = 0, energy = 0;
+  double total() const { return forces + assemble + nodes + kinematics + materials + dt + energy; }
+};
+
 class Simulation {
  public:
   Simulation(const frag::Mesh& mesh, SolverSetup setup);
@@ -44,6 +50,8 @@ class Simulation {
   std::int64_t dt_element() const { return dt_elem_; }  // element that sets the next step
   int retries() const { return retries_; }        // cycles repeated with a smaller step so far
   const Energy& energy() const { return energy_; }
+  const PhaseTimes& phase_times() const { return times_; }
+  void reset_phase_times() { times_ = {}; }
 
   const Params& params() const { return setup_.params; }
   const Nodes& nodes() const { return nodes_; }
@@ -72,6 +80,7 @@ class Simulation {
   std::vector<std::array<double, 3>> part_velocity_;  // initial velocity of each part [m/s]
   std::vector<double> partial_;  // block partial sums (scratch, sized once)
   Energy energy_;
+  PhaseTimes times_;
   double t_ = 0;
   long long cycle_ = 0;
   double dt_prev_ = 0;           // step from t^(n-1) to t^n [s]

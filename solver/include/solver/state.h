@@ -83,9 +83,9 @@ struct ElementState {
   std::vector<double> c;            // longitudinal sound speed sqrt((K + 4G/3)/rho) [m/s]
   std::vector<double> len;          // characteristic length, volume over largest face area [m]
   std::vector<double> d;            // rate of deformation D at the mid-step, 6 per element [1/s]
-  std::vector<double> hg;           // hourglass generalised forces (stiffness form), 12 per element [N]
+  std::vector<double> hg;           // hourglass generalised forces, 12 per element, stiffness form only (else empty) [N]
   frag::mat::PointHistory hist;     // per-point material history (solver_materials: point_history.h)
-  void resize(std::size_t n);
+  void resize(std::size_t n, bool stiffness_hourglass);
 };
 
 // Constant element data, and the scratch arrays of a cycle (allocated once).
@@ -99,7 +99,6 @@ struct Elements {
   // Scratch, rewritten every cycle
   std::vector<double> fcorner;      // corner forces of each element, 24 per element (8 corners x 3) [N]
   std::vector<double> w;            // spin W at the mid-step, 3 per element (W_xy W_yz W_zx) [1/s]
-  std::vector<double> dt_elem;      // stable step of each element [s]
   std::vector<double> hg_power;     // hourglass power of each element [W]
   std::vector<double> release;      // chemical energy released in this cycle [J]
   std::vector<double> qwork;        // work of the artificial viscosity in this cycle [J]

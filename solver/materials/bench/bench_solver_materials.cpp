@@ -2,7 +2,7 @@
 // figures behind the solver's budget per element-cycle. Prints; asserts nothing.
 //   bench_solver_materials [points] [repeats]
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -41,17 +41,24 @@ frag::Material compb() {
   return m;
 }
 
-// Best of five timings of `repeats` calls (the machine is shared: the best is
-// the least disturbed), in ns per point.
+// Best of five timings of `repeats` calls, in ns per point. The clock is
+// this thread's CPU time (CLOCK_THREAD_CPUTIME_ID): on a shared machine the
+// time the thread waits for a core is left out; the best of five is the least
+// disturbed by cache contention.
+inline double cpu_ns() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e9 * double(ts.tv_sec) + double(ts.tv_nsec);
+}
+
 template <class F>
 double ns_per_point(std::size_t n, int repeats, F&& f) {
   f();  // warm
   double best = 1e300;
   for (int trial = 0; trial < 5; ++trial) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_ns();
     for (int r = 0; r < repeats; ++r) f();
-    const auto t1 = std::chrono::steady_clock::now();
-    best = std::min(best, std::chrono::duration<double, std::nano>(t1 - t0).count() / (double(n) * repeats));
+    best = std::min(best, (cpu_ns() - t0) / (double(n) * repeats));
   }
   return best;
 }
@@ -120,7 +127,7 @@ int main(int argc, char** argv) {
   double sink = 0;
   const double t_dt = ns_per_point(n, repeats, [&] { sink += stable_time_step(vp, sp.shear_modulus, rho, len, c2, trd); });
 
-  std::printf("bench_solver_materials: %zu points x %d repeats, best of 5, one thread\n", n, repeats);
+  std::printf("bench_solver_materials: %zu points x %d repeats, best of 5, thread CPU time, one thread\n", n, repeats);
   std::printf("  update_deviatoric_stress (JC, all points plastic) : %7.1f ns/point, %.2f return iterations/point\n",
               t_dev, iters);
  std::printf("  update_deviatoric_stress (elastic, no yield)       : %7.1f ns/point (rotation, trial, work)\n", t_el);

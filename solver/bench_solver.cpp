@@ -1,0 +1,156 @@
+// bench_solver: nanoseconds per element-cycle of the solver's cycle, on 1 and
+// 2 threads, and peak memory per element.
+//
+// Mesh: the Test 2 mesh is not available yet (the mesher is being written), so
+// a structured box stands in: an iron slab (Johnson-Cook strength, Mie-
+// Gruneisen) on a Composition B layer (JWL, programmed burn) lit on its axis.
+// Cycles are timed after the detonation has swept the charge and the iron
+// yields (the state is advanced first, then timed in rounds).
+//
+//   bench_solver [cells_x=48] [cells_z=48] [cycles per round=20]
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "frag/materials.h"
+#include "frag/mesh.h"
+#include "solver/simulation.h"
+
+using namespace frag::solver;
+
+namespace {
+
+long peak_rss_kb() {
+  std::ifstream f("/proc/self/status");
+  std::string k;
+  long v = 0;
+  while (f >> k) {
+    if (k == "VmHWM:") {
+      f >> v;
+      return v;
+    }
+  }
+  return 0;
+}
+
+frag::Mesh box(int n, int nz, double h, double charge_height) {
+  frag::Mesh m;
+  auto nid = [&](int i, int j, int k) { return (static_cast<long long>(k) * (n + 1) + j) * (n + 1) + i; };
+  for (int k = 0; k <= nz; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        m.x.insert(m.x.end(), {i * h, j * h, k * h});
+        m.node_id.push_back(nid(i, j, k));
+      }
+  const auto& lib = frag::MaterialLibrary::builtin();
+  const double rho[2] = {lib.get("armco_iron").density, lib.get("composition_b").density};
+  long long e = 0;
+  for (int k = 0; k < nz; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i, ++e) {
+        m.conn.insert(m.conn.end(), {nid(i, j, k), nid(i + 1, j, k), nid(i + 1, j + 1, k), nid(i, j + 1, k),
+                                     nid(i, j, k + 1), nid(i + 1, j, k + 1), nid(i + 1, j + 1, k + 1),
+                                     nid(i, j + 1, k + 1)});
+        m.elem_id.push_back(e);
+        const int mat = (k + 0.5) * h < charge_height ? 1 : 0;
+        m.material.push_back(mat);
+        m.part.push_back(mat);
+        m.volume.push_back(h * h * h);
+        m.mass.push_back(rho[mat] * h * h * h);
+      }
+  m.materials = {"armco_iron", "composition_b"};
+  m.parts.resize(2);
+  m.parts[0].name = "plate";
+  m.parts[1].name = "charge";
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int n = argc > 1 ? std::atoi(argv[1]) : 48;
+  const int nz = argc > 2 ? std::atoi(argv[2]) : 48;
+  const int cycles = argc > 3 ? std::atoi(argv[3]) : 20;
+  const double h = 1e-3;
+  const long rss0 = peak_rss_kb();
+  frag::Mesh mesh = box(n, nz, h, 0.4 * nz * h);
+  Params prm;
+  prm.initiation_point = {0.5 * n * h, 0.5 * n * h, 0.0};
+  SolverSetup su;
+  su.params = prm;
+  for (const auto& name : mesh.materials)
+    su.models.push_back(make_material_model(frag::MaterialLibrary::builtin().get(name), prm));
+  // Symmetry planes on the four sides and a rigid wall under the charge (a
+  // tamped slab): the free edges of a box tangle where the products turn round
+  // them or stream into vacuum, which the element-to-particle conversion of
+  // the fracture issue is there to handle.
+  for (int side = 0; side < 5; ++side) {
+    BoundaryCondition b;
+    const int axis = side / 2;  // side 4: the bottom face z = 0
+    const double val = side % 2 == 0 ? 0.0 : n * h;
+    b.name = "side" + std::to_string(side);
+    b.normal = {0, 0, 0};
+    b.normal[axis] = side % 2 == 0 ? -1.0 : 1.0;
+    for (std::size_t i = 0; i < mesh.num_nodes(); ++i)
+      if (std::abs(mesh.x[3 * i + axis] - val) < 1e-9) b.nodes.push_back(static_cast<std::int32_t>(i));
+    su.boundaries.push_back(b);
+  }
+  const std::size_t ne = mesh.num_elements();
+  const long rss_mesh = peak_rss_kb();
+  Simulation sim(mesh, su);
+  mesh = frag::Mesh{};  // the solver keeps its own copy of what it needs
+  const long rss_sim = peak_rss_kb();
+
+  // Advance until the charge has burnt and the plate yields.
+  const double t_swept = 0.4 * nz * h / 7980.0 * 1.3;
+  sim.run_to(t_swept);
+  double maxeps = 0;
+  for (double e : sim.state().hist.eps_p) maxeps = std::max(maxeps, e);
+  std::printf("bench_solver: box %d x %d x %d = %zu elements (%.0f%% Composition B), advanced to %.2f us "
+              "(%lld cycles), max eps_p %.3f\n",
+              n, n, nz, ne, 40.0, sim.time() * 1e6, sim.cycle(), maxeps);
+
+  auto round = [&](int threads) {
+    omp_set_num_threads(threads);
+    sim.reset_phase_times();
+    const double t0 = omp_get_wtime();
+    for (int c = 0; c < cycles; ++c) sim.step(1.0);
+    return (omp_get_wtime() - t0) / (static_cast<double>(cycles) * ne) * 1e9;
+  };
+  round(1);  // warm-up
+  std::vector<double> one, two;
+  PhaseTimes p1{}, p2{};
+  for (int r = 0; r < 5; ++r) {
+    one.push_back(round(1));
+    if (r == 0) p1 = sim.phase_times();
+  }
+  for (int r = 0; r < 5; ++r) {
+    two.push_back(round(2));
+    if (r == 0) p2 = sim.phase_times();
+  }
+  std::sort(one.begin(), one.end());
+  std::sort(two.begin(), two.end());
+  std::printf("1 thread : median %.0f ns, best %.0f ns per element-cycle (5 rounds of %d cycles)\n", one[2], one[0],
+              cycles);
+  std::printf("2 threads: median %.0f ns, best %.0f ns per element-cycle; speed-up best %.2f, median %.2f\n", two[2],
+              two[0], one[0] / two[0], one[2] / two[2]);
+  auto phases = [&](const char* label, const PhaseTimes& p) {
+    const double k = 1e9 / (static_cast<double>(cycles) * ne);
+    std::printf("  phases %s (ns/element-cycle): forces %.0f, assemble %.0f, nodes %.0f, kinematics %.0f, "
+                "materials %.0f, dt %.0f, energy %.0f\n",
+                label, p.forces * k, p.assemble * k, p.nodes * k, p.kinematics * k, p.materials * k, p.dt * k,
+                p.energy * k);
+  };
+  phases("1 thread ", p1);
+  phases("2 threads", p2);
+  std::printf("peak memory: %.0f bytes per element for the solver's state (%.0f with the input mesh; peak RSS %ld kB)\n",
+              1024.0 * (rss_sim - rss_mesh) / ne, 1024.0 * (rss_sim - rss0) / ne, peak_rss_kb());
+  std::printf("timings on a shared machine are noisy: compare medians, and rerun on an idle machine\n");
+  return 0;
+}
