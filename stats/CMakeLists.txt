@@ -3,6 +3,10 @@ add_library(stats_lib STATIC
   src/distribution.cpp
   src/fits.cpp
   src/spray.cpp
+  src/inputs.cpp
+  src/reference.cpp
+  src/analysis.cpp
+  src/write.cpp
 )
 target_include_directories(stats_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(stats_lib PUBLIC common PRIVATE subgrid_lib)

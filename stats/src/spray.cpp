@@ -85,12 +85,14 @@ VelocityByMass velocity_by_mass(const Population& p, std::span<const double> spe
   return out;
 }
 
-MassBalance mass_balance(double initial, const Population& fragments, const Population& particles, double lower) {
+MassBalance mass_balance(double initial, const Population& fragments, const Population& particles, double lower,
+                         double lumped) {
   MassBalance b;
   b.initial = initial;
   b.fragments = fragments.total_mass();
   b.particles = particles.total_mass();
-  b.recovered = b.fragments + b.particles;
+  b.lumped = lumped;
+  b.recovered = b.fragments + b.particles + b.lumped;
   for (const Population* p : {&fragments, &particles})
     for (std::size_t i = 0; i < p->size(); ++i)
       if (p->mass[i] >= lower) b.above_lower += p->mass[i] * p->weight[i];

@@ -38,11 +38,15 @@ struct MassBalance {
   double initial = 0;         // mass of the debris parts at the start [kg] (full cylinder)
   double fragments = 0;       // in fragments [kg]
   double particles = 0;       // in whole particles (or their sub-grid children) [kg]
-  double recovered = 0;       // fragments + particles [kg]
+  double lumped = 0;          // in fragments fragfind lumped into its small class [kg]
+  double recovered = 0;       // fragments + particles + lumped [kg]
   double above_lower = 0;     // recovered in pieces of at least the lower mass [kg]
   double ratio = 0;           // recovered / initial [-] (0 when initial unknown)
   double ratio_above_lower = 0;  // above_lower / initial [-]
 };
-MassBalance mass_balance(double initial, const Population& fragments, const Population& particles, double lower);
+// Lumped fragments are lighter than fragfind's lump limit: they count in
+// above_lower only when that limit is not above `lower` (then none is).
+MassBalance mass_balance(double initial, const Population& fragments, const Population& particles, double lower,
+                         double lumped = 0);
 
 }  // namespace frag::stats

@@ -1,0 +1,45 @@
+#pragma once
+// The runs stats reads: fragments.h5 (fragfind) or debris.h5 (subgrid),
+// through the readers that own those schemas (frag/fragments_file.h,
+// frag/debris_file.h), turned into the populations the figures count.
+#include <string>
+
+#include "frag/scene.h"
+#include "stats/distribution.h"
+
+namespace frag::stats {
+
+// One run, as the full cylinder (or as modelled, when full_cylinder is off).
+// Every population carries velocities (3 per piece).
+struct RunPieces {
+  std::string path;                // input file
+  std::string schema;              // "frag.fragments" or "frag.debris"
+  double time = 0;                 // output time of the run [s] (fragments files; 0 for debris)
+  Population fragments;            // Lagrangian fragments (mirrored)
+  Population particles;            // SPH particles as whole pieces (debris: split ones put back together)
+  Population subgrid;              // after sub-grid: fragments, whole particles and children (debris only)
+  bool has_subgrid = false;        // the input is a debris file
+  double initial_mass = 0;         // mass of the selected debris parts at the start, full cylinder [kg]; 0 unknown
+  double lumped_mass = 0;          // fragments lumped below lump_limit by fragfind (not in the populations) [kg]
+  double lump_limit = 0;           // [kg]; 0 = no lumping
+  double element_mass = 0;         // estimate of the element mass m_e [kg] (see [stats] element_mass)
+  std::string element_mass_source; // how it was estimated
+  MirrorSummary mirror;            // how the full-cylinder figures were made
+  std::string domain_note;         // e.g. plane strain: masses per metre
+  std::string subgrid_note;        // debris: the sub-grid parameters the result depends on (K_f above all)
+};
+
+// Reads one input (schema decides which reader), the scene giving the domain.
+// bad_input errors name the file and what was expected.
+RunPieces load_run(const std::string& path, const Scene& scene, bool full_cylinder);
+
+// Symmetry planes of a file -> mirroring geometry: planes with a normal
+// perpendicular to z are sector sides, normal to the axis axial; any other
+// orientation is a bad_input error naming the plane.
+struct PlaneInfo {
+  std::string name;
+  double normal[3];
+};
+MirrorGeometry mirror_geometry(const std::vector<PlaneInfo>& planes, const Scene& scene, const std::string& file);
+
+}  // namespace frag::stats
