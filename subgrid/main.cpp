@@ -31,9 +31,9 @@ void print_summary(const frag::DebrisFile& d, const std::string& out_path) {
   const auto& P = d.parameters;
   std::printf("subgrid: wrote %s\n", out_path.c_str());
   std::printf("  K_f = %.4g MPa m^1/2 (an assumption: the paper gives none), alpha(7) = %.6g, k = %.4g, rate = %s, "
-              "velocity = %s, seed = %lld\n",
+              "velocity = %s, seed = %lld (%s)\n",
               P.fracture_toughness / 1e6, P.grady_alpha, P.shape_factor, P.rate_measure.c_str(), P.velocity.c_str(),
-              P.seed);
+              P.seed, P.rng.c_str());
   if (F.exponent_source == "fitted")
     std::printf("  power law: alpha = %.4f +/- %.4f (b = %.4f), fitted to %lld of %lld fragments (>= %lld elements) "
                 "above m_lo = %.4g kg, KS distance %.4f\n",

@@ -82,6 +82,7 @@ void write_debris(const h5::File& f, const DebrisFile& d) {
   gp.set_attr("velocity", P.velocity);
   gp.set_attr("max_children", P.max_children);
   gp.set_attr("seed", P.seed);
+  gp.set_attr("rng", P.rng);
 
   const Debris& D = d.debris;
   const std::size_t n = D.size();
@@ -205,6 +206,7 @@ DebrisFile read_debris(const std::string& path) {
   P.velocity = gp.attr_string("velocity");
   P.max_children = gp.attr_int("max_children");
   P.seed = gp.attr_int("seed");
+  P.rng = gp.attr_string("rng");
 
   auto gd = f.open_group("debris");
   if (!gd.has("mass")) throw input_error(gd.where("mass") + ": missing");

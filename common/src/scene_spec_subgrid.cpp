@@ -37,6 +37,10 @@ SectionSpec spec_subgrid() {
                "cap on pieces per particle (count); above it the smallest are coarsened into one", false, {}},
               {"seed", KeyKind::integer, Dim::none, "",
                "seed of the per-particle random streams; absent: the scene's [scene] seed", true, {}},
+              {"rng", KeyKind::string, Dim::none, "\"taus2\"",
+               "GSL generator of the per-particle streams (each particle reseeds its own: taus2 seeds in ~0.1 us, "
+               "mt19937 in several us)",
+               false, {"taus2", "mt19937"}},
               {"velocity", KeyKind::string, Dim::none, "\"inherit\"",
                "children's velocities: inherit the parent's, or spread with the velocity gradient at conversion "
                "(energy from the recorded relative kinetic energy)",

@@ -111,6 +111,8 @@ Params resolve_params(const Section& section, long long scene_seed,
   const auto seed = integer("seed");
   p.split.seed = static_cast<std::uint64_t>(seed ? *seed : scene_seed);
   note("seed", std::to_string(seed ? *seed : scene_seed) + (seed ? "" : " (the scene's seed)"));
+  p.split.rng = parse_rng_kind(string("rng"), what("rng"));
+  note("rng", rng_kind_name(p.split.rng));
   p.split.velocity = parse_velocity_option(string("velocity"), what("velocity"));
   note("velocity", velocity_option_name(p.split.velocity));
 

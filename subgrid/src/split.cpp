@@ -35,8 +35,17 @@ VelocityOption parse_velocity_option(const std::string& name, const std::string&
   throw usage_error(what + ": unknown velocity option '" + name + "' (expected inherit or spread)");
 }
 
-std::uint32_t stream_seed(std::uint64_t seed, std::uint64_t index) {
-  const std::uint64_t h = splitmix64(splitmix64(seed) + index);
+const char* rng_kind_name(RngKind k) { return k == RngKind::taus2 ? "taus2" : "mt19937"; }
+
+RngKind parse_rng_kind(const std::string& name, const std::string& what) {
+  if (name == "taus2") return RngKind::taus2;
+  if (name == "mt19937") return RngKind::mt19937;
+  throw usage_error(what + ": unknown generator '" + name + "' (expected taus2 or mt19937)");
+}
+
+std::uint32_t stream_seed(std::uint64_t seed, std::uint64_t index, int which) {
+  const std::uint64_t base = which == 0 ? seed : seed ^ 0x9E3779B97F4A7C15ull;
+  const std::uint64_t h = splitmix64(splitmix64(base) + index);
   return static_cast<std::uint32_t>((h ^ (h >> 32)) & 0xffffffffull);
 }
 
@@ -61,34 +70,28 @@ ParentOut classify_parent(const ParentIn& p, const SplitParams& prm) {
   return r;
 }
 
-ParentOut split_parent(const ParentIn& p, const SplitParams& prm, std::int64_t index, std::int32_t material,
-                       gsl_rng* rng, SplitScratch& scratch, Debris& out) {
+ParentOut draw_children(const ParentIn& p, const SplitParams& prm, std::int64_t index, gsl_rng* rng,
+                        SplitScratch& scratch) {
   // 1. Decide whether to split.
   ParentOut r = classify_parent(p, prm);
-  if (r.status != ParticleStatus::split) {
-    push_whole(p, index, material, out);
-    return r;
-  }
+  std::vector<double>& pc = scratch.pieces;
+  pc.clear();
+  if (r.status != ParticleStatus::split) return r;
   const double M = p.mass;
-  auto whole = [&](ParticleStatus s) {
-    r.status = s;
-    r.pieces = 1;
-    push_whole(p, index, material, out);
-    return r;
-  };
   // 2. Bounds.
   TruncatedPowerLaw law{prm.exponent, median_lower_bound(prm.exponent, r.m0, M), M};
-  if (!(law.m_min > 0) || !(law.m_min < M)) return whole(ParticleStatus::whole_mean_mass);  // m0 underflows
+  if (!(law.m_min > 0) || !(law.m_min < M)) {  // m0 so small that m_min underflows
+    r.status = ParticleStatus::whole_mean_mass;
+    return r;
+  }
   r.m_min = law.m_min;
   r.m_max = law.m_max;
   gsl_rng_set(rng, stream_seed(prm.seed, static_cast<std::uint64_t>(index)));
 
   // 3. Draw until the next draw would exceed the mass left.
   const std::size_t cap = std::max<std::size_t>(prm.max_children, 1);
-  const std::size_t keep = cap - 1;                         // pieces kept when capped
+  const std::size_t keep = cap - 1;  // pieces kept when capped
   const std::size_t compress_at = std::max<std::size_t>(4 * cap, 4096);
-  std::vector<double>& pc = scratch.pieces;
-  pc.clear();
   bool capped = false;
   double left = M;
   std::size_t draws = 0;
@@ -99,12 +102,15 @@ ParentOut split_parent(const ParentIn& p, const SplitParams& prm, std::int64_t i
     }
     capped = true;
   };
+  // law.quantile(u) = m_min exp(-log1p(-u t) / beta), t = 1 - (m_min/m_max)^beta, constants hoisted
+  const double beta = prm.exponent - 1.0, inv_beta = 1.0 / beta;
+  const double t = -std::expm1(beta * std::log(law.m_min / law.m_max));
   for (;;) {
     if (draws >= prm.max_draws) {
       r.draw_limit = true;
       break;
     }
-    const double m = law.quantile(gsl_rng_uniform(rng));
+    const double m = std::clamp(law.m_min * std::exp(-std::log1p(-gsl_rng_uniform(rng) * t) * inv_beta), law.m_min, M);
     ++draws;
     if (m > left) break;
     pc.push_back(m);
@@ -132,17 +138,23 @@ ParentOut split_parent(const ParentIn& p, const SplitParams& prm, std::int64_t i
     const double scale = M / sum;
     for (double& m : pc) m = std::min(m * scale, M);
   }
-  const std::size_t n = pc.size();
-  r.pieces = n;
+  r.pieces = pc.size();
+  return r;
+}
 
-  // 5. Velocities (and positions).
-  std::array<double, 3> x = p.position, v = p.velocity;
+void place_children(const ParentIn& p, const SplitParams& prm, std::int64_t index, gsl_rng* rng,
+                    SplitScratch& scratch, ParentOut& r) {
+  const std::vector<double>& pc = scratch.pieces;
+  const std::size_t n = pc.size();
+  const double M = p.mass;
+  const auto& D = p.strain_rate;  // xx yy zz xy yz zx
   std::vector<double>& off = scratch.offsets;
   off.assign(3 * n, 0.0);
   double lambda = 0, T = 0;
   const double budget = std::max(0.0, std::min(p.relative_kinetic_energy, p.internal_energy));
   if (prm.velocity == VelocityOption::spread && n > 1 && budget > 0) {
     const double R = std::cbrt(3.0 * M / (4.0 * pi * p.density));
+    gsl_rng_set(rng, stream_seed(prm.seed, static_cast<std::uint64_t>(index), 1));
     double cm[3] = {0, 0, 0};
     for (std::size_t i = 0; i < n; ++i) {
       double d[3];
@@ -156,7 +168,6 @@ ParentOut split_parent(const ParentIn& p, const SplitParams& prm, std::int64_t i
     }
     for (std::size_t i = 0; i < n; ++i)
       for (int k = 0; k < 3; ++k) off[3 * i + k] -= cm[k] / M;
-    const auto& D = p.strain_rate;  // xx yy zz xy yz zx
     for (std::size_t i = 0; i < n; ++i) {
       const double* d = &off[3 * i];
       const double u0 = D[0] * d[0] + D[3] * d[1] + D[5] * d[2];
@@ -167,24 +178,39 @@ ParentOut split_parent(const ParentIn& p, const SplitParams& prm, std::int64_t i
     if (T > 0 && std::isfinite(T)) lambda = std::min(1.0, std::sqrt(budget / T));
   }
   r.spread_energy = lambda * lambda * T;
-  const double u_child_per_mass = (p.internal_energy - r.spread_energy) / M;
-  const auto& D = p.strain_rate;
+  const double u_per_mass = (p.internal_energy - r.spread_energy) / M;
+  scratch.x.resize(3 * n);
+  scratch.v.resize(3 * n);
+  scratch.e.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    double xi[3], vi[3];
+    double* xi = &scratch.x[3 * i];
+    double* vi = &scratch.v[3 * i];
     const double* d = &off[3 * i];
     if (lambda > 0) {
       const double u0 = D[0] * d[0] + D[3] * d[1] + D[5] * d[2];
       const double u1 = D[3] * d[0] + D[1] * d[1] + D[4] * d[2];
       const double u2 = D[5] * d[0] + D[4] * d[1] + D[2] * d[2];
-      vi[0] = v[0] + lambda * u0, vi[1] = v[1] + lambda * u1, vi[2] = v[2] + lambda * u2;
-      for (int k = 0; k < 3; ++k) xi[k] = x[k] + d[k];
+      vi[0] = p.velocity[0] + lambda * u0, vi[1] = p.velocity[1] + lambda * u1, vi[2] = p.velocity[2] + lambda * u2;
+      for (int k = 0; k < 3; ++k) xi[k] = p.position[k] + d[k];
     } else {
-      for (int k = 0; k < 3; ++k) xi[k] = x[k], vi[k] = v[k];
+      for (int k = 0; k < 3; ++k) xi[k] = p.position[k], vi[k] = p.velocity[k];
     }
     // 6. Internal energy in proportion to mass.
-    out.push(PieceKind::child, index, pc[i], xi, vi, u_child_per_mass * pc[i], nan, material);
+    scratch.e[i] = u_per_mass * pc[i];
   }
-  if (r.status != ParticleStatus::split_capped) r.status = ParticleStatus::split;
+}
+
+ParentOut split_parent(const ParentIn& p, const SplitParams& prm, std::int64_t index, std::int32_t material,
+                       gsl_rng* rng, SplitScratch& scratch, Debris& out) {
+  ParentOut r = draw_children(p, prm, index, rng, scratch);
+  if (r.status != ParticleStatus::split && r.status != ParticleStatus::split_capped) {
+    push_whole(p, index, material, out);
+    return r;
+  }
+  place_children(p, prm, index, rng, scratch, r);
+  for (std::size_t i = 0; i < scratch.pieces.size(); ++i)
+    out.push(PieceKind::child, index, scratch.pieces[i], &scratch.x[3 * i], &scratch.v[3 * i], scratch.e[i], nan,
+             material);
   return r;
 }
 

@@ -37,7 +37,7 @@ void check_len(std::size_t got, std::size_t want, const std::string& where, cons
 
 struct GslRng {
   gsl_rng* r;
-  GslRng() : r(gsl_rng_alloc(gsl_rng_mt19937)) {
+  explicit GslRng(const gsl_rng_type* t) : r(gsl_rng_alloc(t)) {
     if (!r) throw Error(ExitCode::internal, "gsl_rng_alloc failed");
   }
   ~GslRng() { gsl_rng_free(r); }
@@ -187,6 +187,7 @@ DebrisFile run_subgrid(const FragmentsIn& fr, const ParticlesIn& pa, const Mater
   P.velocity = velocity_option_name(prm.split.velocity);
   P.max_children = static_cast<long long>(prm.split.max_children);
   P.seed = static_cast<long long>(prm.split.seed);
+  P.rng = rng_kind_name(prm.split.rng);
 
   // 1. Classify every particle (rate, Grady size and mass, split or whole).
   std::vector<std::uint8_t> status(np);
@@ -243,27 +244,26 @@ DebrisFile run_subgrid(const FragmentsIn& fr, const ParticlesIn& pa, const Mater
   F.aspect_c1 = aspect.n ? aspect.c1 : nan;
   F.aspect_n = static_cast<long long>(aspect.n);
 
-  // 3. Split every particle, chunk by chunk; chunks are joined in order.
+  // 3. Split every particle in two passes over chunks of particles: the first
+  // draws the masses (kept per chunk) to count the rows; the second places the
+  // children (velocities, positions, energies) and writes every row in place.
+  // Rows: fragments first, then each particle's pieces in particle order.
   const std::size_t nchunks = (np + chunk - 1) / chunk;
-  std::vector<Debris> pieces(nchunks);
-  std::vector<Conservation> errs(nchunks);
-  std::vector<long long> draw_limits(nchunks, 0);
   auto& O = out.particles;
   O.resize(np);
-  std::vector<std::int64_t> local_first(np);
+  const gsl_rng_type* rng_type = prm.split.rng == RngKind::mt19937 ? gsl_rng_mt19937 : gsl_rng_taus2;
+  std::vector<std::vector<double>> chunk_masses(nchunks);
+  std::vector<long long> draw_limits(nchunks, 0);
 #pragma omp parallel
   {
-    GslRng rng;
+    GslRng rng(rng_type);
     SplitScratch scratch;
 #pragma omp for schedule(dynamic, 1)
-    for (std::size_t c = 0; c < nchunks; ++c) {
-      Debris& d = pieces[c];
-      const std::size_t b = c * chunk, e = std::min(np, b + chunk);
-      d.reserve(4 * (e - b));
-      for (std::size_t i = b; i < e; ++i) {
-        const ParentIn p = parent_at(pa, mat, prm, i);
-        const std::size_t row0 = d.size();
-        const ParentOut r = split_parent(p, prm.split, static_cast<std::int64_t>(i), pa.material[i], rng.r, scratch, d);
+    for (std::size_t c = 0; c < nchunks; ++c)
+      for (std::size_t i = c * chunk; i < std::min(np, (c + 1) * chunk); ++i) {
+        const ParentOut r =
+            draw_children(parent_at(pa, mat, prm, i), prm.split, static_cast<std::int64_t>(i), rng.r, scratch);
+        chunk_masses[c].insert(chunk_masses[c].end(), scratch.pieces.begin(), scratch.pieces.end());
         O.status[i] = static_cast<std::uint8_t>(r.status);
         O.stretching_rate[i] = r.rate;
         O.grady_size[i] = r.x0;
@@ -271,39 +271,80 @@ DebrisFile run_subgrid(const FragmentsIn& fr, const ParticlesIn& pa, const Mater
         O.m_min[i] = r.m_min;
         O.m_max[i] = r.m_max;
         O.piece_count[i] = static_cast<std::int64_t>(r.pieces);
-        O.spread_energy[i] = r.spread_energy;
-        local_first[i] = static_cast<std::int64_t>(row0);
         if (r.draw_limit) ++draw_limits[c];
-        parent_errors(p, d, row0, d.size(), errs[c]);
       }
-    }
   }
-
-  // 4. The debris table: fragments, then each particle's pieces in particle order.
   Debris& D = out.debris;
   std::size_t total = nf;
-  for (const Debris& d : pieces) total += d.size();
-  D.reserve(total);
-  for (std::size_t i = 0; i < nf; ++i)
-    D.push(PieceKind::fragment, static_cast<std::int64_t>(i), fr.mass[i], &fr.position[3 * i], &fr.velocity[3 * i],
-           fr.internal_energy.empty() ? nan : fr.internal_energy[i], fr.aspect_ratio.empty() ? nan : fr.aspect_ratio[i],
-           fr.material.empty() ? -1 : fr.material[i]);
-  std::vector<std::int64_t> chunk_offset(nchunks);
-  for (std::size_t c = 0; c < nchunks; ++c) {
-    chunk_offset[c] = static_cast<std::int64_t>(D.size());
-    D.append(pieces[c]);
-    pieces[c] = Debris{};
+  for (std::size_t i = 0; i < np; ++i) {
+    O.first_piece[i] = static_cast<std::int64_t>(total);
+    total += static_cast<std::size_t>(O.piece_count[i]);
   }
-  for (std::size_t i = 0; i < np; ++i) O.first_piece[i] = chunk_offset[i / chunk] + local_first[i];
-  for (std::size_t i = nf; i < D.size(); ++i) D.aspect_ratio[i] = aspect.evaluate(D.mass[i]);
+  D.kind.resize(total), D.source.resize(total), D.mass.resize(total), D.position.resize(3 * total);
+  D.velocity.resize(3 * total), D.internal_energy.resize(total), D.aspect_ratio.resize(total);
+  D.material.resize(total), D.symmetry_planes.assign(total, 0u);
+  for (std::size_t i = 0; i < nf; ++i) {
+    D.kind[i] = static_cast<std::uint8_t>(PieceKind::fragment);
+    D.source[i] = static_cast<std::int64_t>(i);
+    D.mass[i] = fr.mass[i];
+    for (int k = 0; k < 3; ++k) D.position[3 * i + k] = fr.position[3 * i + k], D.velocity[3 * i + k] = fr.velocity[3 * i + k];
+    D.internal_energy[i] = fr.internal_energy.empty() ? nan : fr.internal_energy[i];
+    D.aspect_ratio[i] = fr.aspect_ratio.empty() ? nan : fr.aspect_ratio[i];
+    D.material[i] = fr.material.empty() ? -1 : fr.material[i];
+  }
+  std::vector<Conservation> errs(nchunks);
+#pragma omp parallel
+  {
+    GslRng rng(rng_type);
+    SplitScratch scratch;
+#pragma omp for schedule(dynamic, 1)
+    for (std::size_t c = 0; c < nchunks; ++c) {
+      std::size_t at = 0;  // position in chunk_masses[c]
+      for (std::size_t i = c * chunk; i < std::min(np, (c + 1) * chunk); ++i) {
+        const ParentIn p = parent_at(pa, mat, prm, i);
+        const std::size_t row = static_cast<std::size_t>(O.first_piece[i]);
+        const std::size_t n = static_cast<std::size_t>(O.piece_count[i]);
+        const auto st = static_cast<ParticleStatus>(O.status[i]);
+        auto put = [&](std::size_t to, PieceKind kind, double m, const double* x, const double* v, double e) {
+          D.kind[to] = static_cast<std::uint8_t>(kind);
+          D.source[to] = static_cast<std::int64_t>(i);
+          D.mass[to] = m;
+          for (int k = 0; k < 3; ++k) D.position[3 * to + k] = x[k], D.velocity[3 * to + k] = v[k];
+          D.internal_energy[to] = e;
+          D.material[to] = pa.material[i];
+        };
+        if (st == ParticleStatus::split || st == ParticleStatus::split_capped) {
+          scratch.pieces.assign(chunk_masses[c].begin() + static_cast<std::ptrdiff_t>(at),
+                                chunk_masses[c].begin() + static_cast<std::ptrdiff_t>(at + n));
+          at += n;
+          ParentOut r;
+          r.pieces = n;
+          place_children(p, prm.split, static_cast<std::int64_t>(i), rng.r, scratch, r);
+          O.spread_energy[i] = r.spread_energy;
+          for (std::size_t k = 0; k < n; ++k)
+            put(row + k, PieceKind::child, scratch.pieces[k], &scratch.x[3 * k], &scratch.v[3 * k], scratch.e[k]);
+        } else {
+          O.spread_energy[i] = 0;
+          put(row, PieceKind::particle, p.mass, p.position.data(), p.velocity.data(), p.internal_energy);
+        }
+        parent_errors(p, D, row, row + n, errs[c]);
+      }
+      std::vector<double>().swap(chunk_masses[c]);
+    }
+  }
+  // 4. Aspect ratios of particles and children from the fragments' mass-aspect fit.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = nf; i < total; ++i) D.aspect_ratio[i] = aspect.evaluate(D.mass[i]);
 
   // 5. Counts and distributions.
   auto& N = out.counts;
   N.fragments = static_cast<long long>(nf);
   N.particles = static_cast<long long>(np);
   for (std::size_t i = 0; i < np; ++i) ++N.by_status[O.status[i]];
-  for (std::size_t i = nf; i < D.size(); ++i)
-    if (D.kind[i] == static_cast<std::uint8_t>(PieceKind::child)) ++N.children;
+  for (std::size_t i = 0; i < np; ++i)
+    if (O.status[i] == static_cast<std::uint8_t>(ParticleStatus::split) ||
+        O.status[i] == static_cast<std::uint8_t>(ParticleStatus::split_capped))
+      N.children += O.piece_count[i];
   for (long long v : draw_limits) N.draw_limit += v;
   out.rate_distribution = log_histogram(O.stretching_rate);
   out.grady_mass_distribution = log_histogram(O.grady_mass);

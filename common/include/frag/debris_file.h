@@ -71,8 +71,8 @@ struct Debris {
     kind.push_back(static_cast<std::uint8_t>(k));
     source.push_back(src);
     mass.push_back(m);
-    position.insert(position.end(), x, x + 3);
-    velocity.insert(velocity.end(), v, v + 3);
+    position.push_back(x[0]), position.push_back(x[1]), position.push_back(x[2]);
+    velocity.push_back(v[0]), velocity.push_back(v[1]), velocity.push_back(v[2]);
     internal_energy.push_back(e);
     aspect_ratio.push_back(aspect);
     material.push_back(mat);
@@ -172,6 +172,7 @@ struct DebrisParameters {
   std::string velocity;           // inherit | spread
   long long max_children = 0;     // cap on pieces per particle [count]
   long long seed = 0;             // seed of the per-particle random streams
+  std::string rng;                // their generator: taus2 | mt19937 (GSL)
 };
 
 // Everything in a debris file but the run record.

@@ -23,6 +23,14 @@ enum class VelocityOption {
 const char* velocity_option_name(VelocityOption v);
 VelocityOption parse_velocity_option(const std::string& name, const std::string& what);
 
+// The generator of the per-parent streams (GSL). A parent reseeds its stream,
+// so the cost of seeding counts: taus2 (L'Ecuyer's maximally equidistributed
+// combined Tausworthe, period 2^88) seeds in ~0.1 us; mt19937 (2.5 kB of
+// state) in several us, which is most of the time of a million-particle split.
+enum class RngKind { taus2, mt19937 };
+const char* rng_kind_name(RngKind k);
+RngKind parse_rng_kind(const std::string& name, const std::string& what);
+
 struct SplitParams {
   GradyParams grady;                                 // K_f, alpha of (7), shape factor
   RateMeasure rate_measure = RateMeasure::max_principal;
@@ -31,6 +39,7 @@ struct SplitParams {
   std::size_t max_draws = 10'000'000;                // draws per parent before the rest is coarsened [count]
   VelocityOption velocity = VelocityOption::inherit;
   std::uint64_t seed = 0;                            // scene seed; each parent has its own stream
+  RngKind rng = RngKind::taus2;                      // generator of the streams (used by run_subgrid)
 };
 
 // One parent particle.
@@ -59,19 +68,24 @@ struct ParentOut {
 
 // The per-parent stream seed: h = splitmix64(splitmix64(seed) + index), folded to
 // 32 bits as (h ^ (h >> 32)) & 0xffffffff because GSL's mt19937 uses only the low
-// 32 bits of its seed (and replaces 0 by 4357). The children of a parent thus
+// 32 bits of its seed (and replaces 0 by 4357; taus2 likewise uses 32 bits). The children of a parent thus
 // depend only on (seed, parent index, its data, the parameters): never on the
 // thread count or the order in which parents are processed.
-std::uint32_t stream_seed(std::uint64_t seed, std::uint64_t index);
+// `which` names the stream: 0 the children's masses, 1 their offsets (velocity
+// option spread), so either can be drawn without the other:
+// h = splitmix64(splitmix64(seed) + index) for which = 0, and
+// h = splitmix64(splitmix64(seed ^ 0x9E3779B97F4A7C15) + index) for which = 1.
+std::uint32_t stream_seed(std::uint64_t seed, std::uint64_t index, int which = 0);
 
 // Step 1 of split_parent alone: the rate, x0, m0 and whether the parent is split
 // (status split) or left whole (a whole_* status). No random numbers.
 ParentOut classify_parent(const ParentIn& p, const SplitParams& prm);
 
-// Reusable working memory (one per thread).
+// Reusable working memory (one per thread), and the children of the last parent.
 struct SplitScratch {
-  std::vector<double> pieces;
-  std::vector<double> offsets;
+  std::vector<double> pieces;   // children's masses [kg]
+  std::vector<double> offsets;  // their offsets from the parent, 3 each [m] (spread)
+  std::vector<double> x, v, e;  // their positions (3 each) [m], velocities (3 each) [m/s], internal energies [J]
 };
 
 // Splits one parent and appends its pieces to `out` (kind child with source =
@@ -93,7 +107,8 @@ struct SplitScratch {
 //     child is >= m_min and <= m_max; status split_capped. If max_draws is reached
 //     the mass not yet drawn joins the coarse child too (draw_limit).
 //  5. Velocities. inherit: every child has the parent's position and velocity.
-//     spread: child i gets an offset d_i drawn uniformly in the ball of the
+//     spread: child i gets an offset d_i drawn (from the parent's second stream,
+//     stream_seed(seed, index, 1)) uniformly in the ball of the
 //     parent's volume (radius (3 m / (4 pi rho))^(1/3)), shifted so that
 //     sum m_i d_i = 0; its position is x + d_i and its relative velocity
 //     u_i = lambda D d_i (D the strain-rate tensor at conversion; the spin is
@@ -107,5 +122,14 @@ struct SplitScratch {
 //  6. Internal energy: the parent's (less dE) shared in proportion to mass.
 ParentOut split_parent(const ParentIn& p, const SplitParams& prm, std::int64_t index, std::int32_t material,
                        gsl_rng* rng, SplitScratch& scratch, Debris& out);
+
+// split_parent in two parts, for callers that write the rows themselves:
+// steps 1-4 (the masses, into scratch.pieces; empty when left whole, see the
+// status), then steps 5-6 (scratch.x, v, e from scratch.pieces; the offsets
+// come from the parent's second stream, which place_children seeds itself).
+ParentOut draw_children(const ParentIn& p, const SplitParams& prm, std::int64_t index, gsl_rng* rng,
+                        SplitScratch& scratch);
+void place_children(const ParentIn& p, const SplitParams& prm, std::int64_t index, gsl_rng* rng,
+                    SplitScratch& scratch, ParentOut& r);
 
 }  // namespace frag::subgrid
