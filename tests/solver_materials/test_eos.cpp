@@ -252,6 +252,7 @@ TEST(EnergyUpdate, BatchEqualsPoint) {
     const EnergyStep r = update_energy_point(q, e0[i], p0[i], ro[i], rn[i], visc[i], w[i]);
     EXPECT_EQ(e[i], r.e);
     EXPECT_EQ(p[i], r.p);
+    EXPECT_EQ(c2[i], r.c2);
     EXPECT_EQ(c2[i], eos_sound_speed2(q, rn[i], r.e));
   }
 }

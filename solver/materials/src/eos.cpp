@@ -65,34 +65,21 @@ EosParams eos_params(const frag::Material& m) {
   return q;
 }
 
-namespace {
-template <class PressureFn, class SoundFn>
-void eos_loop(std::span<const double> rho, std::span<const double> e, std::span<const double> burn,
-              std::span<double> p, std::span<double> c2, PressureFn pf, SoundFn cf) {
-  const std::size_t n = rho.size();
-  const bool has_burn = !burn.empty();
-  for (std::size_t i = 0; i < n; ++i) {
-    p[i] = pf(rho[i], e[i], has_burn ? burn[i] : 1.0);
-    c2[i] = cf(rho[i], e[i]);
-  }
-}
-}  // namespace
-
 void evaluate_eos(const EosParams& q, std::span<const double> rho, std::span<const double> e,
                   std::span<const double> burn, std::span<double> p, std::span<double> c2) {
+  const std::size_t n = rho.size();
+  const bool has_burn = !burn.empty() && q.kind == frag::EosKind::jwl;
+  auto loop = [&](auto linear) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const EosLinear l = linear(rho[i]);
+      p[i] = eos_pressure_from(l, e[i], has_burn ? burn[i] : 1.0, q.p_min);
+      c2[i] = eos_sound_speed2_from(l, rho[i], e[i], q.c2_min);
+    }
+  };
   switch (q.kind) {
-    case frag::EosKind::mie_gruneisen:
-      eos_loop(rho, e, burn, p, c2, [&](double r, double x, double) { return mie_gruneisen_pressure(q, r, x); },
-               [&](double r, double x) { return mie_gruneisen_sound_speed2(q, r, x); });
-      break;
-    case frag::EosKind::jwl:
-      eos_loop(rho, e, burn, p, c2, [&](double r, double x, double F) { return jwl_pressure(q, r, x, F); },
-               [&](double r, double x) { return jwl_sound_speed2(q, r, x); });
-      break;
-    case frag::EosKind::ideal_gas:
-      eos_loop(rho, e, burn, p, c2, [&](double r, double x, double) { return ideal_gas_pressure(q, r, x); },
-               [&](double r, double x) { return ideal_gas_sound_speed2(q, r, x); });
-      break;
+    case frag::EosKind::mie_gruneisen: loop([&](double r) { return mie_gruneisen_linear(q, r); }); break;
+    case frag::EosKind::jwl: loop([&](double r) { return jwl_linear(q, r); }); break;
+    case frag::EosKind::ideal_gas: loop([&](double r) { return ideal_gas_linear(q, r); }); break;
   }
 }
 
@@ -106,7 +93,7 @@ void update_energy(const EosParams& q, std::span<double> e, std::span<double> p,
                                              has_burn ? burn[i] : 1.0);
     e[i] = r.e;
     p[i] = r.p;
-    c2[i] = eos_sound_speed2(q, rho_new[i], r.e);
+    c2[i] = r.c2;
   }
 }
 

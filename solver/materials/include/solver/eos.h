@@ -46,11 +46,25 @@ struct EosParams {
 // and the field when a value its EOS needs is missing or invalid.
 EosParams eos_params(const frag::Material& m);
 
-// Pressure as a + b e at fixed density.
+// Pressure as a + b e at fixed density, with the density derivatives of a
+// and b, from which the sound speed follows without another evaluation:
+//   c2 = dp/drho|_e + (p / rho^2) dp/de|_rho = da + db e + (a + b e) b / rho^2.
 struct EosLinear {
-  double a = 0;  // [Pa]
-  double b = 0;  // [Pa kg/J] = [kg/m^3]
+  double a = 0;   // [Pa]
+  double b = 0;   // dp/de at fixed density [Pa kg/J] = [kg/m^3]
+  double da = 0;  // da/drho [m^2/s^2]
+  double db = 0;  // db/drho [-]
 };
+
+// Pressure from (a, b) with the burn fraction F and the floor p_min [Pa].
+inline double eos_pressure_from(const EosLinear& l, double e, double F, double p_min) {
+  return std::max(F * l.a + F * l.b * e, p_min);
+}
+// Squared sound speed from (a, b) of the unscaled EOS, floored at c2_min [m^2/s^2].
+inline double eos_sound_speed2_from(const EosLinear& l, double rho, double e, double c2_min) {
+  const double p = l.a + l.b * e;
+  return std::max(c2_min, l.da + l.db * e + p * l.b / (rho * rho));  // this order maps a NaN to the floor
+}
 
 // --- Mie-Gruneisen, linear Us-up reference (as LS-DYNA's *EOS_GRUNEISEN with
 // S2 = S3 = a = 0, and Autodyn's "Shock" EOS) --------------------------------
@@ -61,38 +75,31 @@ struct EosLinear {
 //     Hugoniot, p_H = rho0 Us u_p and e_H = u_p^2 / 2).
 //   Expansion (eta < 0): p = rho0 c0^2 mu + Gamma0 rho0 e.
 //   Both branches give p = 0, dp/drho = c0^2 at rho0, e = 0.
-//   Tension cut-off: p >= p_min (the spall pressure).
-inline EosLinear mie_gruneisen_linear(const EosParams& q, double rho, double* da_drho = nullptr) {
+//   Tension cut-off: p >= p_min (the spall pressure). Sound speed floored at
+//   c2_min = (0.1 c0)^2 (deep tension, where c2 of the formula falls).
+inline EosLinear mie_gruneisen_linear(const EosParams& q, double rho) {
   const double eta = 1.0 - q.rho0 / rho;
   const double b = q.gamma0 * q.rho0;
-  if (eta < 0.0) {
-    if (da_drho) *da_drho = q.c0 * q.c0;
-    return {q.rho0 * q.c0 * q.c0 * (rho / q.rho0 - 1.0), b};
-  }
+  if (eta < 0.0) return {q.rho0 * q.c0 * q.c0 * (rho / q.rho0 - 1.0), b, q.c0 * q.c0, 0.0};
   const double ec = std::min(eta, q.eta_max);
   const double k = q.rho0 * q.c0 * q.c0;
   const double w = 1.0 - q.s * ec;
   const double pH0 = k * ec / (w * w);
-  const double dpH = k * (1.0 + q.s * ec) / (w * w * w);      // dp_H/deta
+  const double dpH = k * (1.0 + q.s * ec) / (w * w * w);  // dp_H/deta
   const double eH0 = pH0 * ec / (2.0 * q.rho0);
-  const double deH = (dpH * ec + pH0) / (2.0 * q.rho0);       // de_H/deta
-  const double x = eta - ec;                                  // > 0 only beyond eta_max
+  const double deH = (dpH * ec + pH0) / (2.0 * q.rho0);   // de_H/deta
+  const double x = eta - ec;                              // > 0 only beyond eta_max
   const double pH = pH0 + dpH * x, eH = eH0 + deH * x;
-  if (da_drho) *da_drho = (q.rho0 / (rho * rho)) * (dpH - b * deH);
-  return {pH - b * eH, b};
+  return {pH - b * eH, b, (q.rho0 / (rho * rho)) * (dpH - b * deH), 0.0};
 }
 
 inline double mie_gruneisen_pressure(const EosParams& q, double rho, double e) {
-  const EosLinear l = mie_gruneisen_linear(q, rho);
-  return std::max(l.a + l.b * e, q.p_min);
+  return eos_pressure_from(mie_gruneisen_linear(q, rho), e, 1.0, q.p_min);
 }
 
 // Squared bulk sound speed of Mie-Gruneisen [m^2/s^2] (p before the cut-off).
 inline double mie_gruneisen_sound_speed2(const EosParams& q, double rho, double e) {
-  double da = 0.0;
-  const EosLinear l = mie_gruneisen_linear(q, rho, &da);
-  const double p = l.a + l.b * e;
-  return std::max(da + p * l.b / (rho * rho), q.c2_min);
+  return eos_sound_speed2_from(mie_gruneisen_linear(q, rho), rho, e, q.c2_min);
 }
 
 // --- JWL, detonation products ------------------------------------------------
@@ -104,60 +111,49 @@ inline double mie_gruneisen_sound_speed2(const EosParams& q, double rho, double 
 //   Guard: P >= p_min = 0.
 inline EosLinear jwl_linear(const EosParams& q, double rho) {
   const double V = q.rho0 / rho;
-  const double a = q.A * (1.0 - q.omega / (q.R1 * V)) * std::exp(-q.R1 * V) +
-                   q.B * (1.0 - q.omega / (q.R2 * V)) * std::exp(-q.R2 * V);
-  return {a, q.omega * rho};
+  const double x1 = std::exp(-q.R1 * V), x2 = std::exp(-q.R2 * V);
+  const double u1 = q.omega / (q.R1 * V), u2 = q.omega / (q.R2 * V);
+  const double a = q.A * (1.0 - u1) * x1 + q.B * (1.0 - u2) * x2;
+  // da/dV = A x1 (w/(R1 V^2) - R1 + w/V) + B x2 (...); da/drho = -(V^2/rho0) da/dV.
+  const double dadV = q.A * x1 * (u1 / V - q.R1 + q.omega / V) + q.B * x2 * (u2 / V - q.R2 + q.omega / V);
+  return {a, q.omega * rho, -(V * V / q.rho0) * dadV, q.omega};
 }
 
 inline double jwl_pressure(const EosParams& q, double rho, double e, double F = 1.0) {
-  const EosLinear l = jwl_linear(q, rho);
-  return std::max(F * l.a + F * l.b * e, q.p_min);
+  return eos_pressure_from(jwl_linear(q, rho), e, F, q.p_min);
 }
 
 inline double jwl_sound_speed2(const EosParams& q, double rho, double e) {
-  const double V = q.rho0 / rho;
-  const double E = q.rho0 * e;
-  const double x1 = std::exp(-q.R1 * V), x2 = std::exp(-q.R2 * V);
-  const double p = q.A * (1.0 - q.omega / (q.R1 * V)) * x1 + q.B * (1.0 - q.omega / (q.R2 * V)) * x2 +
-                   q.omega * E / V;
-  const double dpdV = q.A * x1 * (q.omega / (q.R1 * V * V) - q.R1 + q.omega / V) +
-                      q.B * x2 * (q.omega / (q.R2 * V * V) - q.R2 + q.omega / V) - q.omega * E / (V * V);
-  return std::max(-(V * V / q.rho0) * dpdV + q.omega * p / rho, q.c2_min);
+  return eos_sound_speed2_from(jwl_linear(q, rho), rho, e, q.c2_min);
 }
 
 // --- Ideal gas: p = (gamma - 1) rho e; c2 = gamma p / rho; p >= p_min = 0 ----
-inline EosLinear ideal_gas_linear(const EosParams& q, double rho) { return {0.0, (q.gamma - 1.0) * rho}; }
+inline EosLinear ideal_gas_linear(const EosParams& q, double rho) {
+  return {0.0, (q.gamma - 1.0) * rho, 0.0, q.gamma - 1.0};
+}
 inline double ideal_gas_pressure(const EosParams& q, double rho, double e) {
-  return std::max((q.gamma - 1.0) * rho * e, q.p_min);
+  return eos_pressure_from(ideal_gas_linear(q, rho), e, 1.0, q.p_min);
 }
 inline double ideal_gas_sound_speed2(const EosParams& q, double rho, double e) {
-  return std::max(q.gamma * (q.gamma - 1.0) * e, q.c2_min);
+  return eos_sound_speed2_from(ideal_gas_linear(q, rho), rho, e, q.c2_min);
 }
 
 // --- Any kind (one switch per call; the batch functions switch once) ---------
-// F: burn fraction, used by JWL only.
-inline EosLinear eos_linear(const EosParams& q, double rho, double F = 1.0) {
+// Unscaled (F = 1): the burn fraction is applied by eos_pressure_from.
+inline EosLinear eos_linear(const EosParams& q, double rho) {
   switch (q.kind) {
     case frag::EosKind::mie_gruneisen: return mie_gruneisen_linear(q, rho);
-    case frag::EosKind::jwl: {
-      const EosLinear l = jwl_linear(q, rho);
-      return {F * l.a, F * l.b};
-    }
+    case frag::EosKind::jwl: return jwl_linear(q, rho);
     case frag::EosKind::ideal_gas: return ideal_gas_linear(q, rho);
   }
   return {};
 }
+// F: burn fraction, used by JWL only (1 for the others).
 inline double eos_pressure(const EosParams& q, double rho, double e, double F = 1.0) {
-  const EosLinear l = eos_linear(q, rho, F);
-  return std::max(l.a + l.b * e, q.p_min);
+  return eos_pressure_from(eos_linear(q, rho), e, q.kind == frag::EosKind::jwl ? F : 1.0, q.p_min);
 }
 inline double eos_sound_speed2(const EosParams& q, double rho, double e) {
-  switch (q.kind) {
-    case frag::EosKind::mie_gruneisen: return mie_gruneisen_sound_speed2(q, rho, e);
-    case frag::EosKind::jwl: return jwl_sound_speed2(q, rho, e);
-    case frag::EosKind::ideal_gas: return ideal_gas_sound_speed2(q, rho, e);
-  }
-  return 0.0;
+  return eos_sound_speed2_from(eos_linear(q, rho), rho, e, q.c2_min);
 }
 
 // Batch: p[i], c2[i] from rho[i], e[i] (and burn[i]; empty = 1).
@@ -179,28 +175,32 @@ void evaluate_eos(const EosParams& q, std::span<const double> rho, std::span<con
 // to.) If p_{n+1} falls below p_min, p_{n+1} = p_min and e_{n+1} = e* - p_min dv/2.
 // With |b dv/2| >= 1/2 (a step far too long) the explicit p(rho_{n+1}, e*) is used.
 struct EnergyStep {
-  double e = 0;  // e_{n+1} [J/kg]
-  double p = 0;  // p_{n+1} [Pa]
+  double e = 0;   // e_{n+1} [J/kg]
+  double p = 0;   // p_{n+1} [Pa]
+  double c2 = 0;  // squared bulk sound speed at (rho_{n+1}, e_{n+1}) [m^2/s^2]
 };
 inline EnergyStep update_energy_point(const EosParams& q, double e_n, double p_n, double rho_n, double rho_np1,
                                       double visc, double dev_work, double F = 1.0) {
   const double vn = 1.0 / rho_n, v1 = 1.0 / rho_np1;
   const double dv = v1 - vn;
   const double e_star = e_n + dev_work * 0.5 * (vn + v1) - (0.5 * p_n + visc) * dv;
-  const EosLinear l = eos_linear(q, rho_np1, F);
-  const double den = 1.0 + 0.5 * l.b * dv;
+  const EosLinear l = eos_linear(q, rho_np1);
+  const double f = q.kind == frag::EosKind::jwl ? F : 1.0;
+  const double a = f * l.a, b = f * l.b;  // p_{n+1} = a + b e_{n+1}
+  const double den = 1.0 + 0.5 * b * dv;
   EnergyStep r;
   if (den > 0.5) {
-    r.e = (e_star - 0.5 * l.a * dv) / den;
-    r.p = l.a + l.b * r.e;
+    r.e = (e_star - 0.5 * a * dv) / den;
+    r.p = a + b * r.e;
   } else {
     r.e = e_star;
-    r.p = l.a + l.b * e_star;
+    r.p = a + b * e_star;
   }
   if (r.p < q.p_min) {
     r.p = q.p_min;
     r.e = e_star - 0.5 * q.p_min * dv;
   }
+  r.c2 = eos_sound_speed2_from(l, rho_np1, r.e, q.c2_min);
   return r;
 }
 
