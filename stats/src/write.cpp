@@ -77,7 +77,7 @@ std::string cumulative_body(const Analysis& a, const StatsOptions& o) {
   const double sc = o.mass_scale();
   const std::string u = o.mass_unit;
   std::ostringstream s;
-  s << "set datafile separator comma\nset logscale xy\nset grid\nset key top right\nset samples 400\n";
+  s << "set datafile separator comma\nset logscale xy\nset grid\nset key top right\nset samples 1000\n";
   s << "set xlabel " << quote("mass m [" + u + "]") << "\nset ylabel \"N(>=m): pieces of mass m or more\"\n";
   const bool full = a.runs[0].pieces.mirror.copies > 1;
   s << "set title " << quote(std::string("Cumulative number above mass") + (full ? " (full cylinder, mirrored)" : "")) << "\n";
@@ -88,6 +88,30 @@ std::string cumulative_body(const Analysis& a, const StatsOptions& o) {
     s << "set label 1 \"element mass\" at ME, graph 0.04 offset 0.5,0 textcolor \"gray40\"\n";
   }
   s << "LO = " << num(o.lower_mass * sc) << "\n";
+  // Axes: the data's range (and the element mass), whole decades; counts from 1/2.
+  double xlo = INFINITY, xhi = 0, yhi = 1;
+  for (const auto& r : a.runs)
+    for (int k = 0; k < n_populations; ++k)
+      if (r.pop[k].present && !r.pop[k].curve.mass.empty()) {
+        xlo = std::min(xlo, r.pop[k].curve.mass.back());
+        xhi = std::max(xhi, r.pop[k].curve.mass.front());
+        yhi = std::max(yhi, r.pop[k].curve.n_ge.back());
+      }
+  if (a.has_reference && !a.reference_curve.mass.empty()) {
+    xlo = std::min(xlo, a.reference_curve.mass.back());
+    xhi = std::max(xhi, a.reference_curve.mass.front());
+    yhi = std::max(yhi, a.reference_curve.n_ge.back());
+  }
+  if (r0.element_mass > 0) xlo = std::min(xlo, r0.element_mass / 2);
+  if (xhi > 0 && std::isfinite(xlo)) {
+    s << "set xrange [" << num(std::pow(10, std::floor(std::log10(xlo * sc)))) << ":"
+      << num(std::pow(10, std::ceil(std::log10(xhi * sc * 1.01)))) << "]\n";
+    s << "HI = " << num(xhi * sc) << "\n";
+  } else {
+    s << "HI = 1e300\n";
+  }
+  s << "set yrange [0.5:" << num(std::pow(10, std::ceil(std::log10(yhi * 1.5)))) << "]\n";
+  s << "set format x \"10^{%L}\"\nset format y \"10^{%L}\"\n";
   const int fk = final_population(r0);
   const PopulationResult& fp = r0.pop[fk];
   std::vector<std::string> items;
@@ -102,7 +126,8 @@ std::string cumulative_body(const Analysis& a, const StatsOptions& o) {
       items.push_back(quote(ef) + " using 1:2 with lines linewidth 2 linecolor " + quote(colors[k]) + " title " +
                       quote(std::string(population_title(k)) + " median of " + std::to_string(a.runs.size()) + " runs"));
     } else {
-      items.push_back(quote(file) + " using 2:($1==0?$3:1/0) with steps linewidth 2 linecolor " + quote(colors[k]) +
+      const char* width[n_populations] = {"4", "2.5", "1.5"};  // later stages drawn thinner, on top
+      items.push_back(quote(file) + " using 2:($1==0?$3:1/0) with steps linewidth " + width[k] + " linecolor " + quote(colors[k]) +
                       " title " + quote(population_title(k)));
     }
   }
@@ -111,14 +136,14 @@ std::string cumulative_body(const Analysis& a, const StatsOptions& o) {
                     quote(o.reference_label));
   if (fp.mott.ok) {
     s << "MU = " << num(fp.mott.mu * sc) << "\nN0 = " << num(fp.mott.n0) << "\n";
-    s << "mott(x) = x >= LO ? N0*exp(-sqrt(x/MU)) : 1/0\n";
+    s << "mott(x) = x >= LO && x <= HI ? N0*exp(-sqrt(x/MU)) : 1/0\n";
     char t[160];
     std::snprintf(t, sizeof t, "Mott fit, %s (mu = %.3g %s)", population_title(fk), fp.mott.mu * sc, u.c_str());
     items.push_back("mott(x) with lines dashtype 3 linewidth 2 linecolor \"#d62728\" title " + quote(t));
   }
   if (fp.power_law.ok) {
     s << "PB = " << num(fp.power_law.b) << "\nPN = " << num(fp.power_law.n_used) << "\n";
-    s << "plaw(x) = x >= LO ? PN*(x/LO)**(-PB) : 1/0\n";
+    s << "plaw(x) = x >= LO && x <= HI ? PN*(x/LO)**(-PB) : 1/0\n";
     char t[160];
     std::snprintf(t, sizeof t, "power law fit, %s (b = %.3g)", population_title(fk), fp.power_law.b);
     items.push_back("plaw(x) with lines dashtype 4 linewidth 2 linecolor \"#9467bd\" title " + quote(t));
@@ -131,7 +156,7 @@ std::string cumulative_body(const Analysis& a, const StatsOptions& o) {
 
 std::string top_body(const Analysis& a, const StatsOptions& o) {
   std::ostringstream s;
-  s << "set datafile separator comma\nset logscale y\nset grid\nset key top right\n";
+  s << "set datafile separator comma\nset logscale y\nset grid\nset key top right\nset format y \"10^{%L}\"\n";
   s << "set xlabel \"rank\"\nset ylabel " << quote("mass [" + o.mass_unit + "]") << "\n";
   s << "set title " << quote("Top " + std::to_string(o.top_n) + " fragments by mass") << "\n";
   std::vector<std::string> items;
@@ -164,7 +189,7 @@ std::string spray_body(const Analysis& a, const StatsOptions& o) {
 
 std::string velocity_body(const Analysis& a, const StatsOptions& o) {
   std::ostringstream s;
-  s << "set datafile separator comma\nset logscale x\nset grid\nset key top right\n";
+  s << "set datafile separator comma\nset logscale x\nset grid\nset key top right\nset format x \"10^{%L}\"\n";
   s << "set xlabel " << quote("mass [" + o.mass_unit + "]") << "\nset ylabel \"speed [m/s]\"\n";
   s << "set title \"Speed against mass (mean and range per bin), run 0\"\n";
   std::vector<std::string> items;
