@@ -84,29 +84,39 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
   // sigma_y(delta) and its derivative; rate* = delta / (dt eps0).
   // Powers and logarithms of the iterates: each evaluation starts from the
   // last one taken exactly (first e0^n above), and when the relative change x
-  // is below 2e-3 uses the binomial series of (1 + x)^n (truncation
-  // C(n,5) x^5 < 1e-15) and that of log1p (truncation x^6/6 < 1e-17): the
-  // Newton iterates after the first cost no transcendental.
+  // is below 0.02 uses the binomial series of (1 + x)^n to x^7 (truncation
+  // |C(n,8)| x^8 < 1e-15 for 0 < n <= 1) and that of log1p to x^7 (truncation
+  // x^8/8 < 4e-15, times C in the rate bracket): the Newton iterates after
+  // the first cost no transcendental, nor the first one once eps_p > 50 delta.
   const double inv_rate = 1.0 / (dt * p.ref_strain_rate);
   const double n = p.n;
-  const double c2 = (n - 1.0) / 2.0, c3 = (n - 2.0) / 3.0, c4 = (n - 3.0) / 4.0;
-  double base_e = e0, base_ep = ep0;  // last exact e and e^n
-  double base_d = -1.0, base_ln = 0.0;  // last exact delta and ln(delta / (dt eps0))
+  const double c2 = (n - 1.0) / 2.0, c3 = (n - 2.0) / 3.0, c4 = (n - 3.0) / 4.0, c5 = (n - 4.0) / 5.0,
+               c6 = (n - 5.0) / 6.0, c7 = (n - 6.0) / 7.0;
+  constexpr double kSeries = 0.02;
+  // (Reciprocals are kept so that an evaluation costs two divisions.)
+  double base_e = e0, base_ep = ep0, base_ie = e0 > 0.0 ? 1.0 / e0 : 0.0;  // last exact e, e^n, 1/e
+  double base_d = -1.0, base_ln = 0.0, base_id = 0.0;  // last exact delta, ln(delta / (dt eps0)), 1/delta
   auto pow_n = [&](double e) {
     if (base_e > 0.0) {
-      const double x = (e - base_e) / base_e;
-      if (std::abs(x) < 2e-3) return base_ep * (1.0 + n * x * (1.0 + c2 * x * (1.0 + c3 * x * (1.0 + c4 * x))));
+      const double x = (e - base_e) * base_ie;
+      if (std::abs(x) < kSeries)
+        return base_ep *
+               (1.0 + n * x * (1.0 + c2 * x * (1.0 + c3 * x * (1.0 + c4 * x * (1.0 + c5 * x * (1.0 + c6 * x * (1.0 + c7 * x)))))));
     }
     base_e = e;
+    base_ie = e > 0.0 ? 1.0 / e : 0.0;
     base_ep = e > 0.0 ? std::exp(n * std::log(e)) : 0.0;
     return base_ep;
   };
-  auto log_rate = [&](double delta) {  // ln rate* = ln(delta / (dt eps0))
+  auto log_rate = [&](double delta, double inv_delta) {  // ln rate* = ln(delta / (dt eps0))
     if (base_d > 0.0) {
-      const double y = (delta - base_d) / base_d;
-      if (std::abs(y) < 2e-3) return base_ln + y * (1.0 + y * (-0.5 + y * (1.0 / 3.0 + y * (-0.25 + y * 0.2))));
+      const double y = (delta - base_d) * base_id;
+      if (std::abs(y) < kSeries)
+        return base_ln +
+               y * (1.0 + y * (-1.0 / 2 + y * (1.0 / 3 + y * (-1.0 / 4 + y * (1.0 / 5 + y * (-1.0 / 6 + y / 7))))));
     }
     base_d = delta;
+    base_id = inv_delta;
     base_ln = std::log(delta * inv_rate);
     return base_ln;
   };
@@ -119,17 +129,21 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
     double rate = 1.0, drate = 0.0;
     if (p.rate_floor) {
       if (rs > 1.0) {
-        rate = 1.0 + p.C * log_rate(delta);
-        drate = p.C / delta;
+        const double id = 1.0 / delta;
+        rate = 1.0 + p.C * log_rate(delta, id);
+        drate = p.C * id;
       }
-    } else {
-      const double v = delta > 0.0 ? 1.0 + p.C * log_rate(delta) : 0.0;
+    } else if (delta > 0.0) {
+      const double id = 1.0 / delta;
+      const double v = 1.0 + p.C * log_rate(delta, id);
       if (v > 0.0) {
         rate = v;
-        drate = p.C / delta;
+        drate = p.C * id;
       } else {
         rate = 0.0;
       }
+    } else {
+      rate = 0.0;
     }
     dsig = theta * (dstrain * rate + strain * drate);
     return theta * strain * rate;
