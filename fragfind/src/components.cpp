@@ -65,47 +65,64 @@ Csr element_adjacency(ElementType type, std::span<const std::int64_t> conn, std:
   const Csr ne_of = node_elements(conn, npe, num_nodes);
 
   // Features (node tuples) whose sharing makes two elements adjacent.
-  std::vector<std::vector<int>> features;
+  int feat[12][4], fsize = 0, nfeat = 0;
+  auto add = [&](std::initializer_list<int> f) {
+    int k = 0;
+    for (int x : f) feat[nfeat][k++] = x;
+    fsize = k;
+    ++nfeat;
+  };
   if (c == Connectivity::node) {
-    for (int k = 0; k < npe; ++k) features.push_back({k});
+    for (int k = 0; k < npe; ++k) add({k});
   } else if (type == ElementType::quad4) {
-    for (auto& e : kQuadEdges) features.push_back({e[0], e[1]});
+    for (auto& e : kQuadEdges) add({e[0], e[1]});
   } else if (c == Connectivity::face) {
-    for (auto& f : kHexFaces) features.push_back({f[0], f[1], f[2], f[3]});
+    for (auto& f : kHexFaces) add({f[0], f[1], f[2], f[3]});
   } else {
-    for (auto& e : kHexEdges) features.push_back({e[0], e[1]});
+    for (auto& e : kHexEdges) add({e[0], e[1]});
   }
 
   // Per element: candidates are the elements of the feature's first node; a
-  // candidate that holds every node of the feature is a neighbour.
-  std::vector<std::vector<std::int64_t>> lists(ne);
-  Csr out;
-  out.offset.assign(ne + 1, 0);
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ei = 0; ei < static_cast<std::ptrdiff_t>(ne); ++ei) {
-    const auto e = static_cast<std::size_t>(ei);
+  // candidate that holds every node of the feature is a neighbour. Two passes
+  // (count, then fill) over the same candidates, with one scratch list per thread.
+  auto neighbours = [&](std::size_t e, std::vector<std::int64_t>& l) {
+    l.clear();
     const std::int64_t* en = conn.data() + e * npe;
-    auto& l = lists[e];
-    for (const auto& f : features) {
+    for (int fi = 0; fi < nfeat; ++fi) {
+      const int* f = feat[fi];
       for (std::int64_t cand : ne_of.row(static_cast<std::size_t>(en[f[0]]))) {
         if (cand == static_cast<std::int64_t>(e)) continue;
         const std::int64_t* cn = conn.data() + static_cast<std::size_t>(cand) * npe;
         bool all = true;
-        for (std::size_t k = 1; k < f.size() && all; ++k) all = contains(cn, npe, en[f[k]]);
+        for (int k = 1; k < fsize && all; ++k) all = contains(cn, npe, en[f[k]]);
         if (all) l.push_back(cand);
       }
     }
     std::sort(l.begin(), l.end());
     l.erase(std::unique(l.begin(), l.end()), l.end());
-    out.offset[e + 1] = static_cast<std::int64_t>(l.size());
+  };
+  Csr out;
+  out.offset.assign(ne + 1, 0);
+#pragma omp parallel
+  {
+    std::vector<std::int64_t> l;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t ei = 0; ei < static_cast<std::ptrdiff_t>(ne); ++ei) {
+      neighbours(static_cast<std::size_t>(ei), l);
+      out.offset[static_cast<std::size_t>(ei) + 1] = static_cast<std::int64_t>(l.size());
+    }
   }
   std::partial_sum(out.offset.begin(), out.offset.end(), out.offset.begin());
   out.items.resize(static_cast<std::size_t>(out.offset.back()));
-#pragma omp parallel for schedule(static)
-  for (std::ptrdiff_t ei = 0; ei < static_cast<std::ptrdiff_t>(ne); ++ei) {
-    const auto e = static_cast<std::size_t>(ei);
-    std::copy(lists[e].begin(), lists[e].end(), out.items.begin() + out.offset[e]);
-    std::vector<std::int64_t>().swap(lists[e]);
+#pragma omp parallel
+  {
+    std::vector<std::int64_t> l;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t ei = 0; ei < static_cast<std::ptrdiff_t>(ne); ++ei) {
+      const auto e = static_cast<std::size_t>(ei);
+      neighbours(e, l);
+      std::copy(l.begin(), l.end(), out.items.begin() + out.offset[e]);
+    }
   }
   return out;
 }

@@ -2,7 +2,6 @@
 // compile): the convex hull of a fragment's nodes and CGAL's optimal oriented
 // bounding box. Linked privately into fragfind_lib.
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Surface_mesh.h>
 #include <CGAL/convex_hull_3.h>
 #include <CGAL/optimal_bounding_box.h>
 
@@ -18,7 +17,6 @@ namespace frag::fragfind {
 namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
-using Mesh3 = CGAL::Surface_mesh<Point>;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 std::vector<Point> to_points(std::span<const double> pts) {
@@ -33,30 +31,29 @@ HullResult convex_hull(std::span<const double> pts) {
   HullResult r{kNaN, kNaN};
   auto p = to_points(pts);
   if (p.size() < 4) return r;
-  Mesh3 sm;
-  CGAL::convex_hull_3(p.begin(), p.end(), sm);
-  if (sm.number_of_faces() < 4 || !CGAL::is_closed(sm)) return r;  // flat or degenerate set
-  // Volume and area from the triangles (the hull's faces are triangles). The
-  // face order of CGAL's hull depends on memory addresses (it differs between
-  // threads), so the triangles are put in a canonical order before summing:
-  // each one's terms are computed from its vertices in sorted order, and the
-  // terms summed in ascending order. Volume about the lowest vertex.
-  std::vector<std::array<Point, 3>> tris;
-  tris.reserve(sm.number_of_faces());
-  Point o = sm.point(*sm.vertices().begin());
-  for (auto v : sm.vertices())
-    if (sm.point(v) < o) o = sm.point(v);
+  // Triangle soup output (cheaper than a Surface_mesh): hull vertices and
+  // triangles as index triples, outward oriented.
+  std::vector<Point> hv;
+  std::vector<std::array<std::size_t, 3>> tri;
+  CGAL::convex_hull_3(p.begin(), p.end(), hv, tri);
+  if (tri.size() < 4 || hv.size() < 4) return r;  // flat or degenerate set
+  // Volume and area from the triangles. CGAL's face order depends on memory
+  // addresses (it differs between threads), so the terms are made canonical
+  // before summing: each triangle rotated to start at its smallest vertex,
+  // and the terms summed in ascending order. Volume about the lowest vertex.
+  Point o = hv[0];
+  for (const auto& v : hv)
+    if (v < o) o = v;
   std::vector<double> areas, vols;
-  for (auto f : sm.faces()) {
-    auto h = sm.halfedge(f);
-    std::array<Point, 3> t = {sm.point(sm.target(h)), sm.point(sm.target(sm.next(h))),
-                              sm.point(sm.target(sm.next(sm.next(h))))};
-    // rotate so the smallest vertex is first (keeps the orientation)
+  areas.reserve(tri.size());
+  vols.reserve(tri.size());
+  for (const auto& t0 : tri) {
+    std::array<std::size_t, 3> t = t0;
     int m = 0;
     for (int i = 1; i < 3; ++i)
-      if (t[i] < t[m]) m = i;
+      if (hv[t[i]] < hv[t[m]]) m = i;
     std::rotate(t.begin(), t.begin() + m, t.end());
-    const Point &a = t[0], &b = t[1], &c = t[2];
+    const Point &a = hv[t[0]], &b = hv[t[1]], &c = hv[t[2]];
     const double ab[3] = {b.x() - a.x(), b.y() - a.y(), b.z() - a.z()};
     const double ac[3] = {c.x() - a.x(), c.y() - a.y(), c.z() - a.z()};
     const double n[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0]};

@@ -13,7 +13,8 @@ int main(int argc, char** argv) {
     app.add_option("run", o.input, "run file (run.h5, written by solver)")->required();
     frag::add_common_options(app, common);
     app.add_option("--time", o.times,
-                   "output time to process, e.g. \"20 us\" (repeat for several; default: the last snapshot)");
+                   "output time to process, e.g. \"20 us\" (repeat for several; default: the last snapshot)")
+        ->allow_extra_args(false);
     app.add_option("--connectivity", o.connectivity,
                    "what two elements of one fragment share: face, edge or node (default: scene, else face)")
         ->check(CLI::IsMember({"face", "edge", "node"}));
@@ -24,8 +25,10 @@ int main(int argc, char** argv) {
                    "lump fragments lighter than this mass (e.g. \"1 grain\") into one class");
     app.add_option("--obb", o.obb, "CGAL optimal oriented box: none, all or above:N (at least N elements)");
     app.add_option("--csv", o.csv, "also write the fragment table as CSV to this file");
-    app.add_option("--parts", o.parts, "debris selection: part names (default: the parts flagged debris)");
-    app.add_option("--materials", o.materials, "debris selection: material names");
+    app.add_option("--parts", o.parts, "debris selection: a part name (repeat for several; default: the parts flagged debris)")
+        ->allow_extra_args(false);
+    app.add_option("--materials", o.materials, "debris selection: a material name (repeat for several)")
+        ->allow_extra_args(false);
     app.add_flag("--no-hulls", o.no_hulls, "skip the convex hulls (volume, area, presented area are NaN)");
     frag::parse_command_line(app, argc, argv);
 

@@ -177,6 +177,26 @@ TEST(Driver, WritesFragmentsXdmfCsvAndTheChangesBetweenTimes) {
   EXPECT_TRUE(f.has("provenance"));
   EXPECT_TRUE(fs::exists(d / "fragments.xdmf"));
   EXPECT_NE(slurp(d / "fragments.xdmf").find("fragments.h5:/element_fragment"), std::string::npos);
+  // ParaView's view of it: meshio reads the XDMF file (grid, cells, the fragment field).
+  if (std::system("/usr/bin/python3 -c 'import meshio' > /dev/null 2>&1") == 0) {
+    const std::string py = d / "check.py", res = d / "meshio.txt";
+    std::ofstream(py) << "import meshio, sys\n"
+                         "r = meshio.xdmf.TimeSeriesReader(sys.argv[1])\n"
+                         "pts, cells = r.read_points_cells()\n"
+                         "t, pd, cd = r.read_data(0)\n"
+                         "f = cd['fragment'][0]\n"
+                         "print(len(pts), len(cells[0].data), t, int(max(f)), int(min(f)))\n";
+    ASSERT_EQ(std::system(("/usr/bin/python3 " + py + " " + (d / "fragments.xdmf") + " > " + res).c_str()), 0);
+    std::istringstream in(slurp(res));
+    long long npts = 0, ncells = 0, fmax = 0, fmin = 0;
+    double t = 0;
+    in >> npts >> ncells >> t >> fmax >> fmin;
+    EXPECT_EQ(npts, 7 * 3 * 3);  // (6+1) x (2+1) x (2+1) nodes
+    EXPECT_EQ(ncells, 24);
+    EXPECT_EQ(t, 1e-5);
+    EXPECT_EQ(fmax, 2);   // three fragments
+    EXPECT_EQ(fmin, -1);  // and converted elements
+  }
   const auto csv = slurp(o.csv);
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 4);
   // The output exists: a second run without --force is refused, the file kept.
