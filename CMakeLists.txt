@@ -25,4 +25,8 @@ foreach(tool ${FRAG_TOOLS})
     add_subdirectory(${tool})
   endif()
 endforeach()
+# The solver's fracture kernels (Weibull factors, conversion) are a library of their own.
+if("solver" IN_LIST FRAG_TOOLS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/solver/fracture/CMakeLists.txt)
+  add_subdirectory(solver/fracture)
+endif()
 add_subdirectory(tests)

@@ -1,15 +1,32 @@
-// Keys of the scene's [fracture] section (owned by the solver's fracture part).
+// Keys of the scene's [fracture] section (the solver's fracture and conversion).
 #include "scene_spec_detail.h"
 
 namespace frag::detail {
 SectionSpec spec_fracture() {
-  return {"fracture", "Damage, Weibull variability of the fracture strain, element-to-particle conversion.", false,
+  return {"fracture",
+          "Johnson-Cook damage (4)-(5), Weibull variability of the fracture strain (6), and the criteria that "
+          "convert an element to an SPH particle (any enabled one suffices; 0 disables a criterion).",
+          false,
           {
               {"enabled", KeyKind::boolean, Dim::none, "false", "accumulate Johnson-Cook damage and convert failed elements"},
               {"weibull", KeyKind::boolean, Dim::none, "true", "multiply each element's fracture strain by a Weibull factor"},
               {"weibull_shape", KeyKind::number, Dim::none, "4.0", "Weibull shape k"},
               {"weibull_scale", KeyKind::number, Dim::none, "0.5", "Weibull scale lambda"},
-              {"weibull_cutoff", KeyKind::number, Dim::none, "0.55", "Weibull location (cut-off) f0; mean = f0 + lambda Gamma(1 + 1/k)"},
+              {"weibull_cutoff", KeyKind::number, Dim::none, "0.55",
+               "Weibull location (cut-off) f0; mean = f0 + lambda Gamma(1 + 1/k) (1.0032 with the defaults)"},
+              {"weibull_volume_scaling", KeyKind::boolean, Dim::none, "false",
+               "scale lambda by (V_ref/V)^(1/k) per element (weakest link), so refining the mesh keeps the strength"},
+              {"weibull_reference_volume", KeyKind::number, Dim::volume, "8.0e-9",
+               "V_ref of the volume scaling (a 2 mm cube, the paper's element)"},
+              {"convert_on_damage", KeyKind::boolean, Dim::none, "true", "convert when the damage D reaches 1"},
+              {"max_volume_ratio", KeyKind::number, Dim::none, "0.0", "convert when V/V0 rises above this (0: off)"},
+              {"min_volume_ratio", KeyKind::number, Dim::none, "0.0", "convert when V/V0 falls below this (0: off)"},
+              {"max_aspect_ratio", KeyKind::number, Dim::none, "0.0", "convert when the edge aspect ratio exceeds this (0: off)"},
+              {"min_scaled_jacobian", KeyKind::number, Dim::none, "0.0",
+               "skew: convert when the smallest scaled corner Jacobian falls below this (0: off)"},
+              {"min_time_step", KeyKind::number, Dim::time, "0.0", "convert when the element's stable time step falls below this (0: off)"},
+              {"failure_pressure", KeyKind::number, Dim::pressure, "0.0",
+               "convert when the pressure falls below minus this value, i.e. in tension (0: off)"},
           }};
 }
 }  // namespace frag::detail

@@ -1,0 +1,43 @@
+#pragma once
+// Weibull variability of the fracture strain (paper eq. (6)).
+//
+// Each element's Johnson-Cook fracture strain (4) is multiplied by a factor f
+// drawn from a three-parameter Weibull distribution
+//     F(f) = 1 - exp(-((f - f0) / lambda)^k),  f >= f0,
+// with shape k, scale lambda and cut-off (location) f0. Its mean is
+// f0 + lambda Gamma(1 + 1/k) and its variance lambda^2 (Gamma(1 + 2/k) - Gamma(1 + 1/k)^2).
+//
+// Weakest-link size effect (option): an element of volume V takes the scale
+// lambda (V_ref / V)^(1/k), so that the probability that a volume survives a
+// strain does not depend on how finely it is meshed (a volume V made of n
+// elements of V/n survives with the same probability as one element of V).
+//
+// Reproducibility: the factors are drawn with GSL's MT19937 seeded with the
+// scene's seed, one draw per element in increasing global element id, whatever
+// the order of the elements in memory and the thread count. A domain-decomposed
+// run draws the same sequence on every rank and keeps its own elements' draws
+// (1,000,000 draws take about 20 ms).
+#include <cstdint>
+#include <span>
+
+namespace frag::fracture {
+
+struct WeibullParams {
+  double shape = 4.0;        // k [-]
+  double scale = 0.5;        // lambda [-]
+  double cutoff = 0.55;      // f0 [-], the smallest factor
+  bool volume_scaling = false;
+  double reference_volume = 8e-9;  // V_ref [m^3] (a 2 mm cube, the paper's element)
+};
+
+double weibull_mean(const WeibullParams& p);      // f0 + lambda Gamma(1 + 1/k)
+double weibull_variance(const WeibullParams& p);  // lambda^2 (Gamma(1 + 2/k) - Gamma(1 + 1/k)^2)
+double weibull_cdf(const WeibullParams& p, double f, double volume = 0);  // F(f); volume used with volume_scaling
+
+// Fills factor[i] for the elements with global ids global_id[i] (any order) and
+// volumes volume[i] [m^3] (used with volume_scaling). Ids must be unique and
+// below max_id (the number of elements in the whole mesh).
+void weibull_factors(const WeibullParams& p, std::uint64_t seed, std::span<const std::int64_t> global_id,
+                     std::span<const double> volume, std::int64_t max_id, std::span<double> factor);
+
+}  // namespace frag::fracture
