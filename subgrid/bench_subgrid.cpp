@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,11 @@
 #include "subgrid/subgrid.h"
 
 namespace {
+double cpu_seconds() {  // CPU time of the whole process (all threads), immune to other jobs on the machine
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
 long peak_rss_kib() {
   std::ifstream f("/proc/self/status");
   std::string line;
@@ -67,14 +73,16 @@ int main(int argc, char** argv) {
   prm.split.rng = frag::subgrid::parse_rng_kind(gen, "generator");
   prm.split.velocity = frag::subgrid::parse_velocity_option(vel, "velocity");
   const long rss0 = peak_rss_kib();
+  const double c0s = cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   const frag::DebrisFile d = frag::subgrid::run_subgrid(fr, pa, mat, prm, "bench");
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double cpu = cpu_seconds() - c0s;
   long max_pieces = 0;
   for (auto n : d.particles.piece_count) max_pieces = std::max<long>(max_pieces, n);
-  std::printf("bench_subgrid: %zu particles, %d thread(s), %s, %s: %.3f s (%.0f ns per particle), %lld children "
-              "(max %ld per particle, %lld capped), fit alpha %.3f\n",
-              np, threads, gen.c_str(), vel.c_str(), s, 1e9 * s / np, d.counts.children, max_pieces,
+  std::printf("bench_subgrid: %zu particles, %d thread(s), %s, %s: %.3f s wall, %.3f s CPU (%.0f ns per particle), "
+              "%lld children (max %ld per particle, %lld capped), fit alpha %.3f\n",
+              np, threads, gen.c_str(), vel.c_str(), s, cpu, 1e9 * s / np, d.counts.children, max_pieces,
               d.counts.by_status[static_cast<int>(frag::ParticleStatus::split_capped)], d.fit.alpha);
   std::printf("bench_subgrid: peak memory %.1f MiB (%.1f MiB before the split: the input)\n", peak_rss_kib() / 1024.0,
               rss0 / 1024.0);

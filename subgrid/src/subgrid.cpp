@@ -3,7 +3,10 @@
 #include <gsl/gsl_rng.h>
 #include <omp.h>
 
+#include <sys/mman.h>
+
 #include <algorithm>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -16,6 +19,24 @@ namespace frag::subgrid {
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
 constexpr std::size_t chunk = 2048;  // particles per work unit (any thread count gives the same result)
+
+// Sizes a large output array. On Linux the memory is first marked for
+// transparent huge pages (MADV_HUGEPAGE) before it is touched: a million-particle
+// split writes ~1 GB, and with 4 kB pages the page faults cost more than the split.
+template <class T>
+void resize_large(std::vector<T>& v, std::size_t n, T value = T{}) {
+  v.clear();
+  v.reserve(n);
+#ifdef MADV_HUGEPAGE
+  const std::size_t bytes = n * sizeof(T);
+  if (bytes >= (std::size_t{8} << 20)) {
+    const std::uintptr_t page = 4096, a = reinterpret_cast<std::uintptr_t>(v.data());
+    const std::uintptr_t b = (a + page - 1) & ~(page - 1), e = (a + bytes) & ~(page - 1);
+    if (e > b) madvise(reinterpret_cast<void*>(b), e - b, MADV_HUGEPAGE);  // advice only: failure is harmless
+  }
+#endif
+  v.assign(n, value);
+}
 
 // Neumaier's compensated sum.
 struct Sum {
@@ -280,9 +301,9 @@ DebrisFile run_subgrid(const FragmentsIn& fr, const ParticlesIn& pa, const Mater
     O.first_piece[i] = static_cast<std::int64_t>(total);
     total += static_cast<std::size_t>(O.piece_count[i]);
   }
-  D.kind.resize(total), D.source.resize(total), D.mass.resize(total), D.position.resize(3 * total);
-  D.velocity.resize(3 * total), D.internal_energy.resize(total), D.aspect_ratio.resize(total);
-  D.material.resize(total), D.symmetry_planes.assign(total, 0u);
+  resize_large(D.kind, total), resize_large(D.source, total), resize_large(D.mass, total);
+  resize_large(D.position, 3 * total), resize_large(D.velocity, 3 * total), resize_large(D.internal_energy, total);
+  resize_large(D.aspect_ratio, total), resize_large(D.material, total), resize_large(D.symmetry_planes, total);
   for (std::size_t i = 0; i < nf; ++i) {
     D.kind[i] = static_cast<std::uint8_t>(PieceKind::fragment);
     D.source[i] = static_cast<std::int64_t>(i);
