@@ -15,3 +15,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(stats main.cpp)
   target_link_libraries(stats PRIVATE stats_lib CLI11::CLI11)
 endif()
+
+# Benchmark of the kernels on a large population (prints times).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_stats.cpp)
+  add_executable(bench_stats bench_stats.cpp)
+  target_link_libraries(bench_stats PRIVATE stats_lib)
+endif()
