@@ -152,9 +152,33 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
   // plastic increment (q_tr - sig0)/3G is an upper bound; without it q_tr/3G.
   double lo = 0.0, hi = (q_tr - sig0) / G3;
   // First guess: the increment at the previous step's plastic rate (steady
-  // flow converges in one or two iterations), else the upper bound.
+  // flow converges in one or two iterations). Without one (first yield), the
+  // hardening-linearised increment (q_tr - sig0) / (3G + H0), H0 = theta B n
+  // e0^(n-1), or for e0 = 0 the increment where the hardening alone takes up
+  // the overstress, ((q_tr - sig0) / (theta B))^(1/n); both capped by hi.
   double delta = rate_guess * dt;
-  if (!(delta > lo && delta < hi)) delta = hi;
+  if (!(delta > lo && delta < hi)) {
+    const double over = q_tr - sig0;
+    if (p.B <= 0.0)
+      delta = hi;
+    else if (e0 > 0.0)
+      delta = over / (G3 + theta * p.B * n * ep0 / e0);
+    else
+      delta = std::exp(std::log(over / (theta * p.B)) / n);
+    if (!(delta > lo && delta < hi)) delta = hi;
+  }
+  // Bisection when Newton leaves the bracket: geometric when the bracket spans
+  // more than a factor 4 (roots can be 1e-14 at first yield), and from lo = 0
+  // a factor 16 below hi.
+  auto bisect = [&]() {
+    if (lo <= 0.0) return hi / 16.0;
+    if (hi > 4.0 * lo) return std::sqrt(lo * hi);
+    return 0.5 * (lo + hi);
+  };
+  // With the rate floor, sigma_y has a kink at rate* = 1 (delta_k = dt eps0):
+  // an iterate that would cross it is put on it instead, so that the
+  // bracket then holds one smooth piece and Newton converges fast on it.
+  const double delta_k = p.rate_floor ? dt * p.ref_strain_rate : -1.0;
   double sig = 0.0, dsig = 0.0;
   const double tol = p.tolerance * q_tr;
   for (int it = 1; it <= p.max_iterations; ++it) {
@@ -167,9 +191,11 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
     else
       hi = delta;
     const double dg = -G3 - dsig;  // < 0
-    double next = std::isfinite(dg) ? delta - g / dg : 0.5 * (lo + hi);
-    if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
-    if (hi - lo <= 1e-15 * hi) {
+    double next = std::isfinite(dg) ? delta - g / dg : bisect();
+    if (!(next > lo && next < hi)) next = bisect();
+    if (lo < delta_k && delta_k < hi && (next - delta_k) * (delta - delta_k) < 0.0) next = delta_k;
+    // Converged in delta (the increment no longer changes to 1e-14): take it.
+    if (hi - lo <= 1e-15 * hi || std::abs(next - delta) <= 1e-14 * delta) {
       delta = next;
       sig = flow(delta, dsig);
       break;

@@ -1,0 +1,88 @@
+#pragma once
+// The solver tool's work between its command line and its files: the set-up
+// from a scene and a mesh, the output plan, snapshots, time histories,
+// checkpoints, and the run file (through frag/run_file.h) with its XDMF.
+//
+// Files of a run with output OUT (run.h5):
+//   OUT                       the run file, written at the end (temp + rename)
+//   OUT minus .h5 + ".xmf"    XDMF time series of the snapshots (ParaView)
+//   OUT.work/                 work folder while the run goes on, removed at the end:
+//     snapshot_<k>.h5           each snapshot as written (a small run file of its own, atomic)
+//     checkpoint.h5             the last checkpoint (atomic: a killed run leaves it readable)
+// --restart resumes from OUT.work/checkpoint.h5 and gives the same run file
+// as a run that was never stopped (the provenance's date and command line aside).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "frag/mesh.h"
+#include "frag/record.h"
+#include "frag/run_file.h"
+#include "frag/scene.h"
+#include "solver/simulation.h"
+
+namespace frag::solver {
+
+// Numerical parameters, materials and boundary conditions from the scene's
+// [solver] section, its materials (with overrides) and the mesh's node sets:
+// kinds symmetry and rigid_wall are symmetry planes; velocity node sets
+// (boundary_<i>) take the velocity of the scene's i-th [[boundary]].
+SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh);
+
+struct OutputPlan {
+  double end_time = 0;                 // [s]
+  std::vector<double> times;           // snapshot times, increasing, the end time last [s]
+  std::vector<std::string> fields;     // element fields of each snapshot (run_file.h names)
+  double checkpoint_interval = 0;      // [s], 0 = none
+  long long history_interval = 1;      // cycles between rows of the time histories
+};
+OutputPlan output_plan(const frag::Scene& scene);
+
+// A probe ring: the mesh's node set probe_<name>.
+struct ProbeRing {
+  std::string name;                    // node set name, "probe_<name>"
+  std::vector<std::int32_t> nodes;
+};
+std::vector<ProbeRing> probe_rings(const frag::Mesh& mesh);
+
+// Time histories, one row per recorded cycle (docs/formats.md, /history).
+class History {
+ public:
+  explicit History(std::vector<ProbeRing> probes);
+  void record(const Simulation& sim);
+  long long last_cycle() const { return last_cycle_; }
+  std::vector<frag::HistoryColumn> columns() const;
+  void restore(const std::vector<frag::HistoryColumn>& cols);  // from a checkpoint
+
+ private:
+  std::vector<ProbeRing> probes_;
+  std::vector<frag::HistoryColumn> cols_;
+  long long last_cycle_ = -1;
+};
+
+// The snapshot of the current state with the chosen element fields.
+frag::Snapshot make_snapshot(const Simulation& sim, const std::vector<std::string>& fields);
+
+struct RunOptions {
+  std::string input;                   // mesh.h5 (for messages and the output check)
+  std::string output;                  // run.h5
+  bool force = false;
+  bool restart = false;
+  bool quiet = false;
+  double stop_after = -1;              // test hook: stop (as if killed) after this simulated time [s]; < 0 never
+};
+
+struct RunSummary {
+  long long cycles = 0;
+  double time = 0;                     // [s]
+  std::size_t snapshots = 0;
+  double energy_error = 0;
+  double wall_seconds = 0;
+  bool stopped = false;                // stopped by stop_after (no output written)
+};
+
+// Runs the scene's solver stage on the mesh and writes the run file.
+RunSummary run(const frag::Mesh& mesh, const frag::Scene& scene, const frag::RunRecord& rec,
+               const RunOptions& opt);
+
+}  // namespace frag::solver

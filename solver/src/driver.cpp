@@ -1,0 +1,401 @@
+// The solver tool's work: set-up from the scene, the run loop with snapshots,
+// histories and checkpoints, and the run file. See solver/driver.h.
+#include "solver/driver.h"
+
+#include <hdf5.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+#include <map>
+
+#include "frag/error.h"
+#include "frag/h5.h"
+#include "frag/output.h"
+#include "frag/progress.h"
+#include "solver/tensor6.h"
+
+namespace fs = std::filesystem;
+
+namespace frag::solver {
+
+// ---------------------------------------------------------------------------
+SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
+  const frag::Section& s = scene.section("solver");
+  SolverSetup su;
+  Params& p = su.params;
+  p.end_time = s.number("end_time");
+  p.dt_factor = s.number("dt_factor");
+  p.dt_growth = s.number("dt_growth");
+  p.dt_floor = s.number("dt_floor");
+  p.max_retries = static_cast<int>(s.integer("max_retries"));
+  p.hourglass = s.number("hourglass");
+  p.hourglass_form = s.string("hourglass_form") == "stiffness" ? HourglassForm::stiffness : HourglassForm::viscous;
+  p.q_linear = s.number("q_linear");
+  p.q_quadratic = s.number("q_quadratic");
+  p.strength = s.boolean("strength");
+  p.heating = s.boolean("heating");
+  p.rate_floor = s.boolean("rate_floor");
+  p.initiation_point = scene.initiation_point();
+  p.initiation_time = s.number("initiation_time");
+  auto bad = [&](const std::string& key, const std::string& what) {
+    return input_error(s.where() + ", key " + key + ": " + what);
+  };
+  if (!(p.end_time > 0)) throw bad("end_time", "must be > 0");
+  if (!(p.dt_factor > 0 && p.dt_factor <= 1)) throw bad("dt_factor", "must lie in (0, 1]");
+  if (!(p.dt_growth >= 1)) throw bad("dt_growth", "must be >= 1");
+  if (p.max_retries < 0) throw bad("max_retries", "must be >= 0");
+  if (p.hourglass < 0) throw bad("hourglass", "must be >= 0");
+  if (p.q_linear < 0 || p.q_quadratic < 0) throw bad("q_linear/q_quadratic", "must be >= 0");
+
+  for (const auto& name : mesh.materials) {
+    if (!scene.materials().has(name))
+      throw input_error("mesh material '" + name + "' is not in the scene's materials library (" +
+                        scene.materials().source() + ")");
+    su.models.push_back(make_material_model(scene.materials().get(name), p));
+  }
+
+  for (const auto& ns : mesh.nodesets) {
+    BoundaryCondition b;
+    b.name = ns.name;
+    if (ns.kind == "symmetry" || ns.kind == "rigid_wall") {
+      b.kind = ns.kind == "symmetry" ? BcKind::symmetry : BcKind::rigid_wall;
+      b.normal = ns.normal;
+      const double n2 = b.normal[0] * b.normal[0] + b.normal[1] * b.normal[1] + b.normal[2] * b.normal[2];
+      if (!(n2 > 0.5 && n2 < 1.5))
+        throw input_error("mesh node set '" + ns.name + "' (kind " + ns.kind + ") has no unit normal");
+    } else if (ns.kind == "velocity") {
+      b.kind = BcKind::velocity;
+      // boundary_<i>: the scene's i-th [[boundary]] holds the velocity.
+      const auto& list = scene.boundaries();
+      std::size_t i = list.size();
+      if (ns.name.rfind("boundary_", 0) == 0) i = static_cast<std::size_t>(std::atoll(ns.name.c_str() + 9));
+      if (i >= list.size() || list[i].kind != "velocity")
+        throw input_error("mesh node set '" + ns.name + "' (kind velocity) matches no [[boundary]] of kind velocity in " +
+                          scene.source());
+      b.velocity = list[i].velocity;
+    } else {
+      continue;  // surface, probe, axis: no constraint
+    }
+    for (auto i : ns.nodes) b.nodes.push_back(static_cast<std::int32_t>(i));
+    su.boundaries.push_back(std::move(b));
+  }
+  return su;
+}
+
+OutputPlan output_plan(const frag::Scene& scene) {
+  const frag::Section& s = scene.section("solver");
+  OutputPlan o;
+  o.end_time = s.number("end_time");
+  for (double t : s.number_list("output_times")) {
+    if (!(t >= 0) || t > o.end_time)
+      throw input_error(s.where() + ", key output_times: " + std::to_string(t) + " s is not within [0, end_time]");
+    if (t < o.end_time) o.times.push_back(t);
+  }
+  std::sort(o.times.begin(), o.times.end());
+  o.times.erase(std::unique(o.times.begin(), o.times.end()), o.times.end());
+  o.times.push_back(o.end_time);
+  static const std::vector<std::string> known{"criterion",   "damage",        "fracture_factor", "density",
+                                              "pressure",    "von_mises",     "eps_p",           "eps_p_rate",
+                                              "temperature", "burn_fraction", "internal_energy", "strain_rate"};
+  for (const auto& f : s.string_list("output_fields")) {
+    if (std::find(known.begin(), known.end(), f) == known.end()) {
+      std::string all;
+      for (const auto& k : known) all += (all.empty() ? "" : ", ") + k;
+      throw input_error(s.where() + ", key output_fields: unknown field '" + f + "' (expected one of " + all + ")");
+    }
+    o.fields.push_back(f);
+  }
+  o.checkpoint_interval = s.number("checkpoint_interval");
+  o.history_interval = s.integer("history_interval");
+  if (o.history_interval < 1) throw input_error(s.where() + ", key history_interval: must be >= 1");
+  if (o.checkpoint_interval < 0) throw input_error(s.where() + ", key checkpoint_interval: must be >= 0");
+  return o;
+}
+
+std::vector<ProbeRing> probe_rings(const frag::Mesh& mesh) {
+  std::vector<ProbeRing> r;
+  for (const auto& ns : mesh.nodesets)
+    if (ns.kind == "probe") {
+      ProbeRing p;
+      p.name = ns.name;
+      for (auto i : ns.nodes) p.nodes.push_back(static_cast<std::int32_t>(i));
+      r.push_back(std::move(p));
+    }
+  return r;
+}
+
+// ---------------------------------------------------------------------------
+History::History(std::vector<ProbeRing> probes) : probes_(std::move(probes)) {
+  const std::pair<const char*, const char*> fixed[] = {
+      {"time", "s"},          {"dt", "s"},           {"cycle", "count"},         {"kinetic", "J"},
+      {"internal", "J"},      {"hourglass", "J"},    {"viscous_work", "J"},      {"released", "J"},
+      {"boundary_work", "J"}, {"particle_kinetic", "J"}, {"particle_internal", "J"}, {"energy_error", "1"}};
+  for (const auto& [n, u] : fixed) cols_.push_back({n, u, {}});
+  for (const auto& p : probes_) {
+    cols_.push_back({p.name + "_radius", "m", {}});
+    cols_.push_back({p.name + "_velocity", "m/s", {}});
+  }
+}
+
+void History::record(const Simulation& sim) {
+  const Energy& e = sim.energy();
+  const double row[] = {sim.time(),          sim.dt_last(),       static_cast<double>(sim.cycle()),
+                        e.kinetic,           e.internal,          e.hourglass,
+                        e.viscous_work,      e.released,          e.boundary_work,
+                        e.particle_kinetic,  e.particle_internal, e.error};
+  std::size_t c = 0;
+  for (double v : row) cols_[c++].values.push_back(v);
+  const auto& x = sim.nodes().x;
+  const auto& v = sim.nodes().v;
+  for (const auto& p : probes_) {
+    double r = 0, vr = 0;
+    for (auto i : p.nodes) {
+      const double px = x[3 * i], py = x[3 * i + 1];
+      const double ri = std::sqrt(px * px + py * py);
+      r += ri;
+      vr += ri > 0 ? (px * v[3 * i] + py * v[3 * i + 1]) / ri : 0.0;
+    }
+    const double n = p.nodes.empty() ? 1.0 : static_cast<double>(p.nodes.size());
+    cols_[c++].values.push_back(r / n);
+    cols_[c++].values.push_back(vr / n);
+  }
+  last_cycle_ = sim.cycle();
+}
+
+std::vector<frag::HistoryColumn> History::columns() const { return cols_; }
+
+void History::restore(const std::vector<frag::HistoryColumn>& cols) {
+  for (auto& mine : cols_) {
+    auto it = std::find_if(cols.begin(), cols.end(), [&](const auto& c) { return c.name == mine.name; });
+    if (it == cols.end()) throw input_error("checkpoint: time history column '" + mine.name + "' missing");
+    mine.values = it->values;
+  }
+  const auto& cyc = cols_[2].values;
+  last_cycle_ = cyc.empty() ? -1 : static_cast<long long>(cyc.back());
+}
+
+// ---------------------------------------------------------------------------
+frag::Snapshot make_snapshot(const Simulation& sim, const std::vector<std::string>& fields) {
+  frag::Snapshot s;
+  s.time = sim.time();
+  s.cycle = sim.cycle();
+  s.x = sim.nodes().x;
+  s.v = sim.nodes().v;  // v^(n+1/2), the velocity of the last half step
+  const std::size_t ne = sim.elements().size();
+  s.status.assign(ne, static_cast<std::uint8_t>(frag::ElementStatus::active));
+  const ElementState& st = sim.state();
+  for (const auto& f : fields) {
+    if (f == "criterion") s.criterion.assign(ne, 0);
+    if (f == "damage") s.damage = st.hist.damage;
+    if (f == "fracture_factor") s.fracture_factor = st.hist.fracture_factor;
+    if (f == "density") {
+      s.density.resize(ne);
+      for (std::size_t e = 0; e < ne; ++e) s.density[e] = sim.elements().mass[e] / st.vol[e];
+    }
+    if (f == "pressure") s.pressure = st.p;
+    if (f == "von_mises") {
+      s.von_mises.resize(ne);
+      for (std::size_t e = 0; e < ne; ++e) s.von_mises[e] = frag::mat::von_mises6(&st.s[6 * e]);
+    }
+    if (f == "eps_p") s.eps_p = st.hist.eps_p;
+    if (f == "eps_p_rate") s.eps_p_rate = st.hist.eps_p_rate;
+    if (f == "temperature") s.temperature = st.hist.temperature;
+    if (f == "burn_fraction") s.burn_fraction = st.hist.burn_fraction;
+    if (f == "internal_energy") s.internal_energy = st.e;
+    if (f == "strain_rate") s.strain_rate = st.d;
+  }
+  s.has_particles = true;  // none yet: an empty particles group (fracture issue)
+  return s;
+}
+
+// ---------------------------------------------------------------------------
+namespace {
+
+std::string snapshot_part(const std::string& work, std::size_t k) {
+  char b[32];
+  std::snprintf(b, sizeof b, "snapshot_%06zu.h5", k);
+  return (fs::path(work) / b).string();
+}
+
+std::string xdmf_path(const std::string& output) {
+  fs::path p(output);
+  if (p.extension() == ".h5") p.replace_extension(".xmf");
+  else p += ".xmf";
+  return p.string();
+}
+
+void write_checkpoint_file(const std::string& path, const Simulation& sim, const History& hist,
+                           std::size_t next_snapshot, double next_checkpoint, const std::string& input_sha) {
+  frag::AtomicOutput out(path, true);
+  {
+    auto f = frag::h5::File::create(out.temp_path());
+    f.set_schema("frag.solver_checkpoint", 1);
+    f.set_attr("next_snapshot", static_cast<long long>(next_snapshot));
+    f.set_attr("next_checkpoint", next_checkpoint);
+    f.set_attr("input_sha256", input_sha);
+    sim.write_checkpoint(f.create_group("checkpoint"));
+    frag::write_run_history(f, hist.columns());
+    f.flush();
+  }
+  out.commit();
+}
+
+void write_snapshot_part(const std::string& path, const frag::Mesh& mesh, const frag::Snapshot& s) {
+  frag::AtomicOutput out(path, true);
+  {
+    auto f = frag::h5::File::create(out.temp_path());
+    frag::write_run_header(f, mesh, nullptr);
+    frag::append_snapshot(f, s);
+  }
+  out.commit();
+}
+
+std::string xdmf_for(const std::string& h5_name, const frag::Mesh& mesh, const std::vector<frag::SnapshotInfo>& snaps,
+                     const std::vector<std::string>& fields) {
+  std::vector<frag::XdmfGrid> grids;
+  for (const auto& si : snaps) {
+    char k[32];
+    std::snprintf(k, sizeof k, "%06zu", si.index);
+    const std::string base = std::string("/snapshots/") + k;
+    frag::XdmfGrid g;
+    char name[64];
+    std::snprintf(name, sizeof name, "t = %.6g us", si.time * 1e6);
+    g.name = name;
+    g.time = si.time;
+    g.geometry_path = base + "/nodes/position";
+    g.topology_path = "/mesh/elements/connectivity";
+    g.num_nodes = mesh.num_nodes();
+    g.num_elements = mesh.num_elements();
+    g.type = frag::ElementType::hex8;
+    g.fields.push_back({"velocity", base + "/nodes/velocity", true, 3, "Float", 8});
+    g.fields.push_back({"part", "/mesh/elements/part", false, 1, "Int", 4});
+    g.fields.push_back({"status", base + "/elements/status", false, 1, "UChar", 1});
+    for (const auto& f : fields) {
+      if (f == "criterion") {
+        g.fields.push_back({f, base + "/elements/" + f, false, 1, "UChar", 1});
+        continue;
+      }
+      g.fields.push_back({f, base + "/elements/" + f, false, f == "strain_rate" ? 6u : 1u, "Float", 8});
+    }
+    grids.push_back(std::move(g));
+  }
+  return frag::xdmf_text(h5_name, grids);
+}
+
+}  // namespace
+
+RunSummary run(const frag::Mesh& mesh, const frag::Scene& scene, const frag::RunRecord& rec,
+               const RunOptions& opt) {
+  const double wall0 = omp_get_wtime();
+  const OutputPlan plan = output_plan(scene);
+  // 1. The output is checked now (exists without --force, is the input) so
+  //    that a long run does not end in a refusal.
+  frag::AtomicOutput out(opt.output, opt.force, {opt.input});
+  const std::string work = opt.output + ".work";
+  const std::string ckpt = (fs::path(work) / "checkpoint.h5").string();
+  const std::string input_sha = opt.input.empty() ? std::string() : frag::sha256_file(opt.input);
+
+  // 2. Set-up, or the state of the last checkpoint.
+  Simulation sim(mesh, setup_from_scene(scene, mesh));
+  History hist(probe_rings(mesh));
+  std::size_t next_snap = 0;
+  double next_ckpt = plan.checkpoint_interval > 0 ? plan.checkpoint_interval : std::numeric_limits<double>::infinity();
+  std::error_code ec;
+  if (opt.restart) {
+    if (!fs::exists(ckpt, ec))
+      throw input_error("--restart: no checkpoint '" + ckpt + "' (the scene's checkpoint_interval must be > 0)");
+    auto f = frag::h5::File::open_read(ckpt);
+    f.check_schema("frag.solver_checkpoint", 1);
+    if (f.attr_string("input_sha256") != input_sha)
+      throw input_error("--restart: checkpoint '" + ckpt + "' was made from another input than '" + opt.input + "'");
+    sim.read_checkpoint(f.open_group("checkpoint"));
+    hist.restore(frag::read_run_history(f));
+    next_snap = static_cast<std::size_t>(f.attr_int("next_snapshot"));
+    next_ckpt = f.attr_double("next_checkpoint");
+    for (std::size_t k = 0; k < next_snap; ++k)
+      if (!fs::exists(snapshot_part(work, k), ec))
+        throw input_error("--restart: snapshot '" + snapshot_part(work, k) + "' of the checkpoint is missing");
+    frag::info("solver: resumed from '" + ckpt + "' at t = " + std::to_string(sim.time() * 1e6) + " us, cycle " +
+               std::to_string(sim.cycle()));
+  } else {
+    if (fs::exists(work, ec)) {
+      if (!opt.force)
+        throw output_error("work folder '" + work + "' exists (an interrupted run?): use --restart to resume it "
+                           "or --force to start over");
+      fs::remove_all(work, ec);
+    }
+    fs::create_directories(work, ec);
+    if (ec) throw output_error("cannot create the work folder '" + work + "': " + ec.message());
+    hist.record(sim);
+    while (next_snap < plan.times.size() && plan.times[next_snap] <= sim.time()) {
+      write_snapshot_part(snapshot_part(work, next_snap), mesh, make_snapshot(sim, plan.fields));
+      ++next_snap;
+    }
+  }
+
+  // 3. The run.
+  RunSummary sum;
+  frag::Progress progress("solver", plan.end_time, opt.quiet);
+  while (sim.time() < plan.end_time) {
+    const double target = next_snap < plan.times.size() ? plan.times[next_snap] : plan.end_time;
+    sim.step(target);
+    if (sim.cycle() % plan.history_interval == 0) hist.record(sim);
+    while (next_snap < plan.times.size() && plan.times[next_snap] <= sim.time()) {
+      write_snapshot_part(snapshot_part(work, next_snap), mesh, make_snapshot(sim, plan.fields));
+      ++next_snap;
+    }
+    if (sim.time() >= next_ckpt && sim.time() < plan.end_time) {
+      while (next_ckpt <= sim.time()) next_ckpt += plan.checkpoint_interval;
+      write_checkpoint_file(ckpt, sim, hist, next_snap, next_ckpt, input_sha);
+    }
+    char note[96];
+    std::snprintf(note, sizeof note, "cycle %lld, dt %.3g ns, energy error %.2e", sim.cycle(), sim.dt_last() * 1e9,
+                  sim.energy().error);
+    progress.update(sim.time(), note);
+    if (opt.stop_after >= 0 && sim.time() >= opt.stop_after) {
+      sum.stopped = true;
+      sum.cycles = sim.cycle();
+      sum.time = sim.time();
+      return sum;  // as if killed: the work folder stays, the output is not written
+    }
+  }
+  if (hist.last_cycle() != sim.cycle()) hist.record(sim);
+  progress.finish();
+
+  // 4. The run file: header, the snapshots copied from their parts, histories.
+  std::vector<frag::SnapshotInfo> infos;
+  {
+    auto f = frag::h5::File::create(out.temp_path());
+    frag::write_run_header(f, mesh, &rec);
+    auto snaps = f.open_group("snapshots");
+    for (std::size_t k = 0; k < next_snap; ++k) {
+      auto part = frag::h5::File::open_read(snapshot_part(work, k));
+      char name[32];
+      std::snprintf(name, sizeof name, "%06zu", k);
+      if (H5Ocopy(part.id(), (std::string("/snapshots/000000")).c_str(), snaps.id(), name, H5P_DEFAULT,
+                  H5P_DEFAULT) < 0)
+        throw output_error("cannot copy snapshot " + std::to_string(k) + " from '" + snapshot_part(work, k) +
+                           "' into '" + out.temp_path() + "'");
+    }
+    snaps.set_attr("count", static_cast<long long>(next_snap));
+    frag::write_run_history(f, hist.columns());
+    infos = frag::list_snapshots(f);
+  }
+  out.commit();
+  frag::write_text_atomic(xdmf_path(opt.output),
+                          xdmf_for(fs::path(opt.output).filename().string(), mesh, infos, plan.fields));
+  fs::remove_all(work, ec);
+
+  sum.cycles = sim.cycle();
+  sum.time = sim.time();
+  sum.snapshots = next_snap;
+  sum.energy_error = sim.energy().error;
+  sum.wall_seconds = omp_get_wtime() - wall0;
+  return sum;
+}
+
+}  // namespace frag::solver
