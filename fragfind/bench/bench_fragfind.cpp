@@ -20,6 +20,7 @@
 #include <random>
 #include <string>
 
+#include "frag/progress.h"
 #include "frag/record.h"
 #include "frag/run_file.h"
 #include "fragfind/driver.h"
@@ -67,6 +68,7 @@ int main(int argc, char** argv) {
     }
   }
   omp_set_num_threads(threads);
+  frag::set_quiet(true);
   std::printf("bench_fragfind: %d^3 = %lld hexahedra, %d thread(s)\n", n, static_cast<long long>(n) * n * n, threads);
 
   // 1. The mesh and the snapshot.
@@ -218,10 +220,10 @@ int main(int argc, char** argv) {
       npts += nodes.size();
       optimal_box(pts);
     }
-    const double t = seconds_since(t0);
-    std::printf("  %-34s %8.3f s  (%zu fragments of %zu points: %.2f ms each; all %zu: ~%.1f s)\n",
-                "optimal oriented boxes (sample)", t, k, k ? npts / k : 0, 1e3 * t / std::max<std::size_t>(k, 1),
-                num.mass.size(), t / std::max<std::size_t>(k, 1) * num.mass.size());
+    const double t = seconds_since(t0), c = cpu_now() - c0;
+    std::printf("  %-34s %10.3f %10.3f  (%zu fragments of %zu points: %.2f ms cpu each; all %zu: ~%.0f s cpu)\n",
+                "optimal oriented boxes (sample)", t, c, k, k ? npts / k : 0, 1e3 * c / std::max<std::size_t>(k, 1),
+                num.mass.size(), c / std::max<std::size_t>(k, 1) * num.mass.size());
   }
   std::printf("  %-34s %8.1f MiB\n", "peak memory (ru_maxrss)", peak_mib());
 

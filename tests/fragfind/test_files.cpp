@@ -272,3 +272,57 @@ TEST(Driver, ProgramExitCodesAndNoOutputOnBadInput) {
     EXPECT_TRUE(n == "run.h5" || n == "broken.h5" || n == "wrong.h5" || n == "text.h5" || n == "err.txt") << n;
   }
 }
+
+TEST(Driver, TheSceneRecordedInTheRunOrGivenSetsTheParameters) {
+  TempDir d;
+  // The run records the default scene with a [fragfind] section added.
+  const std::string base = slurp(std::string(FRAG_SOURCE_DIR) + "/scenes/default.toml");
+  ASSERT_FALSE(base.empty());
+  RunRecord rec = test_record();
+  rec.scene_text = base + "\n[fragfind]\nconnectivity = \"node\"\nlump_below = \"1 g\"\n";
+  rec.scene_source = "default.toml + [fragfind]";
+  auto b = fragtest::make_block(2, 2, 2, 1e-3, 1e-3, 1e-3);
+  auto s = fragtest::rest_snapshot(b.mesh, 1e-5, 3);
+  for (std::size_t e = 0; e < s.status.size(); ++e) s.status[e] = 1;
+  s.status[static_cast<std::size_t>(b.elem(0, 0, 0))] = 0;  // two elements touching at a node
+  s.status[static_cast<std::size_t>(b.elem(1, 1, 1))] = 0;
+  const std::string run = d / "run.h5";
+  {
+    auto f = h5::File::create(run);
+    write_run_header(f, b.mesh, &rec);
+    append_snapshot(f, s);
+  }
+  fragfind::Options o;
+  o.input = run;
+  o.output = d / "a.h5";
+  ASSERT_EQ(fragfind::run_fragfind(o, test_record()), 0);
+  {
+    const auto r = read_fragments(h5::File::open_read(o.output));
+    EXPECT_EQ(r.connectivity, "node");
+    EXPECT_EQ(r.lumped.mass_limit, 1e-3);
+    EXPECT_EQ(r.fragments.size(), 0u);  // 2 elements of 7.85 mg: one fragment below 1 g, lumped
+    EXPECT_EQ(r.lumped.count, 1);
+    EXPECT_EQ(r.lumped.n_elements, 2);
+  }
+  // The command line overrides the scene.
+  o.output = d / "b.h5";
+  o.connectivity = "face";
+  o.lump_below = "0";
+  ASSERT_EQ(fragfind::run_fragfind(o, test_record()), 0);
+  {
+    const auto r = read_fragments(h5::File::open_read(o.output));
+    EXPECT_EQ(r.connectivity, "face");
+    EXPECT_EQ(r.fragments.size(), 2u);
+    // the output records the scene it was made from
+    auto pg = h5::File::open_read(o.output).open_group("provenance");
+    EXPECT_NE(pg.attr_string("scene_text").find("[fragfind]"), std::string::npos);
+  }
+  // A scene file given with --scene replaces the recorded one.
+  const std::string scene = d / "edge.toml";
+  std::ofstream(scene) << base << "\n[fragfind]\nconnectivity = \"edge\"\n";
+  o.output = d / "c.h5";
+  o.connectivity.clear();
+  o.scene = scene;
+  ASSERT_EQ(fragfind::run_fragfind(o, test_record()), 0);
+  EXPECT_EQ(read_fragments(h5::File::open_read(o.output)).connectivity, "edge");
+}
