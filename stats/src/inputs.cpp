@@ -6,6 +6,7 @@
 #include <bit>
 #include <cstdio>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include "frag/debris_file.h"
@@ -59,6 +60,8 @@ RunPieces from_fragments(const std::string& path, const Scene& scene, bool full)
   r.fragments = mirror_to_full(s.fragments.mass, full ? std::span<const std::uint32_t>(s.fragments.symmetry_planes)
                                                       : std::span<const std::uint32_t>(), g, &r.mirror);
   set_velocity(r.fragments, s.fragments.velocity);
+  r.fragment_planes = s.fragments.symmetry_planes;
+  r.fragment_presented_area = s.fragments.presented_area;
   r.particles = replicate_to_full(s.particles.mass, g);
   set_velocity(r.particles, s.particles.v);
   r.initial_mass = s.initial_debris_mass * g.copies();
@@ -114,6 +117,8 @@ RunPieces from_debris(const std::string& path, const Scene& scene, bool full) {
   r.fragments = mirror_to_full(fm, full ? std::span<const std::uint32_t>(fplanes) : std::span<const std::uint32_t>(), g,
                                &r.mirror);
   set_velocity(r.fragments, fv);
+  r.fragment_planes = fplanes;
+  r.fragment_presented_area.assign(fm.size(), std::numeric_limits<double>::quiet_NaN());
   r.particles = replicate_to_full(whole_m, g);
   set_velocity(r.particles, whole_v);
   r.subgrid = r.fragments;

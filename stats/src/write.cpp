@@ -193,6 +193,8 @@ std::string velocity_body(const Analysis& a, const StatsOptions& o) {
   s << "set xlabel " << quote("mass [" + o.mass_unit + "]") << "\nset ylabel \"speed [m/s]\"\n";
   s << "set title \"Speed against mass (mean and range per bin), run 0\"\n";
   std::vector<std::string> items;
+  items.push_back("\"fragments_table.csv\" using ($1==0?$2:1/0):5 with points pointtype 6 pointsize 0.4 linecolor \"gray60\" "
+                  "title \"each fragment\"");
   for (int k = 0; k < n_populations; ++k) {
     if (!a.runs[0].pop[k].present || a.runs[0].pop[k].velocity.number.empty()) continue;
     const std::string sel = "(strcol(1) eq " + quote(population_key(k)) + " && $2==0 ? sqrt($3*$4) : 1/0)";
@@ -336,6 +338,23 @@ std::string csv_velocity(const Analysis& a, const StatsOptions& o) {
           << num(v.mass_hi[j] * o.mass_scale()) << ',' << num(v.number[j]) << ',' << num(v.mean_speed[j]) << ','
           << num(v.min_speed[j]) << ',' << num(v.max_speed[j]) << '\n';
     }
+  return s.str();
+}
+
+std::string csv_fragment_table(const Analysis& a, const StatsOptions& o) {
+  std::ostringstream s;
+  s << "run,mass_" << o.mass_unit << ",weight,symmetry_planes,speed_m_per_s,polar_angle_deg,presented_area_m2\n";
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    const auto& R = a.runs[i].pieces;
+    const auto& p = R.fragments;
+    const bool v = p.velocity.size() == 3 * p.size();
+    const auto sp = v ? speeds(p.velocity) : std::vector<double>(p.size(), NAN);
+    const auto th = v ? polar_angles_deg(p.velocity) : std::vector<double>(p.size(), NAN);
+    for (std::size_t j = 0; j < p.size(); ++j)
+      s << i << ',' << num(p.mass[j] * o.mass_scale()) << ',' << num(p.weight[j]) << ','
+        << (j < R.fragment_planes.size() ? R.fragment_planes[j] : 0u) << ',' << num(sp[j]) << ',' << num(th[j]) << ','
+        << num(j < R.fragment_presented_area.size() ? R.fragment_presented_area[j] : NAN) << '\n';
+  }
   return s.str();
 }
 
@@ -492,7 +511,7 @@ std::vector<std::string> data_names(const Analysis& a) {
   for (int k = 0; k < n_populations; ++k)
     if (a.band_present[k]) n.push_back(std::string("ensemble_") + population_key(k) + ".csv");
   if (a.has_reference) n.push_back("reference.csv");
-  for (const char* f : {"top_n.csv", "fits.csv", "pileup.csv", "spray.csv", "velocity_mass.csv", "mass_balance.csv"})
+  for (const char* f : {"fragments_table.csv", "top_n.csv", "fits.csv", "pileup.csv", "spray.csv", "velocity_mass.csv", "mass_balance.csv"})
     n.push_back(f);
   if (a.has_reference) n.push_back("distances.csv");
   n.push_back("stats.h5");
@@ -586,6 +605,7 @@ void write_outputs(const std::string& dir, const Analysis& a, const StatsOptions
     put("distances.csv", csv_distances(a, o));
   }
   put("top_n.csv", csv_top(a, o));
+  put("fragments_table.csv", csv_fragment_table(a, o));
   put("fits.csv", csv_fits(a, o));
   put("pileup.csv", csv_pileup(a, o));
   put("spray.csv", csv_spray(a));

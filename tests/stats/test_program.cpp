@@ -234,7 +234,7 @@ TEST_F(StatsProgram, OneSectorRunGivesFullCylinderFilesAndPlots) {
   const ProgramResult r = run_stats(p("fragments.h5") + " -o " + p("out") + " --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   const fs::path out = dir / "out";
-  for (const char* f : {"cumulative_fragments.csv", "cumulative_with_particles.csv", "top_n.csv", "fits.csv", "pileup.csv",
+  for (const char* f : {"cumulative_fragments.csv", "cumulative_with_particles.csv", "fragments_table.csv", "top_n.csv", "fits.csv", "pileup.csv",
                         "spray.csv", "velocity_mass.csv", "mass_balance.csv", "stats.h5", "summary.txt", "cumulative.gp",
                         "cumulative.png", "cumulative.svg", "top_n.png", "top_n.svg", "spray.png", "spray.svg",
                         "velocity_mass.png", "velocity_mass.svg"})
@@ -257,7 +257,13 @@ TEST_F(StatsProgram, OneSectorRunGivesFullCylinderFilesAndPlots) {
   const std::string spray = expect_svg(out / "spray.svg");
   EXPECT_NE(spray.find("number"), std::string::npos);
   EXPECT_NE(spray.find("mass"), std::string::npos);
-  expect_svg(out / "velocity_mass.svg");
+  EXPECT_NE(expect_svg(out / "velocity_mass.svg").find("each fragment"), std::string::npos);
+  // the fragment table has one row per modelled fragment, weights as mirrored
+  const auto ft = CsvTable::load((out / "fragments_table.csv").string());
+  EXPECT_EQ(ft.rows.size(), syn.interior + syn.one_plane + syn.both);
+  double w = 0;
+  for (double x : ft.col("weight")) w += x;
+  EXPECT_EQ(w, full);
   // HDF5: schema and run record.
   auto f = frag::h5::File::open_read((out / "stats.h5").string());
   f.check_schema("frag.stats", 1);

@@ -2,7 +2,9 @@
 // The runs stats reads: fragments.h5 (fragfind) or debris.h5 (subgrid),
 // through the readers that own those schemas (frag/fragments_file.h,
 // frag/debris_file.h), turned into the populations the figures count.
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "frag/scene.h"
 #include "stats/distribution.h"
@@ -16,6 +18,8 @@ struct RunPieces {
   std::string schema;              // "frag.fragments" or "frag.debris"
   double time = 0;                 // output time of the run [s] (fragments files; 0 for debris)
   Population fragments;            // Lagrangian fragments (mirrored)
+  std::vector<std::uint32_t> fragment_planes;    // per fragment: symmetry-plane bits as in the file [flag]
+  std::vector<double> fragment_presented_area;   // per fragment: hull area / 4 of the modelled piece [m^2] (NaN unknown)
   Population particles;            // SPH particles as whole pieces (debris: split ones put back together)
   Population subgrid;              // after sub-grid: fragments, whole particles and children (debris only)
   bool has_subgrid = false;        // the input is a debris file
