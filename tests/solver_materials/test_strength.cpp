@@ -199,7 +199,7 @@ TEST(DeviatoricUpdate, RadialReturnLandsOnYieldSurface) {
   const StrengthParams p = iron(false);
   std::mt19937_64 gen(12345);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  int plastic = 0;
+  int plastic = 0, max_it = 0;
   for (int trial = 0; trial < 2000; ++trial) {
     double s[6], d[6], w[3];
     for (double& x : s) x = 100e6 * u(gen);
@@ -222,6 +222,11 @@ TEST(DeviatoricUpdate, RadialReturnLandsOnYieldSurface) {
     const double q = von_mises6(s), qtr = von_mises6(tr);
     if (eps > eps0) {
       ++plastic;
+      // The return converges well inside its iteration cap, from the guess the kernel had.
+      const ReturnResult rr = jc_radial_return(p, qtr, eps0, T0, dt, 1e3);
+      EXPECT_EQ(eps0 + rr.delta, eps);  // the kernel's own increment
+      EXPECT_LE(rr.iterations, 12);
+      max_it = std::max(max_it, rr.iterations);
       const double sy = jc_flow_stress(p, eps, er, T0);
       EXPECT_NEAR(q / sy, 1.0, 1e-13);
       EXPECT_NEAR(qtr - 3 * p.shear_modulus * (eps - eps0), sy, 2e-12 * qtr + 1e-12 * sy);
@@ -234,6 +239,7 @@ TEST(DeviatoricUpdate, RadialReturnLandsOnYieldSurface) {
   }
   EXPECT_GT(plastic, 200);
   EXPECT_LT(plastic, 1900);
+  std::printf("[measured] radial return: %d plastic of 2000 random states, at most %d iterations\n", plastic, max_it);
 }
 
 // Molten (T* = 1): the return takes the deviatoric stress to zero.

@@ -128,7 +128,7 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
     const double rs = delta * inv_rate;
     double rate = 1.0, drate = 0.0;
     if (p.rate_floor) {
-      if (rs > 1.0) {
+      if (rs >= 1.0) {  // at rate* = 1 the slope of the log side (the kink's right derivative)
         const double id = 1.0 / delta;
         rate = 1.0 + p.C * log_rate(delta, id);
         drate = p.C * id;
@@ -153,19 +153,26 @@ ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p
   double lo = 0.0, hi = (q_tr - sig0) / G3;
   // First guess: the increment at the previous step's plastic rate (steady
   // flow converges in one or two iterations). Without one (first yield), the
-  // hardening-linearised increment (q_tr - sig0) / (3G + H0), H0 = theta B n
-  // e0^(n-1), or for e0 = 0 the increment where the hardening alone takes up
-  // the overstress, ((q_tr - sig0) / (theta B))^(1/n); both capped by hi.
+  // smallest of three estimates, each of one term taking up the overstress
+  // q_tr - sig0 alone: elasticity, hi; hardening, (q_tr - sig0)/H0 with
+  // H0 = theta B n e0^(n-1) (for e0 = 0: ((q_tr - sig0)/(theta B))^(1/n));
+  // rate, delta_k exp((q_tr - sig_h)/(C sig_h)) with sig_h = theta (A + B e0^n)
+  // and delta_k = dt eps0 (rate* = 1).
   double delta = rate_guess * dt;
   if (!(delta > lo && delta < hi)) {
     const double over = q_tr - sig0;
-    if (p.B <= 0.0)
-      delta = hi;
-    else if (e0 > 0.0)
-      delta = over / (G3 + theta * p.B * n * ep0 / e0);
-    else
-      delta = std::exp(std::log(over / (theta * p.B)) / n);
-    if (!(delta > lo && delta < hi)) delta = hi;
+    delta = hi;
+    if (p.B > 0.0) {
+      const double dh = e0 > 0.0 ? over / (theta * p.B * n * ep0 / e0)
+                                 : std::exp(std::log(over / (theta * p.B)) / n);
+      if (dh > 0.0) delta = std::min(delta, dh);
+    }
+    if (p.C > 0.0) {
+      const double sig_h = theta * (p.A + p.B * ep0);
+      const double x = (q_tr - sig_h) / (p.C * sig_h);
+      if (x < 700.0) delta = std::min(delta, dt * p.ref_strain_rate * std::exp(x));
+    }
+    if (!(delta > lo && delta <= hi)) delta = hi;
   }
   // Bisection when Newton leaves the bracket: geometric when the bracket spans
   // more than a factor 4 (roots can be 1e-14 at first yield), and from lo = 0

@@ -117,8 +117,12 @@ void jc_flow_stress(const StrengthParams& p, std::span<const double> eps_p, std:
 //     upper end is q_tr/(3G)); iterated to |g| <= tolerance * q_tr. The first
 //     iterate is the previous step's rate times dt (pass the history's
 //     eps_p_rate in): steady flow converges in 2-3 evaluations, those after
-//     the first mostly without transcendentals (series, see strength.cpp);
-//     from a zero guess 3-9 (9 at low rates, where the log term is steep). Temperature is explicit: T_n in the return, heating added after.
+//     the first mostly without transcendentals (series, see strength.cpp).
+//     Without a guess (first yield) the start is the smallest of the
+//     increments that elasticity, hardening or the rate term alone would need
+//     to take up the overstress: 3-5 evaluations on average, at most 9 over
+//     10^5 random states. The kink of the rate floor at rate* = 1 is handled
+//     (iterates that would cross it are put on it). Temperature is explicit: T_n in the return, heating added after.
 //     s = s_tr sigma_y / q_tr, so sqrt(3/2 s:s) equals the flow stress of the
 //     updated history to round-off. At T* = 1 (molten) s = 0.
 //  5. dW_p = sigma_y delta; with heating T += beta dW_p / (rho c_p).
