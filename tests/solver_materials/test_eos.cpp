@@ -230,6 +230,29 @@ TEST(EnergyUpdate, IdealGasIsentropeSecondOrder) {
               std::log2(e1 / e2));
 }
 
+// The time-centred energy update of one step from rest is the Rankine-Hugoniot
+// energy jump e1 - e0 = (p0 + p1)(v0 - v1)/2: one step from the reference state
+// to the Hugoniot density lands on the Hugoniot pressure of validation.md, and
+// one step of the products from the unreacted state (V = 1, E0) to V_CJ lands
+// on P_CJ (the products' Hugoniot through the CJ point).
+TEST(EnergyUpdate, OneStepFromRestIsTheHugoniotJump) {
+  const EosParams q = eos_params(ref::armco_iron());
+  for (auto& row : *ref::data()["hugoniot"].as_array()) {
+    auto r = toml::node_view<const toml::node>(row);
+    const double up = ref::num(r["u_p"], "u_p"), us = q.c0 + q.s * up;
+    const EnergyStep s = update_energy_point(q, 0.0, 0.0, q.rho0, q.rho0 * us / (us - up), 0.0, 0.0);
+    EXPECT_NEAR(s.p / (ref::num(r["pressure_GPa"], "P") * 1e9), 1.0, ref::tol("hugoniot")) << "u_p " << up;
+    EXPECT_NEAR(s.e / (0.5 * up * up), 1.0, 1e-3);
+  }
+  const EosParams j = eos_params(ref::composition_b());
+  auto t = ref::data()["composition_b"];
+  const double V = ref::num(t["V_cj"], "V_cj"), Pcj = ref::num(t["P_cj_GPa"], "P") * 1e9;
+  const EnergyStep s = update_energy_point(j, j.E0 / j.rho0, 0.0, j.rho0, j.rho0 / V, 0.0, 0.0, 1.0);
+  EXPECT_NEAR(s.p / Pcj, 1.0, ref::tol("jwl_cj"));
+  EXPECT_NEAR(s.e * j.rho0 / ref::num(t["E_cj"], "E_cj"), 1.0, 1e-3);
+  std::printf("[measured] one-step jump: JWL from (V = 1, E0) to V_CJ gives P = %.3f GPa\n", s.p / 1e9);
+}
+
 TEST(EnergyUpdate, CutOffKeepsEnergyConsistent) {
   frag::Material m = ref::armco_iron();
   m.spall_pressure = -1e9;
