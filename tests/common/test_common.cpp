@@ -292,3 +292,26 @@ TEST(Scene, DocumentationMatchesTheDeclarations) {
   ss << f.rdbuf();
   EXPECT_EQ(ss.str(), scene_doc()) << "docs/scene.md is out of date: run 'mesher --scene-doc > docs/scene.md'";
 }
+
+TEST(H5, NoHandleOutlivesItsScopeOnErrorPaths) {
+  std::string p = tmpdir() + "/leak.h5";
+  {
+    auto f = h5::File::create(p);
+    f.set_schema("frag.mesh", 1);
+    f.write("v", std::vector<double>{1, 2}, "m");
+  }
+  for (int i = 0; i < 3; ++i) {
+    try {
+      auto f = h5::File::open_read(p);
+      auto g = f.open_group("/");
+      g.read<double>("v", {{-1, 3}, ""});  // wrong shape: throws with the dataset open
+    } catch (const Error&) {
+    }
+    try {
+      auto f = h5::File::open_read(p);
+      f.check_schema("frag.run", 1);
+    } catch (const Error&) {
+    }
+  }
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
+}
