@@ -43,12 +43,13 @@ int main(int argc, char** argv) {
     for (const auto& [k, v] : scene.section("stats").resolved()) rec.add_option(k, v);
     frag::info("stats: resolved options\n" + rec.options_text());
 
-    // 3. Read every input (and the reference data) before anything is written.
+    // 3. Read every input (and the reference data) before anything is written;
+    //    a fragments file with the debris file made from it is one run.
+    std::vector<std::string> input_notes;
+    const std::vector<std::string> run_paths = frag::stats::distinct_runs(inputs, &input_notes);
     std::vector<frag::stats::RunPieces> runs;
-    for (const auto& in : inputs) {
-      runs.push_back(frag::stats::load_run(in, scene, opt.full_cylinder));
-      rec.add_input(in);
-    }
+    for (const auto& in : run_paths) runs.push_back(frag::stats::load_run(in, scene, opt.full_cylinder));
+    for (const auto& in : inputs) rec.add_input(in);
     frag::stats::Population reference;
     if (!opt.reference_path.empty()) {
       reference = frag::stats::read_reference_csv(opt.reference_path);
@@ -56,8 +57,9 @@ int main(int argc, char** argv) {
     }
 
     // 4. Compute.
-    const frag::stats::Analysis a =
+    frag::stats::Analysis a =
         frag::stats::analyse(std::move(runs), opt, opt.reference_path.empty() ? nullptr : &reference);
+    a.notes.insert(a.notes.begin(), input_notes.begin(), input_notes.end());
 
     // 5. Write (every target checked first; each file renamed when complete).
     std::vector<std::string> all_inputs = inputs;

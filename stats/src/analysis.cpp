@@ -86,7 +86,12 @@ Analysis analyse(std::vector<RunPieces> runs, const StatsOptions& o, const Popul
     }
   }
   // Notes: how the full-cylinder figures were made, the element mass, the domain.
-  for (const auto& r : a.runs) {
+  for (std::size_t i = 0; i < a.runs.size(); ++i) {
+    const auto& r = a.runs[i];
+    if (i == 3) {  // one screen: the rest are in stats.h5
+      a.notes.push_back("(notes of " + std::to_string(a.runs.size() - 3) + " more runs: see stats.h5 /runs)");
+      break;
+    }
     const std::string pre = a.runs.size() > 1 ? r.path + ": " : "";
     a.notes.push_back(pre + r.pieces.mirror.how());
     if (!r.pieces.domain_note.empty()) a.notes.push_back(pre + r.pieces.domain_note);

@@ -13,6 +13,7 @@
 #include "frag/error.h"
 #include "frag/fragments_file.h"
 #include "frag/h5.h"
+#include "frag/record.h"
 
 namespace frag::stats {
 
@@ -173,6 +174,42 @@ MirrorGeometry mirror_geometry(const std::vector<PlaneInfo>& planes, const Scene
   if (std::popcount(g.sector_planes) > 2)
     throw input_error("file '" + file + "': more than two symmetry planes through the axis");
   return g;
+}
+
+std::vector<std::string> distinct_runs(const std::vector<std::string>& inputs, std::vector<std::string>* notes) {
+  // SHA-256 of the fragments files among the inputs
+  std::map<std::string, std::string> frag_sha;  // path -> digest
+  std::vector<std::string> schema(inputs.size());
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    const auto f = h5::File::open_read(inputs[i]);
+    schema[i] = f.has_attr("schema") ? f.attr_string("schema") : "";
+    if (schema[i] == fragments_schema) frag_sha[inputs[i]] = sha256_file(inputs[i]);
+  }
+  std::map<std::string, std::string> covered;  // fragments path -> debris path
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    if (schema[i] != debris_schema) continue;
+    const auto f = h5::File::open_read(inputs[i]);
+    if (!f.has("provenance/inputs")) continue;
+    const auto g = f.open_group("provenance/inputs");
+    for (const auto& c : g.children()) {
+      const auto in = g.open_group(c);
+      if (!in.has_attr("sha256")) continue;
+      const std::string sha = in.attr_string("sha256");
+      for (const auto& [path, d] : frag_sha)
+        if (d == sha) covered[path] = inputs[i];
+    }
+  }
+  std::vector<std::string> out;
+  for (const auto& in : inputs) {
+    const auto it = covered.find(in);
+    if (it == covered.end()) {
+      out.push_back(in);
+    } else if (notes) {
+      notes->push_back("'" + in + "' is the fragments file '" + it->second +
+                       "' was made from: counted once, through the debris file");
+    }
+  }
+  return out;
 }
 
 RunPieces load_run(const std::string& path, const Scene& scene, bool full_cylinder) {

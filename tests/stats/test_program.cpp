@@ -129,7 +129,8 @@ void write_fragments(const fs::path& p, const frag::FragmentSet& s, const std::s
 
 // A debris file from the set: fragments unchanged, every other particle split
 // into 8 children of masses in proportion 1:2:...:8 (all below m_e/4), the others whole.
-void write_debris_file(const fs::path& p, const frag::FragmentSet& s, const std::string& scene) {
+void write_debris_file(const fs::path& p, const frag::FragmentSet& s, const std::string& scene,
+                       const std::string& made_from = "") {
   frag::DebrisFile d;
   d.parameters.fracture_toughness = 100e6;
   d.parameters.grady_alpha = std::sqrt(12.0);
@@ -162,7 +163,9 @@ void write_debris_file(const fs::path& p, const frag::FragmentSet& s, const std:
   auto f = frag::h5::File::create(p.string());
   frag::write_debris(f, d);
   f.set_attr("initial_debris_mass", s.initial_debris_mass);
-  record(scene).write(f);
+  frag::RunRecord rec = record(scene);
+  if (!made_from.empty()) rec.add_input(made_from);
+  rec.write(f);
 }
 
 struct ProgramResult {
@@ -356,6 +359,17 @@ TEST_F(StatsProgram, DebrisFileAddsTheSubgridCurveAndLowersThePileUp) {
   const auto mb = CsvTable::load((out / "mass_balance.csv").string());
   EXPECT_NEAR(mb.col("recovered_over_initial")[0], 1 / 1.002, 1e-9);
   EXPECT_NE(r.out.find("K_f = 100 MPa"), std::string::npos) << r.out;
+}
+
+TEST_F(StatsProgram, FragmentsWithTheirDebrisFileAreOneRun) {
+  const frag::FragmentSet s = synthetic_set(31, 200, 100, nullptr);
+  write_fragments(p("fragments.h5"), s, scene_text());
+  write_debris_file(p("debris.h5"), s, scene_text(), p("fragments.h5"));
+  const ProgramResult r = run_stats(p("fragments.h5") + " " + p("debris.h5") + " -o " + p("out") + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "out" / "ensemble_fragments.csv")) << "one run, not an ensemble of two";
+  EXPECT_TRUE(fs::exists(dir / "out" / "cumulative_subgrid.csv"));
+  EXPECT_NE(r.out.find("counted once"), std::string::npos) << r.out;
 }
 
 TEST_F(StatsProgram, BadInputsGiveClearErrorsAndNoOutput) {

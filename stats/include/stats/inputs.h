@@ -37,6 +37,12 @@ struct RunPieces {
 // bad_input errors name the file and what was expected.
 RunPieces load_run(const std::string& path, const Scene& scene, bool full_cylinder);
 
+// Inputs that are one run each: a fragments file that a debris file among the
+// inputs was made from (its /provenance/inputs records the fragments file's
+// SHA-256) is dropped, since the debris file holds its fragments and
+// particles too. `notes` gets one line per input dropped.
+std::vector<std::string> distinct_runs(const std::vector<std::string>& inputs, std::vector<std::string>* notes);
+
 // Symmetry planes of a file -> mirroring geometry: planes with a normal
 // perpendicular to z are sector sides, normal to the axis axial; any other
 // orientation is a bad_input error naming the plane.
