@@ -271,7 +271,7 @@ std::size_t find_snapshot(const std::vector<SnapshotInfo>& list, double time, co
   std::size_t best = 0;
   for (std::size_t i = 1; i < list.size(); ++i)
     if (std::abs(list[i].time - time) < std::abs(list[best].time - time)) best = i;
-  const double tol = std::isfinite(gap) ? 1e-6 * gap : 1e-9 * std::max(std::abs(list[best].time), 1e-300);
+  const double tol = std::isfinite(gap) ? 1e-2 * gap : 1e-6 * std::max(std::abs(list[best].time), 1e-300);
   if (!(std::abs(list[best].time - time) <= tol)) {
     std::ostringstream os;
     os.precision(9);

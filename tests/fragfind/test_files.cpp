@@ -87,6 +87,8 @@ TEST(RunFile, RoundTripOfMeshSnapshotsAndParticles) {
   EXPECT_EQ(list[1].cycle, 250);
   EXPECT_EQ(find_snapshot(list, 1e-5 * (1 + 1e-9), path), 1u);
   EXPECT_EQ(find_snapshot(list, 0.0, path), 0u);
+  EXPECT_EQ(find_snapshot(list, 1.005e-5, path), 1u);  // within 1% of the spacing (10 us)
+  EXPECT_THROW(find_snapshot(list, 1.02e-5, path), Error);
   const auto s = read_snapshot(f, 1, m, {{"nodes/position", "elements/damage", "particles"}});
   EXPECT_EQ(s.status.size(), 24u);
   EXPECT_EQ(s.damage, std::vector<double>(24, 0.1));

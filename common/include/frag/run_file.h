@@ -135,9 +135,10 @@ void check_run_schema(const h5::File& f);
 // Times and cycles of every snapshot, in file order (bad_input if /snapshots
 // is missing or its count disagrees with the groups).
 std::vector<SnapshotInfo> list_snapshots(const h5::Group& root);
-// The snapshot whose time is `time`: the nearest one, if it lies within 1e-6
-// of the smallest spacing between snapshots (or 1e-9 relative with a single
-// snapshot); otherwise bad_input naming the file and listing the times there.
+// The snapshot whose time is `time`: the nearest one, if it lies within 1% of
+// the smallest spacing between snapshots (a solver may stop a cycle past the
+// asked time), or 1e-6 relative with a single snapshot; otherwise bad_input
+// naming the file and listing the times there.
 std::size_t find_snapshot(const std::vector<SnapshotInfo>& list, double time, const std::string& file);
 // Reads /snapshots/<k>, checking shapes against `mesh` and units; a requested
 // field that is absent is a bad_input error naming the file and dataset.
