@@ -98,6 +98,13 @@ int main(int argc, char** argv) {
     std::fill(s_el.begin(), s_el.end(), 0.0);
     update_deviatoric_stress(elastic, dt, d, w, rho, s_el, h_el.span(), work);
   });
+  // The same with no first guess (eps_p_rate passed in as 0).
+  PointHistory h0 = h;
+  std::vector<double> s0 = s;
+  const double t_dev0 = ns_per_point(n, repeats, [&] {
+    std::fill(h0.eps_p_rate.begin(), h0.eps_p_rate.end(), 0.0);
+    update_deviatoric_stress(sp, dt, d, w, rho, s0, h0.span(), work);
+  });
   // Iterations of the return at these states.
   double iters = 0;
   for (std::size_t i = 0; i < n; i += 97) {
@@ -130,7 +137,8 @@ int main(int argc, char** argv) {
   std::printf("bench_solver_materials: %zu points x %d repeats, best of 5, thread CPU time, one thread\n", n, repeats);
   std::printf("  update_deviatoric_stress (JC, all points plastic) : %7.1f ns/point, %.2f return iterations/point\n",
               t_dev, iters);
- std::printf("  update_deviatoric_stress (elastic, no yield)       : %7.1f ns/point (rotation, trial, work)\n", t_el);
+  std::printf("  update_deviatoric_stress (JC, plastic, rate guess 0): %7.1f ns/point\n", t_dev0);
+  std::printf("  update_deviatoric_stress (elastic, no yield)       : %7.1f ns/point (rotation, trial, work)\n", t_el);
   std::printf("  update_energy, Mie-Gruneisen                       : %7.1f ns/point\n", t_mg);
   std::printf("  update_energy, JWL                                 : %7.1f ns/point\n", t_jwl);
   std::printf("  update_damage, Johnson-Cook                        : %7.1f ns/point\n", t_dmg);
