@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -207,11 +208,35 @@ std::string velocity_body(const Analysis& a, const StatsOptions& o) {
   return s.str();
 }
 
+// Whether a plot has any point to show (gnuplot fails when every item of a
+// plot is empty; an empty plot gets fixed ranges and a label instead).
+bool plot_has_data(const std::string& name, const Analysis& a) {
+  bool any = false;
+  for (const auto& r : a.runs)
+    for (int k = 0; k < n_populations; ++k) {
+      const auto& p = r.pop[k];
+      if (!p.present) continue;
+      if (name == "cumulative") any = any || !p.curve.mass.empty();
+      if (name == "top_n") any = any || (k == 0 && !p.top.mass.empty());
+      if (name == "spray") any = any || !p.spray.number.empty();
+      if (name == "velocity_mass") any = any || !p.velocity.number.empty();
+    }
+  if (a.has_reference && (name == "cumulative" || name == "top_n")) any = any || !a.reference_curve.mass.empty();
+  return any;
+}
+
 std::string plot_body(const std::string& name, const Analysis& a, const StatsOptions& o) {
-  if (name == "cumulative") return cumulative_body(a, o);
-  if (name == "top_n") return top_body(a, o);
-  if (name == "spray") return spray_body(a, o);
-  return velocity_body(a, o);
+  std::string body = name == "cumulative" ? cumulative_body(a, o)
+                     : name == "top_n"    ? top_body(a, o)
+                     : name == "spray"    ? spray_body(a, o)
+                                          : velocity_body(a, o);
+  // every plot command starts with an invisible item, so that empty data files only warn
+  const auto at = body.rfind("\nplot ");
+  const std::size_t pos = at == std::string::npos ? 0 : at + 1;
+  body.insert(pos + 5, "1/0 notitle, ");
+  if (!plot_has_data(name, a))
+    body.insert(pos, "set xrange [1:10]\nset yrange [1:10]\nset label 99 \"no pieces to show\" at graph 0.5, graph 0.5 center\n");
+  return body;
 }
 
 // The whole script: one terminal and output per format, the body each time.

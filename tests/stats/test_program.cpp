@@ -372,6 +372,20 @@ TEST_F(StatsProgram, FragmentsWithTheirDebrisFileAreOneRun) {
   EXPECT_NE(r.out.find("counted once"), std::string::npos) << r.out;
 }
 
+TEST_F(StatsProgram, RunsWithFewOrNoPiecesStillGiveEveryFile) {
+  // No fragments at all (everything converted), and nothing at all.
+  write_fragments(p("particles_only.h5"), synthetic_set(41, 0, 30, nullptr), scene_text());
+  write_fragments(p("empty.h5"), synthetic_set(42, 0, 0, nullptr), scene_text());
+  for (const char* in : {"particles_only.h5", "empty.h5"}) {
+    const std::string out = std::string("out_") + in;
+    const ProgramResult r = run_stats(p(in) + " -o " + p(out) + " --quiet");
+    ASSERT_EQ(r.code, 0) << in << ": " << r.out;
+    for (const char* f : {"cumulative.png", "cumulative.svg", "top_n.svg", "fits.csv", "stats.h5"})
+      EXPECT_TRUE(fs::is_regular_file(dir / out / f)) << in << ": " << f;
+    expect_svg(dir / out / "cumulative.svg");
+  }
+}
+
 TEST_F(StatsProgram, BadInputsGiveClearErrorsAndNoOutput) {
   write_fragments(p("good.h5"), synthetic_set(1, 50, 10, nullptr), scene_text());
   {  // missing input
