@@ -8,6 +8,7 @@
 #include <numeric>
 #include <random>
 #include <set>
+#include <toml++/toml.h>
 
 #include "frag/error.h"
 #include "fragfind/fragfind.h"
@@ -456,4 +457,61 @@ TEST(Selection, DefaultIsTheDebrisPartsAndUnknownOrEmptyIsAnError) {
     EXPECT_EQ(e.code(), ExitCode::bad_input);
     EXPECT_NE(std::string(e.what()).find("run.h5"), std::string::npos);
   }
+}
+
+// The cases of data/pieces.toml: blocks cut by converted layers, and the
+// element counts of the pieces that must come out, in fragment-id order.
+
+TEST(Pieces, FromDataFile) {
+  const std::string path = std::string(FRAGFIND_TEST_DATA) + "/pieces.toml";
+  const auto doc = toml::parse_file(path);
+  const auto* cases = doc["case"].as_array();
+  ASSERT_NE(cases, nullptr) << path;
+  int n = 0;
+  for (const auto& node : *cases) {
+    const auto& c = *node.as_table();
+    const std::string name = c["name"].value_or(std::string("?"));
+    std::vector<int> dim;
+    for (const auto& v : *c["block"].as_array()) dim.push_back(static_cast<int>(v.value_or(0LL)));
+    Block b = fragtest::make_block(dim[0], dim[1], dim[2], 1e-3, 1e-3, 1e-3);
+    auto s = fragtest::rest_snapshot(b.mesh);
+    auto layers = [&](const char* key) {
+      std::set<int> out;
+      if (const auto* a = c[key].as_array())
+        for (const auto& v : *a) out.insert(static_cast<int>(v.value_or(0LL)));
+      return out;
+    };
+    const auto ci = layers("convert_i"), cj = layers("convert_j"), ck = layers("convert_k");
+    std::set<std::int64_t> keep;
+    const bool has_keep = c.contains("keep");
+    if (has_keep)
+      for (const auto& v : *c["keep"].as_array()) {
+        const auto& t = *v.as_array();
+        keep.insert(b.elem(static_cast<int>(t[0].value_or(0LL)), static_cast<int>(t[1].value_or(0LL)),
+                           static_cast<int>(t[2].value_or(0LL))));
+      }
+    for (int k = 0; k < dim[2]; ++k)
+      for (int j = 0; j < dim[1]; ++j)
+        for (int i = 0; i < dim[0]; ++i) {
+          const auto e = b.elem(i, j, k);
+          const bool cut = ci.count(i) || cj.count(j) || ck.count(k) || (has_keep && !keep.count(e));
+          if (cut) fragtest::convert(b.mesh, s, e);
+        }
+    Params p;
+    p.connectivity = connectivity_from_string(c["connectivity"].value_or(std::string("face")));
+    const auto r = find(b.mesh, s, p);
+    std::vector<std::int64_t> want;
+    for (const auto& v : *c["pieces"].as_array()) want.push_back(v.value_or(0LL));
+    EXPECT_EQ(r.fragments.n_elements, want) << name;
+    const double me = fragtest::kRho * 1e-9;
+    for (std::size_t f = 0; f < std::min(want.size(), r.fragments.size()); ++f)
+      EXPECT_NEAR(r.fragments.mass[f], want[f] * me, 1e-14 * want[f] * me) << name;
+    // mass: fragments + particles = the block
+    double total = 0;
+    for (double m : r.fragments.mass) total += m;
+    for (double m : r.particles.mass) total += m;
+    EXPECT_NEAR(total, b.mesh.num_elements() * me, 1e-13 * total) << name;
+    ++n;
+  }
+  EXPECT_GE(n, 9);
 }
