@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 #include <fstream>
 #include <string>
@@ -116,12 +117,23 @@ int main(int argc, char** argv) {
               "(%lld cycles), max eps_p %.3f\n",
               n, n, nz, ne, 40.0, sim.time() * 1e6, sim.cycle(), maxeps);
 
+  // Wall time per element-cycle; and the process CPU time, which time slicing
+  // by other processes on a shared machine does not inflate (on one thread it
+  // is the cost of the cycle; on two, the sum over both threads).
+  std::vector<double> cpu1, cpu2;
+  auto cpu_now = [] {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  };
   auto round = [&](int threads) {
     omp_set_num_threads(threads);
     sim.reset_phase_times();
-    const double t0 = omp_get_wtime();
+    const double t0 = omp_get_wtime(), c0 = cpu_now();
     for (int c = 0; c < cycles; ++c) sim.step(1.0);
-    return (omp_get_wtime() - t0) / (static_cast<double>(cycles) * ne) * 1e9;
+    const double k = 1e9 / (static_cast<double>(cycles) * ne);
+    (threads == 1 ? cpu1 : cpu2).push_back((cpu_now() - c0) * k);
+    return (omp_get_wtime() - t0) * k;
   };
   round(1);  // warm-up
   std::vector<double> one, two;
@@ -134,12 +146,17 @@ int main(int argc, char** argv) {
     two.push_back(round(2));
     if (r == 0) p2 = sim.phase_times();
   }
+  std::sort(cpu1.begin(), cpu1.end());
+  std::sort(cpu2.begin(), cpu2.end());
   std::sort(one.begin(), one.end());
   std::sort(two.begin(), two.end());
   std::printf("1 thread : median %.0f ns, best %.0f ns per element-cycle (5 rounds of %d cycles)\n", one[2], one[0],
               cycles);
   std::printf("2 threads: median %.0f ns, best %.0f ns per element-cycle; speed-up best %.2f, median %.2f\n", two[2],
               two[0], one[0] / two[0], one[2] / two[2]);
+  std::printf("CPU time  : 1 thread median %.0f, best %.0f ns; 2 threads (both summed) median %.0f, best %.0f ns "
+              "per element-cycle\n",
+              cpu1[cpu1.size() / 2], cpu1[0], cpu2[cpu2.size() / 2], cpu2[0]);
   auto phases = [&](const char* label, const PhaseTimes& p) {
     const double k = 1e9 / (static_cast<double>(cycles) * ne);
     std::printf("  phases %s (ns/element-cycle): forces %.0f, assemble %.0f, nodes %.0f, kinematics %.0f, "

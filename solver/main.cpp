@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
     rec.scene_source = scene.source();
     rec.add_input(input);
     rec.add_option("restart", restart ? "true" : "false");
-    for (const auto& [k, v] : scene.section("solver").resolved()) rec.add_option("solver." + k, v);
+    for (const auto& [k, v] : scene.section("solver").resolved()) rec.add_option(k, v);
     frag::info("solver: " + std::to_string(mesh.num_elements()) + " elements, " + std::to_string(mesh.num_nodes()) +
                " nodes; scene " + scene.source() + "\n" + rec.options_text());
 

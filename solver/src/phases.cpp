@@ -366,7 +366,7 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
             frag::mat::eos_sound_speed2(mm.eos, rho, en + unrel), G, rho);
         next.c[e] = std::sqrt(c2);
         if (!std::isfinite(es.p) || !std::isfinite(en) || !std::isfinite(q) || !std::isfinite(next.c[e]) ||
-            !finite6(s))
+            !finite6(s) || !std::isfinite(eps_p) || !std::isfinite(rate) || !std::isfinite(temp))
           ff.add(static_cast<I64>(e), Failure::non_finite);
       }
 #pragma omp critical(solver_materials_failure)

@@ -1,0 +1,185 @@
+#pragma once
+// Smoothed particle hydrodynamics for the particles that failed elements
+// become (physics.md, "Damage, variability, conversion"; issue #4).
+//
+// The step reads as the algorithm (leapfrog, the same time levels as the hex
+// solver's central difference; a step from t_n to t_{n+1} = t_n + dt):
+//   kick_velocities         v_{n+1/2} = v_{n-1/2} + a_n (dt_{n-1} + dt_n)/2   (dt_n/2 on the first step)
+//   drift_positions         x_{n+1} = x_n + v_{n+1/2} dt; a particle behind a symmetry plane is put back
+//   make_ghosts             mirror images across the symmetry planes
+//   find_neighbours         cell lists -> neighbour lists, kernel values cached per pair
+//   compute_velocity_gradient  L_i = sum_j (m_j / rho_j) (v_j - v_i) (x) grad_i W_ij
+//   update_density          continuity: rho_{n+1} = rho_n + dt sum_j m_j (v_i - v_j) . grad_i W_ij
+//                           or summation: rho_{n+1} = sum_j m_j W_ij (self included)
+//   update_materials        D, W from L; deviatoric stress (Jaumann rotation, radial return:
+//                           solver_materials update_deviatoric_point); energy and pressure
+//                           (update_energy_point, + viscous heating); damage (jc_fracture_strain)
+//   refresh_ghosts          ghosts take the new state of their sources
+//   compute_accelerations   momentum with the full stress, artificial viscosity, artificial stress
+//   compute_stable_dt       next dt
+//   update_smoothing_length h = h_factor (m / rho)^(1/dim) (for the next step's search)
+//
+// Pair interaction. The kernel of a pair is W_ij = W(r_ij, hbar_ij), hbar =
+// (h_i + h_j)/2, so W_ij = W_ji and the pair forces are equal and opposite:
+// momentum is conserved to round-off. Neighbours: r_ij < 2 hbar_ij.
+//   dv_i/dt = sum_j m_j [ sigma_i/rho_i^2 + sigma_j/rho_j^2 + (R_i + R_j) f_ij^n - Pi_ij I ] . grad_i W_ij
+//   sigma = s - p I (tension positive);
+//   Pi_ij = (-alpha cbar mu + beta mu^2) / rhobar for v_ij . x_ij < 0, else 0,
+//   mu = hbar v_ij . x_ij / (r^2 + eps hbar^2)          (Monaghan 1992)
+//   f_ij = W(r_ij, hbar) / W(dp, hbar), dp = hbar / h_factor (the particle spacing), n = 4;
+//   R_i, in the principal axes of sigma_i: R^aa = -eps_as sigma^aa / rho_i^2 where sigma^aa > 0,
+//   0 otherwise (Monaghan 2000; Gray, Monaghan & Swift 2001 for elastic solids).
+//   Viscous heating de_i/dt = 1/2 sum_j m_j Pi_ij v_ij . grad_i W_ij, added in the next
+//   step's energy update. The pressure work is that of update_energy_point
+//   (time-centred p over the density change of the step), the deviatoric work
+//   that of the strength update.
+//
+// Symmetry planes: ghost particles (the mirror images, across each plane, of
+// every particle -- real or an earlier ghost -- within 2 h_max of it, velocity
+// and stress reflected). A particle near the plane then sees the same
+// neighbourhood as in the full problem; several planes give ghosts of ghosts
+// (corners). Particles are not allowed behind a plane (drift_positions
+// mirrors one that got there back, with its normal velocity reversed).
+//
+// Stable time step (Monaghan 1992, with the particle speed):
+//   dt = cfl min_i h_i / (c_i + |v_i| + 1.2 (alpha c_i + beta max_j |mu_ij|)),
+// c_i the longitudinal sound speed (the signal speed of a solid).
+//
+// Threads: every loop is over particles, each particle sums over its own
+// neighbours in the order of its list (cell order, then increasing index):
+// the results are bit for bit the same on any thread count. The neighbour
+// list and the scratch arrays live in Work and only grow; after the first
+// steps the step allocates nothing.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "solver/damage.h"
+#include "solver/eos.h"
+#include "solver/sph_particles.h"
+#include "solver/strength.h"
+
+namespace frag::sph {
+
+// The material laws of one material (solver_materials parameter structs).
+struct MaterialLaws {
+  frag::mat::EosParams eos;            // equation of state
+  frag::mat::StrengthParams strength;  // deviatoric strength (shear_modulus 0: none)
+  frag::mat::DamageParams damage;      // Johnson-Cook damage (enabled false: none)
+};
+
+// A symmetry plane: points x with (x - point) . normal = 0; particles live on
+// the side (x - point) . normal >= 0.
+struct SymmetryPlane {
+  std::array<double, 3> point{0, 0, 0};   // a point of the plane [m]
+  std::array<double, 3> normal{1, 0, 0};  // unit normal into the material [-]
+};
+
+enum class DensityForm {
+  continuity,  // d rho/dt = sum_j m_j v_ij . grad W (solids: free surfaces keep their density)
+  summation,   // rho = sum_j m_j W_ij (gases; exact mass per kernel volume)
+};
+
+struct Params {
+  int dim = 3;                       // 1, 2 or 3: coordinates beyond dim are ignored
+  double h_factor = 1.3;             // h = h_factor * particle spacing, spacing (m/rho)^(1/dim) [-]
+  bool variable_h = true;            // update h from the density every step
+  DensityForm density = DensityForm::continuity;
+  double visc_alpha = 1.0;           // Monaghan viscosity, linear coefficient [-]
+  double visc_beta = 2.0;            // Monaghan viscosity, quadratic coefficient [-]
+  double visc_eps = 0.01;            // singularity guard of mu [-]
+  bool artificial_stress = true;     // Monaghan's (2000) artificial stress against the tensile instability
+  double art_stress_eps = 0.3;       // its coefficient epsilon [-]
+  int art_stress_n = 4;              // exponent n of f_ij^n [-]
+  double cfl = 0.3;                  // safety factor of the stable time step [-]
+  std::vector<SymmetryPlane> planes; // symmetry planes (ghost particles)
+  std::vector<MaterialLaws> materials;  // indexed by Particles::material
+};
+
+// Neighbour lists (CSR over the real particles) and the kernel of each pair.
+struct NeighbourList {
+  std::vector<std::int64_t> offset;  // neighbours of i are [offset[i], offset[i+1]) [-]
+  std::vector<std::int32_t> index;   // neighbour entry j (real or ghost) [-]
+  std::vector<double> w;             // W(r_ij, hbar_ij) [m^-dim]
+  std::vector<double> grad;          // grad_i W_ij, 3 per pair [m^-(dim+1)]
+  // cell-list scratch
+  std::vector<std::int64_t> cell_key;                        // cell of each entry (real and ghost) [-]
+  std::vector<std::pair<std::int64_t, std::int32_t>> sorted;  // (cell, entry), sorted [-]
+  std::vector<std::int32_t> count;                           // neighbours of each real particle [-]
+  std::size_t pairs() const { return index.size(); }
+};
+
+// Scratch of the step (sized by the particles; only grows).
+struct Work {
+  NeighbourList nl;
+  std::vector<double> accel;      // dv/dt at t_n, 3 per particle [m/s^2]
+  std::vector<double> de_visc;    // viscous heating rate, per real particle [W/kg]
+  std::vector<double> vel_grad;   // L = grad v, 9 per real particle, L[3a+b] = dv_a/dx_b [1/s]
+  std::vector<double> rho_old;    // density at t_n [kg/m^3]
+  std::vector<double> sig_rho2;   // sigma / rho^2, 6 per entry (real and ghost) [Pa m^6/kg^2]
+  std::vector<double> art_stress; // R, 6 per entry [Pa m^6/kg^2]
+  std::vector<double> mu_max;     // largest |mu_ij| of each real particle [m/s]
+  double dt_prev = 0;             // the previous step's dt (0 before the first step) [s]
+  double time = 0;                // t_n [s]
+  std::int64_t steps = 0;         // steps taken
+};
+
+// --- phases ------------------------------------------------------------------
+// h_i = h_factor (m_i / rho_i)^(1/dim) for i in [0, n).
+void update_smoothing_length(const Params& prm, Particles& p);
+// v += a dt_kick for particles whose velocity is not prescribed.
+void kick_velocities(Particles& p, std::span<const double> accel, double dt_kick);
+// x += v dt; particles behind a symmetry plane are mirrored back.
+void drift_positions(const Params& prm, Particles& p, double dt);
+// Builds the ghosts of every symmetry plane (drops the old ones first).
+void make_ghosts(const Params& prm, Particles& p);
+// Copies the current state of each ghost's parent into it (same ghost set).
+void refresh_ghosts(const Params& prm, Particles& p);
+// Cell lists, neighbour lists of the real particles, W and grad W per pair.
+void find_neighbours(const Params& prm, const Particles& p, NeighbourList& nl);
+// L_i into out (9 per real particle).
+void compute_velocity_gradient(const Params& prm, const Particles& p, const NeighbourList& nl,
+                               std::span<double> out);
+// rho_{n+1} (continuity from v and the old density, or summation).
+void update_density(const Params& prm, Particles& p, const NeighbourList& nl, double dt);
+// Strength, energy, pressure, sound speed, damage of every real particle over dt.
+// rho_old: density at t_n; vel_grad: L; de_visc: viscous heating rate [W/kg].
+void update_materials(const Params& prm, Particles& p, double dt, std::span<const double> rho_old,
+                      std::span<const double> vel_grad, std::span<const double> de_visc);
+// Pressure, bulk and longitudinal sound speed from (rho, e) without a step (initial state).
+void evaluate_state(const Params& prm, Particles& p);
+// Artificial stress tensor R of every entry (real and ghost) into w.art_stress
+// (zero when prm.artificial_stress is off), and sigma/rho^2 into w.sig_rho2.
+void compute_pair_stresses(const Params& prm, const Particles& p, Work& w);
+// dv/dt (3 per real particle; 0 for prescribed ones), viscous heating, largest |mu|.
+void compute_accelerations(const Params& prm, const Particles& p, const NeighbourList& nl,
+                           std::span<const double> sig_rho2, std::span<const double> art_stress,
+                           std::span<double> accel, std::span<double> de_visc, std::span<double> mu_max);
+// The stable time step (cfl included) [s]; +inf without particles.
+double compute_stable_dt(const Params& prm, const Particles& p, std::span<const double> mu_max);
+
+// --- the integrator ----------------------------------------------------------
+// Sizes the work arrays and computes the state, neighbours and accelerations
+// at the initial time; returns the first stable dt.
+double initialise(const Params& prm, Particles& p, Work& w, double time = 0);
+// One leapfrog step of length dt (see the top of this file); returns the next stable dt.
+double step(const Params& prm, Particles& p, Work& w, double dt);
+
+// --- diagnostics -------------------------------------------------------------
+struct Totals {
+  double mass = 0;            // sum m [kg]
+  double momentum[3] = {0, 0, 0};  // sum m v [kg m/s]
+  double abs_momentum = 0;    // sum m |v| [kg m/s]
+  double kinetic = 0;         // sum m |v|^2 / 2 [J]
+  double internal = 0;        // sum m e [J]
+};
+// Over the real particles, in index order (the same on any thread count).
+Totals totals(const Particles& p);
+
+// Coefficient of variation (std / mean) of the distance from each listed real
+// particle to its nearest neighbour in the lists of nl [-].
+double nearest_neighbour_cov(const Particles& p, const NeighbourList& nl, std::span<const std::int32_t> which, int dim);
+
+}  // namespace frag::sph

@@ -1,0 +1,529 @@
+// SPH phases and the leapfrog step (see sph.h for the equations).
+#include "solver/sph.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Eigenvalues>
+
+#include "solver/sph_kernel.h"
+#include "solver/tensor6.h"
+#include "solver/viscosity.h"
+
+namespace frag::sph {
+
+namespace {
+
+using Idx = std::int64_t;
+
+double max_h(const Particles& p, std::size_t count) {
+  double hm = 0;
+  for (std::size_t i = 0; i < count; ++i) hm = std::max(hm, p.h[i]);
+  return hm;
+}
+
+double dot3(const double* a, const double* b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+// Symmetric 6-vector (tensor6.h order) times a 3-vector.
+void sym_times(const double* m, const double* g, double* out) {
+  out[0] = m[0] * g[0] + m[3] * g[1] + m[5] * g[2];
+  out[1] = m[3] * g[0] + m[1] * g[1] + m[4] * g[2];
+  out[2] = m[5] * g[0] + m[4] * g[1] + m[2] * g[2];
+}
+
+// Entry g of the ghosts takes the mirror image of entry `parent` across plane pl.
+void set_ghost(Particles& p, std::size_t g, std::size_t parent, const SymmetryPlane& pl) {
+  const double* n = pl.normal.data();
+  const double* x = &p.position[3 * parent];
+  double r[3] = {x[0] - pl.point[0], x[1] - pl.point[1], x[2] - pl.point[2]};
+  const double d = dot3(r, n);
+  const double* v = &p.velocity[3 * parent];
+  const double vn = dot3(v, n);
+  for (int k = 0; k < 3; ++k) {
+    p.position[3 * g + k] = x[k] - 2.0 * d * n[k];
+    p.velocity[3 * g + k] = v[k] - 2.0 * vn * n[k];
+  }
+  // s' = P s P, P = I - 2 n n^T.
+  const double* s = &p.stress_dev[6 * parent];
+  const double S[3][3] = {{s[0], s[3], s[5]}, {s[3], s[1], s[4]}, {s[5], s[4], s[2]}};
+  double P[3][3];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) P[a][b] = (a == b ? 1.0 : 0.0) - 2.0 * n[a] * n[b];
+  double PS[3][3];
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) PS[a][b] = P[a][0] * S[0][b] + P[a][1] * S[1][b] + P[a][2] * S[2][b];
+  auto r2 = [&](int a, int b) { return PS[a][0] * P[0][b] + PS[a][1] * P[1][b] + PS[a][2] * P[2][b]; };
+  double* o = &p.stress_dev[6 * g];
+  o[0] = r2(0, 0);
+  o[1] = r2(1, 1);
+  o[2] = r2(2, 2);
+  o[3] = r2(0, 1);
+  o[4] = r2(1, 2);
+  o[5] = r2(2, 0);
+  p.mass[g] = p.mass[parent];
+  p.density[g] = p.density[parent];
+  p.pressure[g] = p.pressure[parent];
+  p.sound_speed[g] = p.sound_speed[parent];
+  p.h[g] = p.h[parent];
+  p.material[g] = p.material[parent];
+}
+
+}  // namespace
+
+void update_smoothing_length(const Params& prm, Particles& p) {
+  const Idx n = static_cast<Idx>(p.n);
+  const double inv_d = 1.0 / prm.dim;
+#pragma omp parallel for schedule(static)
+  for (Idx i = 0; i < n; ++i) {
+    const double v = p.mass[i] / p.density[i];
+    p.h[i] = prm.h_factor * (prm.dim == 1 ? v : prm.dim == 2 ? std::sqrt(v) : std::cbrt(v));
+    (void)inv_d;
+  }
+}
+
+void kick_velocities(Particles& p, std::span<const double> accel, double dt_kick) {
+  const Idx n = static_cast<Idx>(p.n);
+#pragma omp parallel for schedule(static)
+  for (Idx i = 0; i < n; ++i) {
+    if (p.prescribed[i]) continue;
+    for (int k = 0; k < 3; ++k) p.velocity[3 * i + k] += accel[3 * i + k] * dt_kick;
+  }
+}
+
+void drift_positions(const Params& prm, Particles& p, double dt) {
+  const Idx n = static_cast<Idx>(p.n);
+#pragma omp parallel for schedule(static)
+  for (Idx i = 0; i < n; ++i) {
+    double* x = &p.position[3 * i];
+    double* v = &p.velocity[3 * i];
+    for (int k = 0; k < 3; ++k) x[k] += v[k] * dt;
+    for (const SymmetryPlane& pl : prm.planes) {
+      const double* nn = pl.normal.data();
+      const double r[3] = {x[0] - pl.point[0], x[1] - pl.point[1], x[2] - pl.point[2]};
+      const double d = dot3(r, nn);
+      if (d < 0.0) {
+        const double vn = dot3(v, nn);
+        for (int k = 0; k < 3; ++k) {
+          x[k] -= 2.0 * d * nn[k];
+          v[k] -= 2.0 * vn * nn[k];
+        }
+      }
+    }
+  }
+}
+
+void make_ghosts(const Params& prm, Particles& p) {
+  p.drop_ghosts();
+  if (prm.planes.empty() || p.n == 0) return;
+  const double range = 2.0 * max_h(p, p.n);
+  for (std::size_t k = 0; k < prm.planes.size(); ++k) {
+    const SymmetryPlane& pl = prm.planes[k];
+    const std::size_t tot = p.total();
+    auto near = [&](std::size_t e) {
+      const double* x = &p.position[3 * e];
+      const double r[3] = {x[0] - pl.point[0], x[1] - pl.point[1], x[2] - pl.point[2]};
+      const double d = dot3(r, pl.normal.data());
+      return d >= 0.0 && d < range;
+    };
+    std::size_t count = 0;
+    for (std::size_t e = 0; e < tot; ++e) count += near(e) ? 1 : 0;
+    const std::size_t old = p.n_ghost;
+    p.resize_ghosts(old + count);
+    std::size_t g = old;
+    for (std::size_t e = 0; e < tot; ++e) {
+      if (!near(e)) continue;
+      p.ghost_parent[g] = static_cast<std::int32_t>(e);
+      p.ghost_plane[g] = static_cast<std::int32_t>(k);
+      p.ghost_source[g] = e < p.n ? static_cast<std::int32_t>(e) : p.ghost_source[e - p.n];
+      set_ghost(p, p.n + g, e, pl);
+      ++g;
+    }
+  }
+}
+
+void refresh_ghosts(const Params& prm, Particles& p) {
+  // In creation order: a ghost's parent is refreshed before it.
+  for (std::size_t g = 0; g < p.n_ghost; ++g)
+    set_ghost(p, p.n + g, static_cast<std::size_t>(p.ghost_parent[g]), prm.planes[p.ghost_plane[g]]);
+}
+
+void find_neighbours(const Params& prm, const Particles& p, NeighbourList& nl) {
+  const std::size_t N = p.total();
+  const Idx n = static_cast<Idx>(p.n);
+  const int dim = prm.dim;
+  nl.offset.assign(p.n + 1, 0);
+  nl.index.clear();
+  nl.w.clear();
+  nl.grad.clear();
+  if (p.n == 0) return;
+  const double cell = 2.0 * max_h(p, N);
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  for (int k = 0; k < dim; ++k) {
+    lo[k] = hi[k] = p.position[k];
+    for (std::size_t e = 0; e < N; ++e) {
+      lo[k] = std::min(lo[k], p.position[3 * e + k]);
+      hi[k] = std::max(hi[k], p.position[3 * e + k]);
+    }
+  }
+  Idx nc[3] = {1, 1, 1};
+  for (int k = 0; k < dim; ++k) nc[k] = static_cast<Idx>(std::floor((hi[k] - lo[k]) / cell)) + 1;
+  auto cell_of = [&](std::size_t e, Idx* c) {
+    for (int k = 0; k < 3; ++k) c[k] = 0;
+    for (int k = 0; k < dim; ++k)
+      c[k] = std::clamp<Idx>(static_cast<Idx>(std::floor((p.position[3 * e + k] - lo[k]) / cell)), 0, nc[k] - 1);
+  };
+  auto key_of = [&](const Idx* c) { return c[0] + nc[0] * (c[1] + nc[1] * c[2]); };
+  nl.cell_key.resize(N);
+  nl.sorted.resize(N);
+  for (std::size_t e = 0; e < N; ++e) {
+    Idx c[3];
+    cell_of(e, c);
+    nl.cell_key[e] = key_of(c);
+    nl.sorted[e] = {nl.cell_key[e], static_cast<std::int32_t>(e)};
+  }
+  std::sort(nl.sorted.begin(), nl.sorted.end());
+  const int rx = 1, ry = dim >= 2 ? 1 : 0, rz = dim >= 3 ? 1 : 0;
+
+  // Visits the candidates of real particle i in a fixed order (cells in
+  // z, y, x offset order, entries in increasing index within a cell).
+  auto visit = [&](Idx i, auto&& fn) {
+    Idx c[3];
+    cell_of(static_cast<std::size_t>(i), c);
+    const double* xi = &p.position[3 * i];
+    const double hi_ = p.h[i];
+    for (Idx dz = -rz; dz <= rz; ++dz)
+      for (Idx dy = -ry; dy <= ry; ++dy)
+        for (Idx dx = -rx; dx <= rx; ++dx) {
+          const Idx cc[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
+          if (cc[0] < 0 || cc[0] >= nc[0] || cc[1] < 0 || cc[1] >= nc[1] || cc[2] < 0 || cc[2] >= nc[2]) continue;
+          const Idx key = key_of(cc);
+          auto it = std::lower_bound(nl.sorted.begin(), nl.sorted.end(), std::pair<Idx, std::int32_t>{key, -1});
+          for (; it != nl.sorted.end() && it->first == key; ++it) {
+            const std::int32_t j = it->second;
+            if (j == i) continue;
+            const double* xj = &p.position[3 * j];
+            const double r[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+            const double r2 = dot3(r, r);
+            const double hb = 0.5 * (hi_ + p.h[j]);
+            if (r2 < 4.0 * hb * hb) fn(j, r, r2, hb);
+          }
+        }
+  };
+
+  nl.count.resize(p.n);
+#pragma omp parallel for schedule(static)
+  for (Idx i = 0; i < n; ++i) {
+    std::int32_t c = 0;
+    visit(i, [&](std::int32_t, const double*, double, double) { ++c; });
+    nl.count[i] = c;
+  }
+  for (Idx i = 0; i < n; ++i) nl.offset[i + 1] = nl.offset[i] + nl.count[i];
+  const std::size_t pairs = static_cast<std::size_t>(nl.offset[p.n]);
+  nl.index.resize(pairs);
+  nl.w.resize(pairs);
+  nl.grad.resize(3 * pairs);
+#pragma omp parallel for schedule(static)
+  for (Idx i = 0; i < n; ++i) {
+    Idx k = nl.offset[i];
+    visit(i, [&](std::int32_t j, const double* r, double r2, double hb) {
+      const double rr = std::sqrt(r2);
+      nl.index[k] = j;
+      nl.w[k] = kernel_w(rr, hb, dim);
+      const double f = rr > 0.0 ? kernel_dwdr(rr, hb, dim) / rr : 0.0;
+      for (int a = 0; a < 3; ++a) nl.grad[3 * k + a] = f * r[a];
+      ++k;
+    });
+  }
+}
+
+void compute_velocity_gradient(const Params& prm, const Particles& p, const NeighbourList& nl,
+                               std::span<double> out) {
+  const Idx n = static_cast<Idx>(p.n);
+#pragma omp parallel for schedule(static)
+  for (Idx i = 0; i < n; ++i) {
+    double L[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    const double* vi = &p.velocity[3 * i];
+    for (Idx k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const std::int32_t j = nl.index[k];
+      const double vol = p.mass[j] / p.density[j];
+      const double* vj = &p.velocity[3 * j];
+      const double* g = &nl.grad[3 * k];
+      for (int a = 0; a < 3; ++a) {
+        const double dv = vol * (vj[a] - vi[a]);
+        for (int b = 0; b < 3; ++b) L[3 * a + b] += dv * g[b];
+      }
+    }
+    for (int c = 0; c < 9; ++c) out[9 * i + c] = L[c];
+  }
+}
+
+void update_density(const Params& prm, Particles& p, const NeighbourList& nl, double dt) {
+  const Idx n = static_cast<Idx>(p.n);
+  const bool summation = prm.density == DensityForm::summation;
+#pragma omp parallel for schedule(static)
+  for (Idx i = 0; i < n; ++i) {
+    const double* vi = &p.velocity[3 * i];
+    double sum = summation ? p.mass[i] * kernel_w(0.0, p.h[i], prm.dim) : 0.0;
+    for (Idx k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const std::int32_t j = nl.index[k];
+      if (summation) {
+        sum += p.mass[j] * nl.w[k];
+      } else {
+        const double* vj = &p.velocity[3 * j];
+        const double vij[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
+        sum += p.mass[j] * dot3(vij, &nl.grad[3 * k]);
+      }
+    }
+    p.density[i] = summation ? sum : p.density[i] + dt * sum;
+    p.volume[i] = p.mass[i] / p.density[i];
+  }
+}
+
+void update_materials(const Params& prm, Particles& p, double dt, std::span<const double> rho_old,
+                      std::span<const double> vel_grad, std::span<const double> de_visc) {
+  const Idx n = static_cast<Idx>(p.n);
+  auto& hist = p.history;
+#pragma omp parallel for schedule(static)
+  for (Idx i = 0; i < n; ++i) {
+    const MaterialLaws& M = prm.materials[p.material[i]];
+    const double* L = &vel_grad[9 * i];
+    const double d[6] = {L[0], L[4], L[8], 0.5 * (L[1] + L[3]), 0.5 * (L[5] + L[7]), 0.5 * (L[6] + L[2])};
+    const double w[3] = {0.5 * (L[1] - L[3]), 0.5 * (L[5] - L[7]), 0.5 * (L[6] - L[2])};
+    const double rho = p.density[i];
+    double* s = &p.stress_dev[6 * i];
+    double dev_work = 0;
+    if (M.strength.shear_modulus > 0) {
+      dev_work = frag::mat::update_deviatoric_point(M.strength, dt, d, w, rho, s, hist.eps_p[i], hist.eps_p_rate[i],
+                                                    hist.temperature[i])
+                     .dev_work;
+    }
+    const double e_n = p.internal_energy[i] + de_visc[i] * dt;
+    const auto es = frag::mat::update_energy_point(M.eos, e_n, p.pressure[i], rho_old[i], rho, 0.0, dev_work,
+                                                   hist.burn_fraction[i]);
+    p.internal_energy[i] = es.e;
+    p.pressure[i] = es.p;
+    p.sound_speed2[i] = es.c2;
+    p.sound_speed[i] = std::sqrt(frag::mat::longitudinal_sound_speed2(es.c2, M.strength.shear_modulus, rho));
+    if (M.damage.enabled) {
+      const double seq = frag::mat::von_mises6(s);
+      const double tri = frag::mat::jc_triaxiality(M.damage, es.p, seq);
+      const double ef = frag::mat::jc_fracture_strain(M.damage, tri, hist.eps_p_rate[i], hist.temperature[i]);
+      hist.damage[i] +=
+          frag::mat::jc_damage_increment(M.damage, hist.eps_p_rate[i] * dt, hist.fracture_factor[i], ef);
+    }
+  }
+}
+
+void evaluate_state(const Params& prm, Particles& p) {
+  const Idx n = static_cast<Idx>(p.n);
+#pragma omp parallel for schedule(static)
+  for (Idx i = 0; i < n; ++i) {
+    const MaterialLaws& M = prm.materials[p.material[i]];
+    const double rho = p.density[i], e = p.internal_energy[i];
+    p.pressure[i] = frag::mat::eos_pressure(M.eos, rho, e, p.history.burn_fraction[i]);
+    p.sound_speed2[i] = frag::mat::eos_sound_speed2(M.eos, rho, e);
+    p.sound_speed[i] =
+        std::sqrt(frag::mat::longitudinal_sound_speed2(p.sound_speed2[i], M.strength.shear_modulus, rho));
+    p.volume[i] = p.mass[i] / rho;
+  }
+}
+
+void compute_pair_stresses(const Params& prm, const Particles& p, Work& w) {
+  const Idx N = static_cast<Idx>(p.total());
+  w.sig_rho2.resize(6 * p.total());
+  w.art_stress.resize(6 * p.total());
+  const bool art = prm.artificial_stress;
+  const double eps = prm.art_stress_eps;
+#pragma omp parallel for schedule(static)
+  for (Idx e = 0; e < N; ++e) {
+    const double* s = &p.stress_dev[6 * e];
+    const double ir2 = 1.0 / (p.density[e] * p.density[e]);
+    const double sig[6] = {s[0] - p.pressure[e], s[1] - p.pressure[e], s[2] - p.pressure[e], s[3], s[4], s[5]};
+    for (int c = 0; c < 6; ++c) w.sig_rho2[6 * e + c] = sig[c] * ir2;
+    double* R = &w.art_stress[6 * e];
+    for (int c = 0; c < 6; ++c) R[c] = 0.0;
+    if (!art) continue;
+    Eigen::Matrix3d S;
+    S << sig[0], sig[3], sig[5], sig[3], sig[1], sig[4], sig[5], sig[4], sig[2];
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+    es.computeDirect(S);
+    const Eigen::Vector3d lam = es.eigenvalues();
+    if (lam.maxCoeff() <= 0.0) continue;
+    Eigen::Vector3d r;
+    for (int a = 0; a < 3; ++a) r[a] = lam[a] > 0.0 ? -eps * lam[a] * ir2 : 0.0;
+    const Eigen::Matrix3d Q = es.eigenvectors();
+    const Eigen::Matrix3d Rm = Q * r.asDiagonal() * Q.transpose();
+    R[0] = Rm(0, 0);
+    R[1] = Rm(1, 1);
+    R[2] = Rm(2, 2);
+    R[3] = Rm(0, 1);
+    R[4] = Rm(1, 2);
+    R[5] = Rm(2, 0);
+  }
+}
+
+void compute_accelerations(const Params& prm, const Particles& p, const NeighbourList& nl,
+                           std::span<const double> sig_rho2, std::span<const double> art_stress,
+                           std::span<double> accel, std::span<double> de_visc, std::span<double> mu_max) {
+  const Idx n = static_cast<Idx>(p.n);
+  const bool art = prm.artificial_stress;
+  const double alpha = prm.visc_alpha, beta = prm.visc_beta, veps = prm.visc_eps;
+  // W(dp, hbar) = sigma hbar^-dim f(1/h_factor): f_ij = W_ij / W(dp) = W_ij hbar^dim / (sigma f(1/h_factor)).
+  const double wdp_shape = kernel_sigma(prm.dim) * kernel_shape(1.0 / prm.h_factor);
+#pragma omp parallel for schedule(static)
+  for (Idx i = 0; i < n; ++i) {
+    double a[3] = {0, 0, 0};
+    double heat = 0, mum = 0;
+    const double* Ai = &sig_rho2[6 * i];
+    const double* Ri = &art_stress[6 * i];
+    const double* xi = &p.position[3 * i];
+    const double* vi = &p.velocity[3 * i];
+    for (Idx k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const std::int32_t j = nl.index[k];
+      const double* Aj = &sig_rho2[6 * j];
+      const double* g = &nl.grad[3 * k];
+      double M[6];
+      for (int c = 0; c < 6; ++c) M[c] = Ai[c] + Aj[c];
+      const double hb = 0.5 * (p.h[i] + p.h[j]);
+      if (art) {
+        const double* Rj = &art_stress[6 * j];
+        const double f = nl.w[k] / (wdp_shape * inv_h_pow(hb, prm.dim));
+        const double f2 = f * f;
+        const double fn = prm.art_stress_n == 4 ? f2 * f2 : std::pow(f, prm.art_stress_n);
+        for (int c = 0; c < 6; ++c) M[c] += fn * (Ri[c] + Rj[c]);
+      }
+      const double* xj = &p.position[3 * j];
+      const double* vj = &p.velocity[3 * j];
+      const double xij[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+      const double vij[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
+      const double vx = dot3(vij, xij);
+      double Pi = 0;
+      if (vx < 0.0) {
+        const double mu = hb * vx / (dot3(xij, xij) + veps * hb * hb);
+        const double cb = 0.5 * (p.sound_speed[i] + p.sound_speed[j]);
+        const double rb = 0.5 * (p.density[i] + p.density[j]);
+        Pi = (-alpha * cb * mu + beta * mu * mu) / rb;
+        mum = std::max(mum, -mu);
+      }
+      M[0] -= Pi;
+      M[1] -= Pi;
+      M[2] -= Pi;
+      double f3[3];
+      sym_times(M, g, f3);
+      for (int c = 0; c < 3; ++c) a[c] += p.mass[j] * f3[c];
+      heat += 0.5 * p.mass[j] * Pi * dot3(vij, g);
+    }
+    for (int c = 0; c < 3; ++c) accel[3 * i + c] = p.prescribed[i] ? 0.0 : a[c];
+    de_visc[i] = heat;
+    mu_max[i] = mum;
+  }
+}
+
+double compute_stable_dt(const Params& prm, const Particles& p, std::span<const double> mu_max) {
+  const Idx n = static_cast<Idx>(p.n);
+  double dt = std::numeric_limits<double>::infinity();
+#pragma omp parallel for schedule(static) reduction(min : dt)
+  for (Idx i = 0; i < n; ++i) {
+    const double* v = &p.velocity[3 * i];
+    const double c = p.sound_speed[i];
+    const double s = c + std::sqrt(dot3(v, v)) + 1.2 * (prm.visc_alpha * c + prm.visc_beta * mu_max[i]);
+    dt = std::min(dt, p.h[i] / s);
+  }
+  return prm.cfl * dt;
+}
+
+namespace {
+void size_work(const Particles& p, Work& w) {
+  w.accel.resize(3 * p.n);
+  w.de_visc.resize(p.n);
+  w.vel_grad.resize(9 * p.n);
+  w.rho_old.resize(p.n);
+  w.mu_max.resize(p.n);
+}
+}  // namespace
+
+double initialise(const Params& prm, Particles& p, Work& w, double time) {
+  w.time = time;
+  w.dt_prev = 0;
+  w.steps = 0;
+  p.drop_ghosts();
+  size_work(p, w);
+  for (std::size_t i = 0; i < p.n; ++i) {
+    if (p.h[i] > 0) continue;
+    const double v = p.mass[i] / p.density[i];
+    p.h[i] = prm.h_factor * (prm.dim == 1 ? v : prm.dim == 2 ? std::sqrt(v) : std::cbrt(v));
+  }
+  evaluate_state(prm, p);
+  make_ghosts(prm, p);
+  find_neighbours(prm, p, w.nl);
+  if (prm.density == DensityForm::summation) {
+    update_density(prm, p, w.nl, 0.0);
+    evaluate_state(prm, p);
+    refresh_ghosts(prm, p);
+  }
+  compute_pair_stresses(prm, p, w);
+  compute_accelerations(prm, p, w.nl, w.sig_rho2, w.art_stress, w.accel, w.de_visc, w.mu_max);
+  return compute_stable_dt(prm, p, w.mu_max);
+}
+
+double step(const Params& prm, Particles& p, Work& w, double dt) {
+  size_work(p, w);
+  kick_velocities(p, w.accel, 0.5 * (w.dt_prev + dt));
+  drift_positions(prm, p, dt);
+  make_ghosts(prm, p);
+  find_neighbours(prm, p, w.nl);
+  compute_velocity_gradient(prm, p, w.nl, w.vel_grad);
+  std::copy(p.density.begin(), p.density.begin() + static_cast<std::ptrdiff_t>(p.n), w.rho_old.begin());
+  update_density(prm, p, w.nl, dt);
+  update_materials(prm, p, dt, w.rho_old, w.vel_grad, w.de_visc);
+  refresh_ghosts(prm, p);
+  compute_pair_stresses(prm, p, w);
+  compute_accelerations(prm, p, w.nl, w.sig_rho2, w.art_stress, w.accel, w.de_visc, w.mu_max);
+  const double dt_next = compute_stable_dt(prm, p, w.mu_max);
+  if (prm.variable_h) update_smoothing_length(prm, p);
+  w.dt_prev = dt;
+  w.time += dt;
+  ++w.steps;
+  return dt_next;
+}
+
+Totals totals(const Particles& p) {
+  Totals t;
+  for (std::size_t i = 0; i < p.n; ++i) {
+    const double m = p.mass[i];
+    const double* v = &p.velocity[3 * i];
+    t.mass += m;
+    for (int k = 0; k < 3; ++k) t.momentum[k] += m * v[k];
+    const double v2 = dot3(v, v);
+    t.abs_momentum += m * std::sqrt(v2);
+    t.kinetic += 0.5 * m * v2;
+    t.internal += m * p.internal_energy[i];
+  }
+  return t;
+}
+
+double nearest_neighbour_cov(const Particles& p, const NeighbourList& nl, std::span<const std::int32_t> which,
+                             int dim) {
+  double sum = 0, sum2 = 0;
+  std::size_t cnt = 0;
+  for (const std::int32_t i : which) {
+    double dmin = std::numeric_limits<double>::infinity();
+    const double* xi = &p.position[3 * i];
+    for (Idx k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
+      const double* xj = &p.position[3 * nl.index[k]];
+      const double r[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+      dmin = std::min(dmin, std::sqrt(dot3(r, r)));
+    }
+    if (!std::isfinite(dmin)) continue;
+    sum += dmin;
+    sum2 += dmin * dmin;
+    ++cnt;
+  }
+  if (cnt == 0) return 0.0;
+  const double mean = sum / cnt;
+  const double var = std::max(0.0, sum2 / cnt - mean * mean);
+  return std::sqrt(var) / mean;
+}
+
+}  // namespace frag::sph
