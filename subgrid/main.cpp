@@ -43,7 +43,7 @@ void print_summary(const frag::DebrisFile& d, const std::string& out_path) {
   else
     std::printf("  power law: not fitted (too few fragments; no particle needed splitting)\n");
   if (F.aspect_n > 0)
-    std::printf("  aspect ratio = exp(%.4f + %.4f ln m), from %lld fragments\n", F.aspect_c0, F.aspect_c1, F.aspect_n);
+    std::printf("  aspect ratio = exp(%.4f %+.4f ln(m / 1 kg)), from %lld fragments\n", F.aspect_c0, F.aspect_c1, F.aspect_n);
   else
     std::printf("  aspect ratio: no fragments to fit (NaN for particles and children)\n");
   std::printf("  fragments %lld, particles %lld -> children %lld\n", N.fragments, N.particles, N.children);

@@ -9,6 +9,8 @@
 namespace frag::subgrid {
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+constexpr std::size_t kAllCandidates = 1000;   // up to this many candidate bounds: try every one
+constexpr std::size_t kCoarseCandidates = 500; // beyond: a coarse grid of this many, then refine
 
 // Finite positive values, sorted ascending.
 std::vector<double> usable_sorted(std::span<const double> x) {
@@ -101,21 +103,37 @@ PowerLawFit fit_power_law(std::span<const double> x, std::size_t min_tail) {
   for (std::size_t i = 0; i < n; ++i) ls[i] = std::log(s[i]);
   // suffix[i] = sum of ln s[j] for j >= i, summed from the top (largest) down.
   for (std::size_t i = n; i-- > 0;) suffix[i] = suffix[i + 1] + ls[i];
+  // Candidate lower bounds: the distinct values with at least min_tail values at or above.
+  std::vector<std::size_t> cand;
+  for (std::size_t i = 0; i + min_tail <= n; ++i)
+    if (i == 0 || s[i] != s[i - 1]) cand.push_back(i);
   double best_d = std::numeric_limits<double>::infinity();
-  for (std::size_t i = 0; i + min_tail <= n; ++i) {
-    if (i > 0 && s[i] == s[i - 1]) continue;  // candidates: distinct values
+  std::size_t best_k = 0;
+  auto try_candidate = [&](std::size_t k) {
+    const std::size_t i = cand[k];
     const double nt = static_cast<double>(n - i);
     const double denom = suffix[i] - nt * ls[i];  // sum ln(x / m_lo) over the tail
-    if (!(denom > 0)) continue;
+    if (!(denom > 0)) return;
     const double alpha = 1.0 + nt / denom;
     const double d = ks_tail(s, ls, i, alpha, best_d);
-    if (d < best_d) {
+    if (d < best_d || (d == best_d && k < best_k)) {
       best_d = d;
+      best_k = k;
       best.alpha = alpha;
       best.m_lo = s[i];
       best.n_tail = n - i;
       best.ks_distance = d;
     }
+  };
+  if (cand.size() <= kAllCandidates) {
+    for (std::size_t k = 0; k < cand.size(); ++k) try_candidate(k);
+  } else {
+    // Coarse scan on an even grid in rank, then every candidate between the best one's neighbours.
+    const std::size_t step = (cand.size() + kCoarseCandidates - 1) / kCoarseCandidates;
+    for (std::size_t k = 0; k < cand.size(); k += step) try_candidate(k);
+    const std::size_t c = best_k, lo = c >= step ? c - step + 1 : 0, hi = std::min(cand.size(), c + step);
+    for (std::size_t k = lo; k < hi; ++k)
+      if (k != c) try_candidate(k);
   }
   if (best.n_tail == 0) return best;
   best.alpha_se = (best.alpha - 1.0) / std::sqrt(static_cast<double>(best.n_tail));

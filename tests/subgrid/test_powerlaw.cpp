@@ -59,6 +59,17 @@ TEST(PowerLawFit, FindsTheLowerBoundOfASampleThatIsAPowerLawOnlyAboveIt) {
   }
 }
 
+TEST(PowerLawFit, LargeSampleUsesTheCoarseThenFineSearchAndStillFindsTheBound) {
+  // 24,000 values (over 1000 candidate bounds): the coarse grid and refinement.
+  Rng g(77);
+  std::vector<double> x = sgtest::power_law_sample(g, 2.2, 1.0, 16000);
+  for (int i = 0; i < 8000; ++i) x.push_back(0.05 + 0.95 * g.uniform());
+  const PowerLawFit f = fit_power_law(x, 10);
+  EXPECT_GE(f.m_lo, 0.95);
+  EXPECT_LE(f.m_lo, 1.15);
+  EXPECT_LT(std::abs(f.alpha - 2.2), 3 * f.alpha_se) << f.alpha;
+}
+
 TEST(PowerLawFit, TooFewValuesAndJunkAreReported) {
   std::vector<double> x = {1.0, 2.0, 3.0};
   PowerLawFit f = fit_power_law(x, 10);

@@ -32,7 +32,10 @@ PowerLawFit fit_power_law_above(std::span<const double> x, double m_lo);
 // D = max |S(x) - P(x)| (S the tail's empirical CDF, P(x) = 1 - (x/m_lo)^(1-alpha))
 // wins (ties: the smaller m_lo, more data). Non-finite and non-positive values are
 // ignored. With fewer than `min_tail` (at least 2) usable values alpha is NaN and
-// n_tail = 0: the caller reports "too few fragments". Cost O(n k) for k candidates.
+// n_tail = 0: the caller reports "too few fragments". Cost O(n k) for k candidates:
+// with more than 1000 candidates, 500 evenly spaced in rank are tried first, then
+// every candidate between the best one's neighbours on that grid (the KS distance
+// varies slowly with the bound; a large sample keeps the search affordable).
 PowerLawFit fit_power_law(std::span<const double> x, std::size_t min_tail);
 
 // KS distance between the values of x at or above fit.m_lo and the fitted law.
