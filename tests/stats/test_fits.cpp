@@ -272,3 +272,29 @@ TEST(Spray, VelocityByMassBinsAndMassBalance) {
   EXPECT_DOUBLE_EQ(b.above_lower, 1e-3 + 3.3e-3 + 1e-1);
   EXPECT_DOUBLE_EQ(b.ratio, b.recovered / 0.2);
 }
+
+TEST(PowerLaw, WeightedPiecesGiveTheSameExponentAndTheUnweightedError) {
+  // A sector's pieces counted 4 times, and 3/2 times (a 360/3 sector's halves):
+  // the same alpha and standard error as the pieces once (n_eff = pieces
+  // simulated), the counts scaled by the weight.
+  Rng g(51);
+  const auto m = power_law_sample(g, 1e-4, 1.9, 800);
+  Population p1 = unit_population(m), p4, p15;
+  for (double x : m) p4.add(x, 4), p15.add(x, 1.5);
+  const PowerLawFit a = fit_power_law(p1, 1e-4), b = fit_power_law(p4, 1e-4), c = fit_power_law(p15, 1e-4);
+  ASSERT_TRUE(a.ok && b.ok && c.ok);
+  EXPECT_NEAR(b.alpha, a.alpha, 1e-12);
+  EXPECT_NEAR(c.alpha, a.alpha, 1e-12);
+  EXPECT_NEAR(b.alpha_se, a.alpha_se, 1e-12);
+  EXPECT_NEAR(c.alpha_se, a.alpha_se, 1e-12);
+  EXPECT_NEAR(b.n_used, 4 * 800, 1e-9);
+  EXPECT_NEAR(c.n_used, 1.5 * 800, 1e-9);
+  EXPECT_NEAR(b.ks, a.ks, 1e-12);
+  const PowerLawFit ak = fit_power_law_csn(p1, 0, 20), bk = fit_power_law_csn(p4, 0, 20);
+  EXPECT_EQ(bk.lower, ak.lower);
+  EXPECT_NEAR(bk.alpha, ak.alpha, 1e-12);
+  // weights that are not multiples of 1/2 are refused with a note, not fitted wrongly
+  Population odd;
+  for (double x : m) odd.add(x, 1.0 / 3);
+  EXPECT_FALSE(fit_power_law(odd, 1e-4).ok);
+}

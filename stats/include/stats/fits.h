@@ -61,7 +61,7 @@ struct PowerLawFit {
 };
 PowerLawFit fit_power_law(const Population& p, double m_lo);
 // m_lo chosen among the piece masses >= min_lower by the smallest KS
-// distance, with at least min_tail pieces (by weight) above it (CSN 2009, section 3.3).
+// distance, with at least min_tail independent pieces (n_eff) above it (CSN 2009, section 3.3).
 PowerLawFit fit_power_law_csn(const Population& p, double min_lower, std::size_t min_tail = 10);
 double power_law_n_above(const PowerLawFit& f, double m);
 
