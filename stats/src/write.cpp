@@ -638,7 +638,8 @@ void write_outputs(const std::string& dir, const Analysis& a, const StatsOptions
   put("mass_balance.csv", csv_balance(a));
   put("summary.txt", summary_text(a, o));
   write_h5(out.at("stats.h5")->temp_path(), a, o, rec);
-  for (const auto& n : data_names(a)) out.at(n)->commit();
+  for (const auto& n : data_names(a))
+    if (n != "summary.txt") out.at(n)->commit();
   cleanup.armed = false;
 
   // 3. Plots: gnuplot reads the committed CSV files and writes to temporary
@@ -668,6 +669,8 @@ void write_outputs(const std::string& dir, const Analysis& a, const StatsOptions
     for (const auto& f : o.plot_formats) out.at(finals[f])->commit();
     out.at(p.name + ".gp")->commit();
   }
+  // 4. The summary last: its presence says the folder is complete (make's target).
+  out.at("summary.txt")->commit();
 }
 
 }  // namespace frag::stats

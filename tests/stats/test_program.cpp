@@ -449,6 +449,7 @@ TEST_F(StatsProgram, FailingGnuplotIsAnOutputErrorAndLeavesNoPlot) {
   const ProgramResult r = run_stats(p("good.h5") + " -o " + p("out") + " --quiet", "GNUPLOT=/bin/false");
   EXPECT_EQ(r.code, 5) << r.out;
   EXPECT_NE(r.out.find("gnuplot failed"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir / "out" / "summary.txt")) << "an unfinished folder must not look finished";
   for (const auto& e : fs::directory_iterator(dir / "out")) {
     EXPECT_NE(e.path().extension(), ".png") << e.path();
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "temporary left: " << e.path();
