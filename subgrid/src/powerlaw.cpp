@@ -9,8 +9,7 @@
 namespace frag::subgrid {
 namespace {
 constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-constexpr std::size_t kAllCandidates = 1000;   // up to this many candidate bounds: try every one
-constexpr std::size_t kCoarseCandidates = 500; // beyond: a coarse grid of this many, then refine
+constexpr std::size_t kCoarseCandidates = 500;  // beyond all_candidates: a coarse grid of this many, then refine
 
 // Finite positive values, sorted ascending.
 std::vector<double> usable_sorted(std::span<const double> x) {
@@ -91,7 +90,7 @@ double ks_distance_power_law(std::span<const double> x, double alpha, double m_l
   return d;
 }
 
-PowerLawFit fit_power_law(std::span<const double> x, std::size_t min_tail) {
+PowerLawFit fit_power_law(std::span<const double> x, std::size_t min_tail, std::size_t all_candidates) {
   min_tail = std::max<std::size_t>(min_tail, 2);
   const std::vector<double> s = usable_sorted(x);
   const std::size_t n = s.size();
@@ -125,7 +124,7 @@ PowerLawFit fit_power_law(std::span<const double> x, std::size_t min_tail) {
       best.ks_distance = d;
     }
   };
-  if (cand.size() <= kAllCandidates) {
+  if (cand.size() <= std::max(all_candidates, kCoarseCandidates)) {
     for (std::size_t k = 0; k < cand.size(); ++k) try_candidate(k);
   } else {
     // Coarse scan on an even grid in rank, then every candidate between the best one's neighbours.

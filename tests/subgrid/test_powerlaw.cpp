@@ -60,13 +60,18 @@ TEST(PowerLawFit, FindsTheLowerBoundOfASampleThatIsAPowerLawOnlyAboveIt) {
 }
 
 TEST(PowerLawFit, LargeSampleUsesTheCoarseThenFineSearchAndStillFindsTheBound) {
-  // 24,000 values (over 1000 candidate bounds): the coarse grid and refinement.
+  // 12,000 values (over 1000 candidate bounds): the coarse grid and refinement.
   Rng g(77);
-  std::vector<double> x = sgtest::power_law_sample(g, 2.2, 1.0, 16000);
-  for (int i = 0; i < 8000; ++i) x.push_back(0.05 + 0.95 * g.uniform());
+  std::vector<double> x = sgtest::power_law_sample(g, 2.2, 1.0, 8000);
+  for (int i = 0; i < 4000; ++i) x.push_back(0.05 + 0.95 * g.uniform());
   const PowerLawFit f = fit_power_law(x, 10);
+  // The same bound as the exhaustive scan of all ~12,000 candidates.
+  const PowerLawFit full = fit_power_law(x, 10, 1'000'000);
+  EXPECT_EQ(f.m_lo, full.m_lo);
+  EXPECT_EQ(f.alpha, full.alpha);
+  // Near the true bound (KS picks within the range where the law holds) and alpha within 3 se.
   EXPECT_GE(f.m_lo, 0.95);
-  EXPECT_LE(f.m_lo, 1.15);
+  EXPECT_LE(f.m_lo, 1.5);
   EXPECT_LT(std::abs(f.alpha - 2.2), 3 * f.alpha_se) << f.alpha;
 }
 

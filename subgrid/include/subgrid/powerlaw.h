@@ -33,10 +33,10 @@ PowerLawFit fit_power_law_above(std::span<const double> x, double m_lo);
 // wins (ties: the smaller m_lo, more data). Non-finite and non-positive values are
 // ignored. With fewer than `min_tail` (at least 2) usable values alpha is NaN and
 // n_tail = 0: the caller reports "too few fragments". Cost O(n k) for k candidates:
-// with more than 1000 candidates, 500 evenly spaced in rank are tried first, then
+// with more than `all_candidates` candidates, 500 evenly spaced in rank are tried first, then
 // every candidate between the best one's neighbours on that grid (the KS distance
 // varies slowly with the bound; a large sample keeps the search affordable).
-PowerLawFit fit_power_law(std::span<const double> x, std::size_t min_tail);
+PowerLawFit fit_power_law(std::span<const double> x, std::size_t min_tail, std::size_t all_candidates = 1000);
 
 // KS distance between the values of x at or above fit.m_lo and the fitted law.
 double ks_distance_power_law(std::span<const double> x, double alpha, double m_lo);
