@@ -2,6 +2,7 @@
 // time, write fragments.h5 (+ XDMF, CSV), print the summary. See driver.h.
 #include "fragfind/driver.h"
 
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -63,6 +64,10 @@ std::string file_name_only(const std::string& path) {
 
 int run_fragfind(const Options& o, RunRecord rec) {
   // 1. Open the run: schema, mesh, the list of output times.
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
+  const auto t_start = Clock::now();
+  double t_read = 0, t_find = 0;
   auto f = h5::File::open_read(o.input);
   check_run_schema(f);
   if (!f.has("mesh")) throw input_error(f.where("mesh") + ": missing (the run's mesh group)");
@@ -157,14 +162,19 @@ int run_fragfind(const Options& o, RunRecord rec) {
   std::vector<std::vector<std::int64_t>> parent;
   Snapshot last;
   for (std::size_t i = 0; i < ks.size(); ++i) {
+    auto t0 = Clock::now();
     Snapshot snap = read_snapshot(f, ks[i], mesh, req);
+    t_read += since(t0);
+    t0 = Clock::now();
     FragmentSet s = find_fragments(mesh, snap, sel, p, mats, o.input);
+    t_find += since(t0);
     s.snapshot = ks[i];
     parent.push_back(i ? parents(sets.back(), s) : std::vector<std::int64_t>(s.fragments.size(), -1));
     sets.push_back(std::move(s));
     if (i + 1 == ks.size()) last = std::move(snap);
   }
 
+  const auto t_write0 = Clock::now();
   // 5. Write: schema, record, the last set at the root, each under /times when
   //    several, the geometry for the XDMF file.
   {
@@ -184,6 +194,12 @@ int run_fragfind(const Options& o, RunRecord rec) {
                                                            static_cast<std::size_t>(mesh.npe()), "index");
   }
   out.commit();
+  {
+    char note[160];
+    std::snprintf(note, sizeof note, "fragfind: %.2f s in all: snapshots read %.2f s, fragments found %.2f s, output written %.2f s",
+                  since(t_start), t_read, t_find, since(t_write0));
+    info(note);
+  }
 
   // 6. Side files: XDMF beside the output, the CSV.
   {

@@ -150,7 +150,7 @@ FragmentSet find_fragments(const Mesh& mesh, const Snapshot& snap, const Selecti
   out.connectivity = to_string(p.connectivity);
   if (use_damage) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "damage>=%.17g", p.damage_threshold);
+    std::snprintf(buf, sizeof buf, "damage>=%.10g", p.damage_threshold);
     out.criterion = buf;
   } else {
     out.criterion = "status";
