@@ -66,6 +66,17 @@ struct FirstFailure {
 }  // namespace
 
 // ---------------------------------------------------------------------------
+void compute_gradients(const Nodes& nodes, Elements& el) {
+  const I64 ne = static_cast<I64>(el.size());
+#pragma omp parallel for schedule(static) if (ne > kParallelMin)
+  for (I64 e = 0; e < ne; ++e) {
+    double x[8], y[8], z[8];
+    gather(nodes, &el.conn[8 * e], x, y, z);
+    double* b = &el.fcorner[24 * e];
+    hex8::gradients(x, y, z, b, b + 8, b + 16);
+  }
+}
+
 void compute_element_forces(const Params& prm, const Nodes& nodes, Elements& el, const ElementState& cur,
                             ElementState& next, double dt_prev) {
   const I64 ne = static_cast<I64>(el.size());
@@ -76,12 +87,18 @@ void compute_element_forces(const Params& prm, const Nodes& nodes, Elements& el,
     const std::int32_t* cn = &el.conn[8 * e];
     double x[8], y[8], z[8], bx[8], by[8], bz[8];
     gather(nodes, cn, x, y, z);
-    const double vol = hex8::gradients(x, y, z, bx, by, bz);
+    double* fc = &el.fcorner[24 * e];
+    double vol = 0;
+    for (int a = 0; a < 8; ++a) {
+      bx[a] = fc[a];
+      by[a] = fc[8 + a];
+      bz[a] = fc[16 + a];
+      vol += x[a] * bx[a];
+    }
     // Cauchy stress sigma = s - (p + q) I.
     const double* s = &cur.s[6 * e];
     const double pq = cur.p[e] + cur.q[e];
     const double sxx = s[0] - pq, syy = s[1] - pq, szz = s[2] - pq, sxy = s[3], syz = s[4], szx = s[5];
-    double* fc = &el.fcorner[24 * e];
     for (int a = 0; a < 8; ++a) {
       fc[3 * a + 0] = -(sxx * bx[a] + sxy * by[a] + szx * bz[a]);
       fc[3 * a + 1] = -(sxy * bx[a] + syy * by[a] + syz * bz[a]);
@@ -269,8 +286,9 @@ FailureInfo update_kinematics(const Nodes& nodes, Elements& el, ElementState& ne
       w[0] = 0.5 * (L[0][1] - L[1][0]) * inv;
       w[1] = 0.5 * (L[1][2] - L[2][1]) * inv;
       w[2] = 0.5 * (L[2][0] - L[0][2]) * inv;
-      // End-of-step volume and length.
-      const double vol = hex8::gradients(x, y, z, bx, by, bz);
+      // End-of-step volume and length; b(x^(n+1)) kept for the next cycle's forces.
+      double* bn = &el.fcorner[24 * e];
+      const double vol = hex8::gradients(x, y, z, bn, bn + 8, bn + 16);
       next.vol[e] = vol;
       next.len[e] = vol / hex8::max_face_area(x, y, z);
       const double jmin = hex8::min_corner_jacobian(x, y, z);

@@ -229,6 +229,7 @@ void Simulation::initialize_state() {
         frag::mat::longitudinal_sound_speed2(frag::mat::eos_sound_speed2(mm.eos, rho, cur_.e[e] + unrel), G, rho));
   }
   next_ = cur_;
+  compute_gradients(nodes_, el_);
 
   // Initial velocities: each part's velocity, mass-weighted at nodes shared by parts.
   std::vector<double> mv(3 * nn, 0.0);
@@ -428,6 +429,7 @@ void Simulation::read_checkpoint(const h5::Group& g) {
   rd("burn_fraction", h.burn_fraction, 1, "1");
   rd("lighting_time", h.lighting_time, 1, "s");
   next_ = cur_;
+  compute_gradients(nodes_, el_);
   nodes_.x_prev = nodes_.x;
   nodes_.v_prev = nodes_.v;
 }

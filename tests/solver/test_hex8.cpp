@@ -178,6 +178,7 @@ TEST(Patch, UniformStressGivesNoForceOnInteriorNodes) {
     for (int k = 0; k < 3; ++k) b.st.s[6 * e + k] = sig[k] + p;
     for (int k = 3; k < 6; ++k) b.st.s[6 * e + k] = sig[k];
   }
+  compute_gradients(b.nodes, b.el);
   compute_element_forces(su.params, b.nodes, b.el, b.st, b.st, 0.0);
   b.nodes.elem_offset = sim.nodes().elem_offset;
   b.nodes.elem_corner = sim.nodes().elem_corner;

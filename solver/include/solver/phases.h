@@ -47,7 +47,13 @@ struct MaterialGroups {
   std::vector<std::vector<std::int32_t>> elems;  // element indices of each material, increasing [index]
 };
 
-// Corner forces f_a = -sigma b_a (b: uniform-strain gradients at x^n) plus
+// Stores the uniform-strain gradients b(x) of every element in el.fcorner
+// (what update_kinematics leaves there): before the first cycle and after a
+// restart.
+void compute_gradients(const Nodes& nodes, Elements& el);
+
+// Corner forces f_a = -sigma b_a (b: uniform-strain gradients at x^n, read
+// from el.fcorner, which they then overwrite) plus
 // the Flanagan-Belytschko hourglass forces, for every element. Writes
 // el.fcorner, el.hg_power and (stiffness form) next.hg.
 // dt_prev: the step from t^(n-1) to t^n (integrates the stiffness form) [s].
@@ -73,7 +79,7 @@ void update_positions(Nodes& nodes, double dt);
 // From x^(n+1) and v^(n+1/2): D and W at the mid-step geometry (uniform
 // strain), V^(n+1), the characteristic length; checks that every corner
 // Jacobian is positive and every value finite. Writes next.vol, next.d,
-// next.len, el.w.
+// next.len, el.w, and b(x^(n+1)) into el.fcorner for the next cycle's forces.
 FailureInfo update_kinematics(const Nodes& nodes, Elements& el, ElementState& next, double dt);
 
 // Material update of every element, batched by material: artificial

@@ -97,7 +97,11 @@ struct Elements {
   std::vector<double> mass;         // mass (constant: Lagrangian) [kg]
   std::vector<double> vol0;         // initial volume [m^3]
   // Scratch, rewritten every cycle
-  std::vector<double> fcorner;      // corner forces of each element, 24 per element (8 corners x 3) [N]
+  // Corner forces of each element, 24 per element (8 corners x 3) [N], from
+  // compute_element_forces to assemble_nodal_forces; from update_kinematics to
+  // the next compute_element_forces the same memory holds the uniform-strain
+  // gradients b(x^(n+1)) as bx[8] by[8] bz[8] [m^2] (computed once per cycle).
+  std::vector<double> fcorner;
   std::vector<double> w;            // spin W at the mid-step, 3 per element (W_xy W_yz W_zx) [1/s]
   std::vector<double> hg_power;     // hourglass power of each element [W]
   std::vector<double> release;      // chemical energy released in this cycle [J]
