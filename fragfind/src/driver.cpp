@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 
@@ -150,6 +151,8 @@ int run_fragfind(const Options& o, RunRecord rec) {
   // 3. Claim the output (refused now if it exists without --force or is the input).
   AtomicOutput out(o.output, o.force, {o.input});
   if (!o.csv.empty() && same_file(o.csv, o.input)) throw output_error("--csv '" + o.csv + "' is the input");
+  if (!o.csv.empty() && !o.force && std::filesystem::exists(o.csv))
+    throw output_error("--csv '" + o.csv + "' exists; use --force to overwrite it");
 
   // 4. The fragments at each time.
   SnapshotRequest req;

@@ -227,6 +227,11 @@ TEST(Driver, ProgramExitCodesAndNoOutputOnBadInput) {
   EXPECT_NE(slurp(err).find("selects no element"), std::string::npos) << slurp(err);
   EXPECT_FALSE(fs::exists(out));
 
+  // a bad --obb value: a usage error
+  EXPECT_EQ(run_exe(run + " -o " + out + " --obb above:x", err), 2);
+  EXPECT_NE(slurp(err).find("above:N"), std::string::npos) << slurp(err);
+  EXPECT_FALSE(fs::exists(out));
+
   // an unknown part: a usage error
   EXPECT_EQ(run_exe(run + " -o " + out + " --parts nosuch", err), 2);
   EXPECT_FALSE(fs::exists(out));
