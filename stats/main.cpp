@@ -46,9 +46,10 @@ int main(int argc, char** argv) {
     // 3. Read every input (and the reference data) before anything is written;
     //    a fragments file with the debris file made from it is one run.
     std::vector<std::string> input_notes;
-    const std::vector<std::string> run_paths = frag::stats::distinct_runs(inputs, &input_notes);
+    const std::vector<frag::stats::RunInput> run_inputs = frag::stats::distinct_runs(inputs, &input_notes);
     std::vector<frag::stats::RunPieces> runs;
-    for (const auto& in : run_paths) runs.push_back(frag::stats::load_run(in, scene, opt.full_cylinder));
+    for (const auto& in : run_inputs)
+      runs.push_back(frag::stats::load_run(in.path, scene, opt.full_cylinder, in.made_from));
     for (const auto& in : inputs) rec.add_input(in);
     frag::stats::Population reference;
     if (!opt.reference_path.empty()) {

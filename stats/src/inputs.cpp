@@ -72,7 +72,7 @@ RunPieces from_fragments(const std::string& path, const Scene& scene, bool full)
   return r;
 }
 
-RunPieces from_debris(const std::string& path, const Scene& scene, bool full) {
+RunPieces from_debris(const std::string& path, const Scene& scene, bool full, const std::string& made_from) {
   RunPieces r;
   r.path = path;
   r.schema = debris_schema;
@@ -142,7 +142,11 @@ RunPieces from_debris(const std::string& path, const Scene& scene, bool full) {
   }
   // The initial mass, when subgrid copies it from the fragments file (root attribute).
   const auto f = h5::File::open_read(path);
-  if (f.has_attr("initial_debris_mass")) r.initial_mass = f.attr_double("initial_debris_mass") * g.copies();
+  if (f.has_attr("initial_debris_mass")) {
+    r.initial_mass = f.attr_double("initial_debris_mass") * g.copies();
+  } else if (!made_from.empty()) {
+    r.initial_mass = read_fragments(h5::File::open_read(made_from)).initial_debris_mass * g.copies();
+  }
   std::vector<std::int64_t> none;
   estimate_element_mass(r, whole_m, {}, none);
   return r;
@@ -176,7 +180,7 @@ MirrorGeometry mirror_geometry(const std::vector<PlaneInfo>& planes, const Scene
   return g;
 }
 
-std::vector<std::string> distinct_runs(const std::vector<std::string>& inputs, std::vector<std::string>* notes) {
+std::vector<RunInput> distinct_runs(const std::vector<std::string>& inputs, std::vector<std::string>* notes) {
   // SHA-256 of the fragments files among the inputs
   std::map<std::string, std::string> frag_sha;  // path -> digest
   std::vector<std::string> schema(inputs.size());
@@ -199,11 +203,14 @@ std::vector<std::string> distinct_runs(const std::vector<std::string>& inputs, s
         if (d == sha) covered[path] = inputs[i];
     }
   }
-  std::vector<std::string> out;
+  std::vector<RunInput> out;
   for (const auto& in : inputs) {
     const auto it = covered.find(in);
     if (it == covered.end()) {
-      out.push_back(in);
+      RunInput r{in, ""};
+      for (const auto& [frag, deb] : covered)
+        if (deb == in) r.made_from = frag;
+      out.push_back(r);
     } else if (notes) {
       notes->push_back("'" + in + "' is the fragments file '" + it->second +
                        "' was made from: counted once, through the debris file");
@@ -212,7 +219,7 @@ std::vector<std::string> distinct_runs(const std::vector<std::string>& inputs, s
   return out;
 }
 
-RunPieces load_run(const std::string& path, const Scene& scene, bool full_cylinder) {
+RunPieces load_run(const std::string& path, const Scene& scene, bool full_cylinder, const std::string& made_from) {
   std::string schema;
   {
     const auto f = h5::File::open_read(path);
@@ -225,7 +232,7 @@ RunPieces load_run(const std::string& path, const Scene& scene, bool full_cylind
   if (schema == fragments_schema)
     r = from_fragments(path, scene, full_cylinder);
   else if (schema == debris_schema)
-    r = from_debris(path, scene, full_cylinder);
+    r = from_debris(path, scene, full_cylinder, made_from);
   else
     throw input_error("file '" + path + "': schema '" + schema + "'; expected " + fragments_schema + " or " +
                       debris_schema);

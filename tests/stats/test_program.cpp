@@ -162,7 +162,7 @@ void write_debris_file(const fs::path& p, const frag::FragmentSet& s, const std:
   d.symmetry_planes = s.symmetry_planes;
   auto f = frag::h5::File::create(p.string());
   frag::write_debris(f, d);
-  f.set_attr("initial_debris_mass", s.initial_debris_mass);
+  if (made_from.empty()) f.set_attr("initial_debris_mass", s.initial_debris_mass);
   frag::RunRecord rec = record(scene);
   if (!made_from.empty()) rec.add_input(made_from);
   rec.write(f);
@@ -370,6 +370,10 @@ TEST_F(StatsProgram, FragmentsWithTheirDebrisFileAreOneRun) {
   EXPECT_FALSE(fs::exists(dir / "out" / "ensemble_fragments.csv")) << "one run, not an ensemble of two";
   EXPECT_TRUE(fs::exists(dir / "out" / "cumulative_subgrid.csv"));
   EXPECT_NE(r.out.find("counted once"), std::string::npos) << r.out;
+  // the initial mass comes from the fragments file when the debris file has none
+  EXPECT_EQ(r.out.find("initial mass unknown"), std::string::npos) << r.out;
+  const auto mb = CsvTable::load((dir / "out" / "mass_balance.csv").string());
+  EXPECT_NEAR(mb.col("recovered_over_initial")[0], 1 / 1.002, 1e-9);
 }
 
 TEST_F(StatsProgram, RunsWithFewOrNoPiecesStillGiveEveryFile) {

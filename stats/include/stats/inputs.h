@@ -34,14 +34,21 @@ struct RunPieces {
 };
 
 // Reads one input (schema decides which reader), the scene giving the domain.
+// `made_from`: for a debris file, the fragments file it was made from when
+// known (its initial mass is used when the debris file records none).
 // bad_input errors name the file and what was expected.
-RunPieces load_run(const std::string& path, const Scene& scene, bool full_cylinder);
+RunPieces load_run(const std::string& path, const Scene& scene, bool full_cylinder,
+                   const std::string& made_from = "");
 
 // Inputs that are one run each: a fragments file that a debris file among the
 // inputs was made from (its /provenance/inputs records the fragments file's
 // SHA-256) is dropped, since the debris file holds its fragments and
 // particles too. `notes` gets one line per input dropped.
-std::vector<std::string> distinct_runs(const std::vector<std::string>& inputs, std::vector<std::string>* notes);
+struct RunInput {
+  std::string path;       // the file read for the run
+  std::string made_from;  // debris: the fragments input it was made from ("" if not among the inputs)
+};
+std::vector<RunInput> distinct_runs(const std::vector<std::string>& inputs, std::vector<std::string>* notes);
 
 // Symmetry planes of a file -> mirroring geometry: planes with a normal
 // perpendicular to z are sector sides, normal to the axis axial; any other
