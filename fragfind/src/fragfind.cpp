@@ -172,6 +172,20 @@ FragmentSet find_fragments(const Mesh& mesh, const Snapshot& snap, const Selecti
     alive[e] = 1;
   }
 
+  // Positions and velocities of the nodes of remaining elements must be finite.
+  const int npe = mesh.npe();
+  for (std::size_t e = 0; e < ne; ++e) {
+    if (!alive[e]) continue;
+    for (int k = 0; k < npe; ++k) {
+      const auto n = static_cast<std::size_t>(mesh.conn[e * npe + k]);
+      for (int c = 0; c < 3; ++c)
+        if (!std::isfinite(snap.x[3 * n + c]) || !std::isfinite(snap.v[3 * n + c]))
+          need(false, std::string(std::isfinite(snap.x[3 * n + c]) ? "nodes/velocity" : "nodes/position") +
+                          ": node " + std::to_string(n) + " (of element " + std::to_string(e) +
+                          ") has a non-finite value");
+    }
+  }
+
   // 2. Components and numbering.
   const Csr adj = element_adjacency(mesh.type, mesh.conn, nn, p.connectivity);
   const auto root = components(adj, alive);

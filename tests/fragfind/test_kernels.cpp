@@ -515,3 +515,19 @@ TEST(Pieces, FromDataFile) {
   }
   EXPECT_GE(n, 9);
 }
+
+TEST(BadInput, NonFiniteNodeOfARemainingElementIsNamed) {
+  Block b = fragtest::make_block(2, 1, 1, 1e-3, 1e-3, 1e-3);
+  auto s = fragtest::rest_snapshot(b.mesh);
+  s.v[3 * static_cast<std::size_t>(b.node(0, 0, 0))] = std::nan("");
+  try {
+    find(b.mesh, s);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.code(), ExitCode::bad_input);
+    EXPECT_NE(std::string(e.what()).find("nodes/velocity"), std::string::npos) << e.what();
+  }
+  // the same node under a converted element only: no error
+  s.status[0] = 1;
+  EXPECT_EQ(find(b.mesh, s).fragments.size(), 1u);
+}
