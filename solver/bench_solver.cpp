@@ -8,6 +8,9 @@
 // yields (the state is advanced first, then timed in rounds).
 //
 //   bench_solver [cells_x=48] [cells_z=48] [cycles per round=20]
+//   bench_solver mesh.h5 [advance to, us = 15] [cycles per round=10]
+// The second form runs a mesher mesh (e.g. Test 2's) with the scene embedded
+// in it, advanced first to the given time.
 #include <omp.h>
 
 #include <algorithm>
@@ -21,6 +24,9 @@
 
 #include "frag/materials.h"
 #include "frag/mesh.h"
+#include "frag/h5.h"
+#include "frag/scene.h"
+#include "solver/driver.h"
 #include "solver/simulation.h"
 
 using namespace frag::solver;
@@ -72,9 +78,72 @@ frag::Mesh box(int n, int nz, double h, double charge_height) {
   return m;
 }
 
+// Times `cycles` cycles in 5 rounds on 1 and on 2 threads and prints the figures.
+void time_rounds(Simulation& sim, int cycles) {
+  const std::size_t ne = sim.elements().size();
+  std::vector<double> cpu1, one, two;
+  auto cpu_now = [] {
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  };
+  auto round = [&](int threads) {
+    omp_set_num_threads(threads);
+    const double t0 = omp_get_wtime(), c0 = cpu_now();
+    for (int c = 0; c < cycles; ++c) sim.step(1.0);
+    const double k = 1e9 / (static_cast<double>(cycles) * ne);
+    if (threads == 1) cpu1.push_back((cpu_now() - c0) * k);
+    return (omp_get_wtime() - t0) * k;
+  };
+  round(1);
+  for (int r = 0; r < 5; ++r) one.push_back(round(1));
+  for (int r = 0; r < 5; ++r) two.push_back(round(2));
+  std::sort(one.begin(), one.end());
+  std::sort(two.begin(), two.end());
+  std::sort(cpu1.begin(), cpu1.end());
+  std::printf("1 thread : median %.0f ns, best %.0f ns per element-cycle wall (CPU time: median %.0f, best %.0f)\n",
+              one[2], one[0], cpu1[2], cpu1[0]);
+  std::printf("2 threads: median %.0f ns, best %.0f ns per element-cycle wall; speed-up best %.2f, median %.2f\n",
+              two[2], two[0], one[0] / two[0], one[2] / two[2]);
+}
+
+int bench_mesh_file(const std::string& path, double t_advance, int cycles) {
+  const long rss0 = peak_rss_kb();
+  auto f = frag::h5::File::open_read(path);
+  f.check_schema("frag.mesh", 1);
+  const frag::Mesh mesh = frag::read_mesh(f);
+  f = {};
+  const frag::Scene scene = frag::scene_for_stage("", path);
+  const long rss_mesh = peak_rss_kb();
+  Simulation sim(mesh, setup_from_scene(scene, mesh));
+  const long rss_sim = peak_rss_kb();
+  const std::size_t ne = mesh.num_elements();
+  const double w0 = omp_get_wtime();
+  sim.run_to(t_advance);
+  double maxeps = 0, maxburn = 0;
+  for (double e : sim.state().hist.eps_p) maxeps = std::max(maxeps, e);
+  for (double b : sim.state().hist.burn_fraction) maxburn = std::max(maxburn, b);
+  std::printf("bench_solver: %s, %zu elements, %zu nodes; advanced to %.2f us in %lld cycles (%.1f s wall), "
+              "max eps_p %.3f, energy error %.2e\n",
+              path.c_str(), ne, mesh.num_nodes(), sim.time() * 1e6, sim.cycle(), omp_get_wtime() - w0, maxeps,
+              sim.energy().error);
+  time_rounds(sim, cycles);
+  std::printf("peak memory: %.0f bytes per element for the solver's state (%.0f with the mesh read; peak RSS %ld kB)\n",
+              1024.0 * (rss_sim - rss_mesh) / ne, 1024.0 * (rss_sim - rss0) / ne, peak_rss_kb());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]).size() > 3 && std::string(argv[1]).ends_with(".h5")) {
+    try {
+      return bench_mesh_file(argv[1], argc > 2 ? std::atof(argv[2]) * 1e-6 : 15e-6, argc > 3 ? std::atoi(argv[3]) : 10);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "bench_solver: %s\n", e.what());
+      return 1;
+    }
+  }
   const int n = argc > 1 ? std::atoi(argv[1]) : 48;
   const int nz = argc > 2 ? std::atoi(argv[2]) : 48;
   const int cycles = argc > 3 ? std::atoi(argv[3]) : 20;
