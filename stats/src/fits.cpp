@@ -13,6 +13,10 @@ namespace frag::stats {
 
 namespace {
 
+// A piece within round-off of the lower bound is at the bound (a particle put
+// back together from its children sums to its mass only to round-off).
+inline bool at_least(double m, double m_lo) { return m >= m_lo * (1 - 1e-12); }
+
 // Effective number of independent pieces, (sum w)^2 / sum w^2.
 double effective_count(double w_sum, double w2_sum) { return w2_sum > 0 ? w_sum * w_sum / w2_sum : 0.0; }
 
@@ -23,11 +27,11 @@ struct Sorted {
 Sorted sorted_at_least(const Population& p, double m_lo) {
   std::vector<std::size_t> idx;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.mass[i] >= m_lo && p.weight[i] > 0) idx.push_back(i);
+    if (at_least(p.mass[i], m_lo) && p.weight[i] > 0) idx.push_back(i);
   std::stable_sort(idx.begin(), idx.end(), [&](std::size_t a, std::size_t b) { return p.mass[a] < p.mass[b]; });
   Sorted s;
   for (std::size_t i : idx) {
-    s.m.push_back(p.mass[i]);
+    s.m.push_back(std::max(p.mass[i], m_lo));
     s.w.push_back(p.weight[i]);
   }
   return s;
@@ -43,10 +47,10 @@ MottFit fit_mott(const Population& p, double m_lo) {
   const double s_lo = std::sqrt(std::max(m_lo, 0.0));
   double W = 0, W2 = 0, S = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.mass[i] < m_lo || !(p.weight[i] > 0)) continue;
+    if (!at_least(p.mass[i], m_lo) || !(p.weight[i] > 0)) continue;
     W += p.weight[i];
     W2 += p.weight[i] * p.weight[i];
-    S += p.weight[i] * (std::sqrt(p.mass[i]) - s_lo);
+    S += p.weight[i] * std::max(std::sqrt(p.mass[i]) - s_lo, 0.0);
   }
   f.n_used = W;
   f.n_eff = effective_count(W, W2);
@@ -68,8 +72,8 @@ double mott_log_likelihood(const Population& p, double m_lo, double mu) {
   const double s_lo = std::sqrt(std::max(m_lo, 0.0)), smu = std::sqrt(mu);
   double l = 0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (p.mass[i] < m_lo || !(p.weight[i] > 0)) continue;
-    const double s = std::sqrt(p.mass[i]);
+    if (!at_least(p.mass[i], m_lo) || !(p.weight[i] > 0)) continue;
+    const double s = std::max(std::sqrt(p.mass[i]), s_lo);
     l += p.weight[i] * (-(s - s_lo) / smu - std::log(2 * smu * s));
   }
   return l;
@@ -92,7 +96,7 @@ Expanded expand(const Population& p, double m_lo) {
   for (double c : {1.0, 2.0}) {
     bool integral = true;
     for (std::size_t i = 0; i < p.size() && integral; ++i)
-      if (p.mass[i] >= m_lo) integral = std::abs(c * p.weight[i] - std::round(c * p.weight[i])) < 1e-9;
+      if (at_least(p.mass[i], m_lo)) integral = std::abs(c * p.weight[i] - std::round(c * p.weight[i])) < 1e-9;
     if (integral) {
       e.c = c;
       break;
@@ -101,10 +105,10 @@ Expanded expand(const Population& p, double m_lo) {
   }
   if (!e.note.empty()) return e;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    if (!(p.mass[i] >= m_lo) || !(p.weight[i] > 0)) continue;
+    if (!at_least(p.mass[i], m_lo) || !(p.weight[i] > 0)) continue;
     e.w += p.weight[i];
     e.w2 += p.weight[i] * p.weight[i];
-    e.values.insert(e.values.end(), static_cast<std::size_t>(std::llround(e.c * p.weight[i])), p.mass[i]);
+    e.values.insert(e.values.end(), static_cast<std::size_t>(std::llround(e.c * p.weight[i])), std::max(p.mass[i], m_lo));
   }
   return e;
 }
@@ -118,7 +122,7 @@ PowerLawFit from_subgrid(const subgrid::PowerLawFit& s, const Population& p, dou
   }
   double w = 0, w2 = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
-    if (p.mass[i] >= s.m_lo && p.weight[i] > 0) w += p.weight[i], w2 += p.weight[i] * p.weight[i];
+    if (at_least(p.mass[i], s.m_lo) && p.weight[i] > 0) w += p.weight[i], w2 += p.weight[i] * p.weight[i];
   f.alpha = s.alpha;
   f.b = s.b;
   f.n_used = static_cast<double>(s.n_tail) / c;

@@ -95,7 +95,7 @@ MassBalance mass_balance(double initial, const Population& fragments, const Popu
   b.recovered = b.fragments + b.particles + b.lumped;
   for (const Population* p : {&fragments, &particles})
     for (std::size_t i = 0; i < p->size(); ++i)
-      if (p->mass[i] >= lower) b.above_lower += p->mass[i] * p->weight[i];
+      if (p->mass[i] >= lower * (1 - 1e-12)) b.above_lower += p->mass[i] * p->weight[i];
   if (initial > 0) {
     b.ratio = b.recovered / initial;
     b.ratio_above_lower = b.above_lower / initial;

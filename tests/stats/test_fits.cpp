@@ -298,3 +298,19 @@ TEST(PowerLaw, WeightedPiecesGiveTheSameExponentAndTheUnweightedError) {
   for (double x : m) odd.add(x, 1.0 / 3);
   EXPECT_FALSE(fit_power_law(odd, 1e-4).ok);
 }
+
+TEST(Truncation, APieceAtTheBoundWithinRoundOffCounts) {
+  // A particle put back together from its children sums to its mass only to
+  // round-off: it still counts as at the lower bound.
+  const double lo = from_grains(1.0);
+  Population a, b;
+  for (double m : {lo, 2 * lo, 5 * lo, 9 * lo}) a.add(m, 1), b.add(m, 1);
+  b.mass[0] = lo * (1 - 4e-16);
+  const MottFit fa = fit_mott(a, lo), fb = fit_mott(b, lo);
+  EXPECT_EQ(fa.n_used, fb.n_used);
+  EXPECT_NEAR(fa.mu, fb.mu, 1e-12 * fa.mu);
+  EXPECT_EQ(fit_power_law(a, lo).n_used, fit_power_law(b, lo).n_used);
+  // well below the bound is out
+  b.mass[0] = lo * 0.999;
+  EXPECT_EQ(fit_mott(b, lo).n_used, 3);
+}
