@@ -133,13 +133,22 @@ int run_fragfind(const Options& o, RunRecord rec) {
   rec.add_option("input", o.input);
   {
     std::string ts;
-    for (auto k : ks) ts += (ts.empty() ? "" : ",") + std::to_string(list[k].time);
+    for (auto k : ks) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%.17g", list[k].time);
+      ts += (ts.empty() ? "" : ",") + std::string(b);
+    }
     rec.add_option("times", ts);
   }
   rec.add_option("connectivity", connectivity);
-  rec.add_option("damage_threshold", threshold);
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  rec.add_option("damage_threshold", num(threshold));
   rec.add_option("damage_required", p.damage_required ? "true" : "false");
-  rec.add_option("lump_below", lump);
+  rec.add_option("lump_below", num(lump));
   rec.add_option("obb", obb);
   rec.add_option("hulls", p.hulls ? "true" : "false");
   rec.add_option("parts", join(p.parts));
