@@ -278,8 +278,10 @@ TEST_F(StatsProgram, OneSectorRunGivesFullCylinderFilesAndPlots) {
 }
 
 TEST_F(StatsProgram, MottFitOfTheRunRecoversTheDrawnMass) {
-  // Full-cylinder mirroring off: the pieces as drawn, truncated at 1 grain.
-  write_fragments(p("fragments.h5"), synthetic_set(3, 2000, 0, nullptr), scene_text("full_cylinder = false\nmass_unit = \"g\""));
+  // Full-cylinder mirroring off: the pieces as drawn.
+  // The draw keeps m >= 2 grain (2 m_e): the fit is truncated there too.
+  write_fragments(p("fragments.h5"), synthetic_set(3, 2000, 0, nullptr),
+                  scene_text("full_cylinder = false\nmass_unit = \"g\"\nlower_mass = \"2 grain\""));
   const ProgramResult r = run_stats(p("fragments.h5") + " -o " + p("out") + " --quiet");
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream in(dir / "out" / "fits.csv");
@@ -292,8 +294,6 @@ TEST_F(StatsProgram, MottFitOfTheRunRecoversTheDrawnMass) {
     std::vector<std::string> c;
     std::string x;
     while (std::getline(ss, x, ',')) c.push_back(x);
-    // the draw kept m >= 2 grain; the fit is truncated at 1 grain below that:
-    // the truncated likelihood is exact for any bound at or below the sample's
     const double mu_g = std::stod(c[4]), se_g = std::stod(c[5]);
     EXPECT_NEAR(mu_g, mu * 1e3, 3 * se_g);
     found = true;
