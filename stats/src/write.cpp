@@ -105,8 +105,13 @@ std::string cumulative_body(const Analysis& a, const StatsOptions& o) {
   }
   if (r0.element_mass > 0) xlo = std::min(xlo, r0.element_mass / 2);
   if (xhi > 0 && std::isfinite(xlo)) {
-    s << "set xrange [" << num(std::pow(10, std::floor(std::log10(xlo * sc)))) << ":"
-      << num(std::pow(10, std::ceil(std::log10(xhi * sc * 1.01)))) << "]\n";
+    const double x0 = std::pow(10, std::floor(std::log10(xlo * sc))), x1 = std::pow(10, std::ceil(std::log10(xhi * sc * 1.01)));
+    s << "set xrange [" << num(x0) << ":" << num(x1) << "]\n";
+    // the other unit on the top axis (grams for grains and kg, grains for grams)
+    const std::string u2 = o.mass_unit == "g" ? "grain" : "g";
+    const double f = (u2 == "g" ? 1e3 : 1 / units::grain) / sc;  // mass_unit -> u2
+    s << "set logscale x2\nset x2range [" << num(x0 * f) << ":" << num(x1 * f) << "]\nset x2tics\nset xtics nomirror\n"
+      << "set format x2 \"10^{%L}\"\nset x2label " << quote("mass [" + u2 + "]") << "\n";
     s << "HI = " << num(xhi * sc) << "\n";
   } else {
     s << "HI = 1e300\n";
