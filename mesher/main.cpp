@@ -49,11 +49,11 @@ int main(int argc, char** argv) {
     rec.scene_text = scene.text();
     rec.scene_source = scene_path;
     rec.add_input(scene_path);
-    rec.add_option("size", std::to_string(opt.size));
-    rec.add_option("axial_size", std::to_string(opt.axial_size));
-    rec.add_option("wall_elements", std::to_string(opt.wall_elements));
-    rec.add_option("core_ratio", std::to_string(opt.core_ratio));
-    rec.add_option("max_memory", std::to_string(opt.max_memory));
+    rec.add_option("size", opt.size);
+    rec.add_option("axial_size", opt.axial_size);
+    rec.add_option("wall_elements", opt.wall_elements);
+    rec.add_option("core_ratio", opt.core_ratio);
+    rec.add_option("max_memory", opt.max_memory);
     frag::info(rec.options_text());
 
     // 3. Mesh.

@@ -147,6 +147,12 @@ void RunRecord::add_input(const std::string& path) {
   inputs.push_back(in);
 }
 
+void RunRecord::add_option(const std::string& key, double value) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", value);
+  options.emplace_back(key, buf);
+}
+
 std::string RunRecord::options_text() const {
   std::ostringstream s;
   for (auto& [k, v] : options) s << k << " = " << v << '\n';

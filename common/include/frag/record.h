@@ -49,8 +49,10 @@ struct RunRecord {
   void add_option(const std::string& key, const std::string& value) { options.emplace_back(key, value); }
   void add_option(const std::string& key, const char* value) { options.emplace_back(key, value); }
   template <class T>
-    requires std::is_arithmetic_v<T>
+    requires std::is_integral_v<T>
   void add_option(const std::string& key, T value) { options.emplace_back(key, std::to_string(value)); }
+  // Floating-point values keep all their digits (%.17g).
+  void add_option(const std::string& key, double value);
   // Records the input's path, checksum and schema (read from the file).
   void add_input(const std::string& path);
   // Writes /provenance into `root` (and copies the inputs' records into /provenance/history).
