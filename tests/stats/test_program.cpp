@@ -461,4 +461,11 @@ TEST_F(StatsProgram, FailingGnuplotIsAnOutputErrorAndLeavesNoPlot) {
   const ProgramResult m = run_stats(p("good.h5") + " -o " + p("out2") + " --quiet", "GNUPLOT=/nonexistent/gnuplot");
   EXPECT_EQ(m.code, 5) << m.out;
   EXPECT_NE(m.out.find("plot_formats"), std::string::npos) << m.out;
+  // with no plots asked for, gnuplot is not needed
+  const std::string scene = p("no_plots.toml");
+  std::ofstream(scene) << scene_text("plot_formats = []");
+  const ProgramResult n = run_stats(p("good.h5") + " -o " + p("out3") + " --quiet --scene " + scene, "GNUPLOT=/nonexistent/gnuplot");
+  EXPECT_EQ(n.code, 0) << n.out;
+  EXPECT_TRUE(fs::exists(dir / "out3" / "summary.txt"));
+  EXPECT_FALSE(fs::exists(dir / "out3" / "cumulative.png"));
 }
