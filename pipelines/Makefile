@@ -76,9 +76,9 @@ $(WORK)/fragments.h5: $(WORK)/run.h5 $(WORK)/fragfind.stamp $(FRAGFIND)
 $(WORK)/debris.h5: $(WORK)/fragments.h5 $(WORK)/subgrid.stamp $(SUBGRID)
 	$(SUBGRID) $(WORK)/fragments.h5 --scene $(SCENE) -o $@ --force --quiet --threads $(THREADS)
 
+# stats writes summary.txt last: its presence means the folder is complete.
 $(WORK)/stats/summary.txt: $(WORK)/debris.h5 $(WORK)/fragments.h5 $(WORK)/stats.stamp $(STATS)
-	$(STATS) $(WORK)/fragments.h5 $(WORK)/debris.h5 --scene $(SCENE) -o $(WORK)/stats --force --quiet > $@.tmp
-	mv $@.tmp $@
+	$(STATS) $(WORK)/fragments.h5 $(WORK)/debris.h5 --scene $(SCENE) -o $(WORK)/stats --force --quiet
 
 clean:
 	rm -rf work

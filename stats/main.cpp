@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> inputs;
     app.add_option("inputs", inputs, "fragments or debris files (several: an ensemble)")->required();
     frag::CommonOptions common;
-    frag::add_common_options(app, common);
+    frag::add_common_options(app, common, true, true, "output folder (created; CSV, HDF5, PNG, SVG, summary.txt)");
     frag::parse_command_line(app, argc, argv);
     auto rec = frag::RunRecord::start("stats", argc, argv);
     frag::apply_common_options(common, rec);

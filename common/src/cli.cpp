@@ -10,8 +10,9 @@
 
 namespace frag {
 
-void add_common_options(CLI::App& app, CommonOptions& o, bool output_required, bool with_scene) {
-  auto* out = app.add_option("-o,--output", o.output, "output file");
+void add_common_options(CLI::App& app, CommonOptions& o, bool output_required, bool with_scene,
+                        const std::string& output_help) {
+  auto* out = app.add_option("-o,--output", o.output, output_help);
   if (output_required) out->required();
   if (with_scene)
     app.add_option("--scene", o.scene,

@@ -20,7 +20,7 @@ struct CommonOptions {
 
 // Adds -o/--output (required when output_required), --scene, --threads, --quiet, --force.
 void add_common_options(CLI::App& app, CommonOptions& o, bool output_required = true,
-                        bool with_scene = true);
+                        bool with_scene = true, const std::string& output_help = "output file");
 // Applies --threads and --quiet; records them in the run record.
 void apply_common_options(const CommonOptions& o, RunRecord& rec);
 
