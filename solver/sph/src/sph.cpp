@@ -6,6 +6,9 @@
 #include <limits>
 
 #include <Eigen/Eigenvalues>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "solver/sph_kernel.h"
 #include "solver/tensor6.h"
@@ -157,7 +160,9 @@ void find_neighbours(const Params& prm, const Particles& p, NeighbourList& nl) {
   nl.w.clear();
   nl.grad.clear();
   if (p.n == 0) return;
-  const double cell = 2.0 * max_h(p, N);
+  // Cells of edge h_max: a pair's support 2 hbar <= 2 h_max spans two cells,
+  // so the candidates of a particle are in the 5^dim cells around its own.
+  const double cell = max_h(p, N);
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   for (int k = 0; k < dim; ++k) {
     lo[k] = hi[k] = p.position[k];
@@ -183,57 +188,96 @@ void find_neighbours(const Params& prm, const Particles& p, NeighbourList& nl) {
     nl.sorted[e] = {nl.cell_key[e], static_cast<std::int32_t>(e)};
   }
   std::sort(nl.sorted.begin(), nl.sorted.end());
-  const int rx = 1, ry = dim >= 2 ? 1 : 0, rz = dim >= 3 ? 1 : 0;
+  const Idx ry = dim >= 2 ? 2 : 0, rz = dim >= 3 ? 2 : 0;
+  const double sigma = kernel_sigma(dim);
 
-  // Visits the candidates of real particle i in a fixed order (cells in
-  // z, y, x offset order, entries in increasing index within a cell).
+  // Visits the candidates of real particle i in a fixed order: rows of cells
+  // (z, y offsets), along a row the cells in x (consecutive keys: one range of
+  // the sorted entries), within a cell increasing entry index.
   auto visit = [&](Idx i, auto&& fn) {
     Idx c[3];
     cell_of(static_cast<std::size_t>(i), c);
     const double* xi = &p.position[3 * i];
     const double hi_ = p.h[i];
+    const Idx x0 = std::max<Idx>(c[0] - 2, 0), x1 = std::min<Idx>(c[0] + 2, nc[0] - 1);
     for (Idx dz = -rz; dz <= rz; ++dz)
-      for (Idx dy = -ry; dy <= ry; ++dy)
-        for (Idx dx = -rx; dx <= rx; ++dx) {
-          const Idx cc[3] = {c[0] + dx, c[1] + dy, c[2] + dz};
-          if (cc[0] < 0 || cc[0] >= nc[0] || cc[1] < 0 || cc[1] >= nc[1] || cc[2] < 0 || cc[2] >= nc[2]) continue;
-          const Idx key = key_of(cc);
-          auto it = std::lower_bound(nl.sorted.begin(), nl.sorted.end(), std::pair<Idx, std::int32_t>{key, -1});
-          for (; it != nl.sorted.end() && it->first == key; ++it) {
-            const std::int32_t j = it->second;
-            if (j == i) continue;
-            const double* xj = &p.position[3 * j];
-            const double r[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
-            const double r2 = dot3(r, r);
-            const double hb = 0.5 * (hi_ + p.h[j]);
-            if (r2 < 4.0 * hb * hb) fn(j, r, r2, hb);
-          }
+      for (Idx dy = -ry; dy <= ry; ++dy) {
+        const Idx cy = c[1] + dy, cz = c[2] + dz;
+        if (cy < 0 || cy >= nc[1] || cz < 0 || cz >= nc[2]) continue;
+        const Idx a[3] = {x0, cy, cz}, b[3] = {x1, cy, cz};
+        auto it = std::lower_bound(nl.sorted.begin(), nl.sorted.end(), std::pair<Idx, std::int32_t>{key_of(a), -1});
+        const auto last =
+            std::lower_bound(it, nl.sorted.end(), std::pair<Idx, std::int32_t>{key_of(b) + 1, -1});
+        for (; it != last; ++it) {
+          const std::int32_t j = it->second;
+          if (j == i) continue;
+          const double* xj = &p.position[3 * j];
+          const double r[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+          const double r2 = dot3(r, r);
+          const double hb = 0.5 * (hi_ + p.h[j]);
+          if (r2 < 4.0 * hb * hb) fn(j, r, r2, hb);
         }
+      }
   };
 
+  // One search: each thread lists a contiguous block of particles into its
+  // own buffers; the blocks are then joined in particle order (the lists are
+  // the same whatever the blocks are).
   nl.count.resize(p.n);
-#pragma omp parallel for schedule(static)
-  for (Idx i = 0; i < n; ++i) {
-    std::int32_t c = 0;
-    visit(i, [&](std::int32_t, const double*, double, double) { ++c; });
-    nl.count[i] = c;
+  int threads = 1;
+#ifdef _OPENMP
+  threads = omp_get_max_threads();
+#endif
+  if (static_cast<int>(nl.t_index.size()) < threads) {
+    nl.t_index.resize(threads);
+    nl.t_w.resize(threads);
+    nl.t_grad.resize(threads);
   }
-  for (Idx i = 0; i < n; ++i) nl.offset[i + 1] = nl.offset[i] + nl.count[i];
-  const std::size_t pairs = static_cast<std::size_t>(nl.offset[p.n]);
-  nl.index.resize(pairs);
-  nl.w.resize(pairs);
-  nl.grad.resize(3 * pairs);
-#pragma omp parallel for schedule(static)
-  for (Idx i = 0; i < n; ++i) {
-    Idx k = nl.offset[i];
-    visit(i, [&](std::int32_t j, const double* r, double r2, double hb) {
-      const double rr = std::sqrt(r2);
-      nl.index[k] = j;
-      nl.w[k] = kernel_w(rr, hb, dim);
-      const double f = rr > 0.0 ? kernel_dwdr(rr, hb, dim) / rr : 0.0;
-      for (int a = 0; a < 3; ++a) nl.grad[3 * k + a] = f * r[a];
-      ++k;
-    });
+  std::vector<Idx>& first = nl.t_first;
+  first.assign(threads + 1, n);
+#pragma omp parallel num_threads(threads)
+  {
+    int t = 0, nt = 1;
+#ifdef _OPENMP
+    t = omp_get_thread_num();
+    nt = omp_get_num_threads();
+#endif
+    const Idx i0 = n * t / nt, i1 = n * (t + 1) / nt;
+    first[t] = i0;
+    auto& ti = nl.t_index[t];
+    auto& tw = nl.t_w[t];
+    auto& tg = nl.t_grad[t];
+    ti.clear();
+    tw.clear();
+    tg.clear();
+    for (Idx i = i0; i < i1; ++i) {
+      const std::size_t before = ti.size();
+      visit(i, [&](std::int32_t j, const double* r, double r2, double hb) {
+        // W and dW/dr of sph_kernel.h with the shared factors computed once
+        const double rr = std::sqrt(r2), ih = 1.0 / hb, q = rr * ih;
+        const double norm = sigma * (dim == 1 ? ih : dim == 2 ? ih * ih : ih * ih * ih);
+        ti.push_back(j);
+        tw.push_back(norm * kernel_shape(q));
+        const double f = rr > 0.0 ? norm * ih * kernel_shape_derivative(q) / rr : 0.0;
+        tg.insert(tg.end(), {f * r[0], f * r[1], f * r[2]});
+      });
+      nl.count[i] = static_cast<std::int32_t>(ti.size() - before);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      for (Idx i = 0; i < n; ++i) nl.offset[i + 1] = nl.offset[i] + nl.count[i];
+      const std::size_t pairs = static_cast<std::size_t>(nl.offset[p.n]);
+      nl.index.resize(pairs);
+      nl.w.resize(pairs);
+      nl.grad.resize(3 * pairs);
+    }
+    if (i1 > i0) {
+      const Idx k0 = nl.offset[i0];
+      std::copy(ti.begin(), ti.end(), nl.index.begin() + k0);
+      std::copy(tw.begin(), tw.end(), nl.w.begin() + k0);
+      std::copy(tg.begin(), tg.end(), nl.grad.begin() + 3 * k0);
+    }
   }
 }
 

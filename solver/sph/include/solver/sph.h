@@ -108,6 +108,10 @@ struct NeighbourList {
   std::vector<std::int64_t> cell_key;                        // cell of each entry (real and ghost) [-]
   std::vector<std::pair<std::int64_t, std::int32_t>> sorted;  // (cell, entry), sorted [-]
   std::vector<std::int32_t> count;                           // neighbours of each real particle [-]
+  std::vector<std::vector<std::int32_t>> t_index;            // per-thread lists before joining [-]
+  std::vector<std::vector<double>> t_w;                      // per-thread W [m^-dim]
+  std::vector<std::vector<double>> t_grad;                   // per-thread grad W [m^-(dim+1)]
+  std::vector<std::int64_t> t_first;                         // first particle of each thread's block [-]
   std::size_t pairs() const { return index.size(); }
 };
 

@@ -1,0 +1,81 @@
+// bench_sph: cost of one SPH step per particle (ns per particle-step) on 1
+// and 2 threads, for a 3D block of Armco iron (strength on, artificial stress
+// on, continuity density) and for the same with four symmetry planes (ghosts).
+// Prints figures; asserts nothing.
+#include <omp.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+
+#include "frag/materials.h"
+#include "solver/sph.h"
+
+namespace {
+using namespace frag::sph;
+
+// 1. the problem: a block nx x n x n moving into a block at rest
+void setup(Params& prm, Particles& p, int nx, int n, bool planes) {
+  const frag::Material& m = frag::MaterialLibrary::builtin().get("armco_iron");
+  MaterialLaws l;
+  l.eos = frag::mat::eos_params(m);
+  l.strength = frag::mat::strength_params(m);
+  l.damage = frag::mat::damage_params(m);
+  prm.materials = {l};
+  const double dx = 0.5e-3, rho = m.density, W = n * dx;
+  if (planes)
+    prm.planes = {{{0, 0, 0}, {0, 1, 0}}, {{0, W, 0}, {0, -1, 0}}, {{0, 0, 0}, {0, 0, 1}}, {{0, 0, W}, {0, 0, -1}}};
+  for (int b = 0; b < 2; ++b)
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < nx; ++i) {
+          NewParticle q;
+          q.position[0] = (b == 0 ? -nx : 0) * dx + (i + 0.5) * dx;
+          q.position[1] = (j + 0.5) * dx;
+          q.position[2] = (k + 0.5) * dx;
+          q.velocity[0] = b == 0 ? 300.0 : 0.0;
+          q.mass = rho * dx * dx * dx;
+          q.density = rho;
+          append(p, q);
+        }
+}
+
+double measure(int threads, int nx, int n, bool planes, int steps, std::size_t& np, std::size_t& ng, double& pairs) {
+  omp_set_num_threads(threads);
+  Params prm;
+  Particles p;
+  setup(prm, p, nx, n, planes);
+  Work w;
+  double dt = initialise(prm, p, w);
+  for (int s = 0; s < 3; ++s) dt = step(prm, p, w, dt);  // warm-up: the work arrays reach their size
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int s = 0; s < steps; ++s) dt = step(prm, p, w, dt);
+  const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  np = p.n;
+  ng = p.n_ghost;
+  pairs = static_cast<double>(w.nl.pairs()) / p.n;
+  return sec * 1e9 / (static_cast<double>(steps) * p.n);
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  // 2. options: [steps] (default 20)
+  const int steps = argc > 1 ? std::atoi(argv[1]) : 20;
+  std::printf("bench_sph: ns per particle-step (wall), %d steps after 3 warm-up steps\n", steps);
+  std::printf("%-34s %8s %8s %9s %10s %10s %8s\n", "case", "real", "ghosts", "nbr/part", "1 thread", "2 threads",
+              "speedup");
+  // 3. cases
+  struct Case {
+    const char* name;
+    int nx, n;
+    bool planes;
+  } cases[] = {{"two blocks 2x30x30x30, free", 30, 30, false}, {"two bars 2x60x8x8, 4 symmetry planes", 60, 8, true}};
+  for (const Case& c : cases) {
+    std::size_t np = 0, ng = 0;
+    double pairs = 0;
+    const double t1 = measure(1, c.nx, c.n, c.planes, steps, np, ng, pairs);
+    const double t2 = measure(2, c.nx, c.n, c.planes, steps, np, ng, pairs);
+    std::printf("%-34s %8zu %8zu %9.1f %10.0f %10.0f %8.2f\n", c.name, np, ng, pairs, t1, t2, t1 / t2);
+  }
+  return 0;
+}

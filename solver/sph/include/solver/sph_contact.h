@@ -1,0 +1,68 @@
+#pragma once
+// Contact of SPH particles with the quadrilateral faces of the remaining hex
+// mesh: a frictionless penalty contact over plain arrays (the solver passes
+// its boundary faces, nodal positions, velocities and masses).
+//
+// Each particle is a sphere of radius r_i (half its spacing: h_i / (2 h_factor)).
+// For each face: the plane through the face centroid c with the unit normal
+// n = (x2 - x0) x (x3 - x1) / |.| (the diagonals' normal, the usual one for a
+// warped quad; the face's nodes are ordered so that n points out of the mesh,
+// towards where particles may be); the particle centre projected on it, and
+// the bilinear coordinates (xi, eta) of the projection (Newton on the
+// bilinear map). The particle is in contact when the projection is on the face
+// (|xi|, |eta| <= 1) and the signed distance d = (x - c) . n is in [-r, r):
+// the gap g = d - r < 0. Of the faces it touches, the one with the most negative
+// gap acts (ties: the lower face index). Force on the particle
+//   F = k (-g) n,  k = scale m* / dt^2,  m* = m_i m_f / (m_i + m_f),
+// m_f the sum of the face's nodal masses (m* = m_i against a fixed face of
+// infinite mass, give node masses +inf or 0 to mean fixed: 0 is read as fixed),
+// a spring whose period 2 pi dt / sqrt(scale) spans several steps (stable for
+// scale < 4; default 0.1, ~10 steps per contact). The reaction -F goes to the
+// four nodes with the bilinear weights N_a(xi, eta) (sum 1): particle and
+// mesh exchange equal and opposite impulses, momentum is conserved to round-off.
+//
+// Threads: each particle finds its face on its own (a parallel loop); the
+// nodal reactions are then added in particle order, so the result is the same
+// on any thread count. The face search is brute force over the faces whose
+// bounding box (grown by r) holds the particle: cost particles x faces (a
+// cell list over faces is the next step for large meshes).
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace frag::sph {
+
+struct ContactParams {
+  double penalty_scale = 0.1;  // k = scale m* / dt^2 [-]
+};
+
+// The faces of the mesh, as the contact sees them.
+struct ContactFaces {
+  std::span<const std::int64_t> face_nodes;  // 4 node indices per face, normal (x2-x0)x(x3-x1) outwards [-]
+  std::span<const double> node_position;     // 3 per node [m]
+  std::span<const double> node_velocity;     // 3 per node [m/s] (unused by the penalty force; kept for damping)
+  std::span<const double> node_mass;         // per node [kg]; 0 = fixed (infinite mass)
+};
+
+// The particles, as the contact sees them.
+struct ContactParticles {
+  std::span<const double> position;  // 3 per particle [m]
+  std::span<const double> mass;      // [kg]
+  std::span<const double> radius;    // contact radius [m]
+};
+
+// Scratch and result of one evaluation (one entry per particle; only grows).
+struct ContactState {
+  std::vector<std::int64_t> face;    // face in contact, -1 none [-]
+  std::vector<double> gap;           // its gap g (< 0 in contact) [m]
+  std::vector<double> weights;       // bilinear weights of the contact point, 4 per particle [-]
+  std::vector<double> normal;        // the face's unit normal, 3 per particle [-]
+  std::size_t contacts = 0;          // particles in contact [count]
+};
+
+// Adds the contact forces to particle_force (3 per particle) and node_force
+// (3 per node), for a step dt [s] (the penalty stiffness depends on it).
+void particle_face_contact(const ContactParams& prm, const ContactParticles& p, const ContactFaces& f, double dt,
+                           ContactState& st, std::span<double> particle_force, std::span<double> node_force);
+
+}  // namespace frag::sph

@@ -1,0 +1,97 @@
+// Particle-face penalty contact (solver/sph_contact.h): one particle striking
+// a quadrilateral face obliquely. Facts: the particle never passes through the
+// face (its centre stays on the outer side, penetration of its radius well
+// below the radius); the contact is frictionless and elastic (tangential
+// velocity kept exactly, normal speed restored within 2%); particle and mesh
+// exchange equal and opposite impulses (momentum to round-off), for a fixed
+// face and for a free face whose nodes move.
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "solver/sph_contact.h"
+
+using namespace frag::sph;
+
+namespace {
+struct Result {
+  double min_d = 1e30;    // smallest signed distance of the centre from the face plane [m]
+  double vz_after = 0, vx_after = 0;
+  double momentum_error = 0;  // |total momentum change| / (m |v0|)
+  double vmag = 0;
+};
+
+Result strike(bool fixed) {
+  const double a = 1e-3, r = 0.25e-3, m = 1e-3, v = 100.0, vx = 30.0, dt = 2e-8;
+  std::vector<double> X = {-a, -a, 0, a, -a, 0, a, a, 0, -a, a, 0};  // normal +z
+  std::vector<double> V(12, 0.0);
+  const std::vector<std::int64_t> faces = {0, 1, 2, 3};
+  std::vector<double> M(4, fixed ? 0.0 : m);  // 0: fixed
+  double x[3] = {0.2 * a, -0.1 * a, r + 3 * v * dt}, u[3] = {vx, 0, -v};
+  double mass = m, rad = r;
+  const double P0[3] = {m * u[0], m * u[1], m * u[2]};
+  double node_impulse[3] = {0, 0, 0};
+  ContactParams prm;
+  ContactState st;
+  Result res;
+  bool touched = false;
+  for (int s = 0; s < 2000; ++s) {
+    std::vector<double> fp(3, 0.0), fn(12, 0.0);
+    ContactParticles cp{x, {&mass, 1}, {&rad, 1}};
+    ContactFaces cf{faces, X, V, M};
+    particle_face_contact(prm, cp, cf, dt, st, fp, fn);
+    touched = touched || st.contacts > 0;
+    for (int c = 0; c < 3; ++c) {
+      u[c] += fp[c] / m * dt;
+      for (int nd = 0; nd < 4; ++nd) {
+        node_impulse[c] += fn[3 * nd + c] * dt;
+        if (!fixed) V[3 * nd + c] += fn[3 * nd + c] / M[nd] * dt;
+      }
+    }
+    for (int c = 0; c < 3; ++c) x[c] += u[c] * dt;
+    if (!fixed)
+      for (int k = 0; k < 12; ++k) X[k] += V[k] * dt;
+    const double zc = 0.25 * (X[2] + X[5] + X[8] + X[11]);
+    res.min_d = std::min(res.min_d, x[2] - zc);
+    if (touched && st.contacts == 0 && u[2] > 0) break;
+  }
+  EXPECT_TRUE(touched);
+  double dP = 0;
+  for (int c = 0; c < 3; ++c) {
+    // particle's momentum change plus the impulse given to the nodes
+    double e = m * u[c] - P0[c] + node_impulse[c];
+    if (!fixed) {  // and the nodes' own momentum equals that impulse
+      double pn = 0;
+      for (int nd = 0; nd < 4; ++nd) pn += M[nd] * V[3 * nd + c];
+      EXPECT_NEAR(pn, node_impulse[c], 1e-12 * m * v);
+    }
+    dP = std::max(dP, std::abs(e));
+  }
+  res.momentum_error = dP / (m * v);
+  res.vz_after = u[2];
+  res.vx_after = u[0];
+  return res;
+}
+}  // namespace
+
+TEST(SphContact, ParticleBouncesOffAFixedFace) {
+  const Result r = strike(true);
+  std::printf("fixed face: min centre distance %.4g m (radius 2.5e-4), vz after %.5g, vx after %.5g, momentum error %.3g\n",
+              r.min_d, r.vz_after, r.vx_after, r.momentum_error);
+  EXPECT_GT(r.min_d, 0.5 * 0.25e-3);       // less than half the radius pressed in
+  EXPECT_NEAR(r.vz_after, 100.0, 2.0);     // elastic rebound
+  EXPECT_EQ(r.vx_after, 30.0);             // frictionless: the normal is exactly +z
+  EXPECT_LT(r.momentum_error, 1e-12);
+}
+
+TEST(SphContact, ParticleAndFreeFaceConserveMomentum) {
+  const Result r = strike(false);
+  std::printf("free face: min centre distance %.4g m, vz after %.5g, momentum error %.3g\n", r.min_d, r.vz_after,
+              r.momentum_error);
+  EXPECT_GT(r.min_d, 0.5 * 0.25e-3);
+  EXPECT_LT(r.momentum_error, 1e-12);
+  // equal masses (particle m, face 4 m): elastic 1D collision gives the particle
+  // (m - 4m)/(m + 4m) v = -0.6 v, i.e. it rebounds at 60 m/s
+  EXPECT_NEAR(r.vz_after, 60.0, 2.0);
+}
