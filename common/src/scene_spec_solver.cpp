@@ -12,6 +12,8 @@ SectionSpec spec_solver() {
                "element fields written in each snapshot (also: damage, fracture_factor, criterion)"},
               {"dt_factor", KeyKind::number, Dim::none, "0.67", "safety factor on the stable time step"},
               {"dt_growth", KeyKind::number, Dim::none, "1.2", "largest ratio of a time step to the one before"},
+              {"burn_step", KeyKind::number, Dim::none, "0.2",
+               "largest growth of a burning element's burn fraction in one step (limits the step while the charge burns; 0 = no limit)"},
               {"dt_floor", KeyKind::number, Dim::time, "0", "a stable time step below this stops the run (0 = no floor)"},
               {"max_retries", KeyKind::integer, Dim::none, "4",
                "times a failing cycle (tangled element, non-finite value) is repeated with half the step before the run stops"},

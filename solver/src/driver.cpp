@@ -31,6 +31,7 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
   p.dt_factor = s.number("dt_factor");
   p.dt_growth = s.number("dt_growth");
   p.dt_floor = s.number("dt_floor");
+  p.burn_step = s.number("burn_step");
   p.max_retries = static_cast<int>(s.integer("max_retries"));
   p.hourglass = s.number("hourglass");
   p.hourglass_form = s.string("hourglass_form") == "stiffness" ? HourglassForm::stiffness : HourglassForm::viscous;
@@ -47,6 +48,7 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
   if (!(p.end_time > 0)) throw bad("end_time", "must be > 0");
   if (!(p.dt_factor > 0 && p.dt_factor <= 1)) throw bad("dt_factor", "must lie in (0, 1]");
   if (!(p.dt_growth >= 1)) throw bad("dt_growth", "must be >= 1");
+  if (!(p.burn_step >= 0 && p.burn_step <= 1)) throw bad("burn_step", "must lie in [0, 1]");
   if (p.max_retries < 0) throw bad("max_retries", "must be >= 0");
   if (p.hourglass < 0) throw bad("hourglass", "must be >= 0");
   if (p.q_linear < 0 || p.q_quadratic < 0) throw bad("q_linear/q_quadratic", "must be >= 0");

@@ -403,7 +403,8 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
 }
 
 // ---------------------------------------------------------------------------
-StableDt compute_stable_dt(const Params& prm, const Elements& el, const ElementState& st) {
+StableDt compute_stable_dt(const Params& prm, const std::vector<MaterialModel>& models, const Elements& el,
+                           const ElementState& st, double t, double horizon) {
   const std::size_t ne = el.size();
   const I64 nb = static_cast<I64>(num_blocks(ne));
   const frag::mat::ViscosityParams vp{prm.q_linear, prm.q_quadratic};
@@ -418,7 +419,11 @@ StableDt compute_stable_dt(const Params& prm, const Elements& el, const ElementS
         const double* d = &st.d[6 * e];
         const double trd = d[0] + d[1] + d[2];
         const double l = st.len[e], c = st.c[e];
-        const double dte = l / frag::mat::effective_wave_speed(vp, c, l, trd);
+        double dte = l / frag::mat::effective_wave_speed(vp, c, l, trd);
+        const MaterialModel& mm = models[static_cast<std::size_t>(el.material[e])];
+        if (mm.explosive && prm.burn_step > 0 && st.hist.burn_fraction[e] < 1.0 &&
+            st.hist.lighting_time[e] < t + horizon)
+          dte = std::min(dte, prm.burn_step * mm.burn.spread * l / (mm.burn.D * prm.dt_factor));
         if (dte < mine.dt || (dte == mine.dt && static_cast<I64>(e) < mine.element)) {
           mine.dt = dte;
           mine.element = static_cast<I64>(e);

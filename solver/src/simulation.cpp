@@ -247,7 +247,7 @@ void Simulation::initialize_state() {
   nodes_.v_prev = nodes_.v;
 
   // First step and the initial energies.
-  const StableDt sd = compute_stable_dt(prm, el_, cur_);
+  const StableDt sd = compute_stable_dt(prm, setup_.models, el_, cur_, t_, 0.0);
   dt_next_ = prm.dt_factor * sd.dt;
   if (prm.dt_initial > 0) dt_next_ = std::min(dt_next_, prm.dt_initial);
   dt_elem_ = sd.element;
@@ -317,7 +317,7 @@ void Simulation::step(double t_stop) {
   t_ = (dt == t_stop - t_) ? t_stop : t_ + dt;
   ++cycle_;
   dt_prev_ = dt;
-  const StableDt sd = compute_stable_dt(prm, el_, cur_);
+  const StableDt sd = compute_stable_dt(prm, setup_.models, el_, cur_, t_, prm.dt_growth * dt);
   const double base = dt < dt_planned ? dt : std::max(dt, dt_next_);
   dt_next_ = std::min(prm.dt_factor * sd.dt, prm.dt_growth * base);
   dt_elem_ = sd.element;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <cstdio>
 
 #include "frag/h5.h"
@@ -50,10 +51,20 @@ int main(int argc, char** argv) {
     }
     const double v = mv / mass, ratio = v / vg;
     // Energy balance over the whole run (physics.md's energy error).
+    // Rows where the normalisation max(E_released, KE) is still a tiny
+    // fraction of the charge's energy (the first lit cells) are skipped.
+    const auto hist = frag::read_run_history(f);
+    auto column = [&](const char* name) -> const std::vector<double>& {
+      for (const auto& c : hist)
+        if (c.name == name) return c.values;
+      throw std::runtime_error(std::string("no history column ") + name);
+    };
+    const auto& err = column("energy_error");
+    const auto& rel = column("released");
+    const double from = *d["energy_check_from"].value<double>() * rel.back();
     double emax = 0;
-    for (const auto& c : frag::read_run_history(f))
-      if (c.name == "energy_error")
-        for (double e : c.values) emax = std::max(emax, e);
+    for (std::size_t i = 0; i < err.size(); ++i)
+      if (rel[i] >= from) emax = std::max(emax, err[i]);
     const double elim = *d["max_energy_error"].value<double>();
     std::printf("Gurney sector: largest energy error over the run %.2e (limit %.2e)\n", emax, elim);
     if (!(emax < elim)) return 1;

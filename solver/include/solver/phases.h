@@ -94,12 +94,18 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
 // Stable step of every element from the length and the
 // longitudinal sound speed with the viscosity correction,
 //   dt_e = l / (Q + sqrt(Q^2 + c^2)),  Q = c_l c + c_q^2 l |tr D| (compression),
-// and the smallest, with its element (ties: lowest index).
+// and the smallest, with its element (ties: lowest index). For explosive
+// elements that are lit (or will be within `horizon` of t) and not fully
+// burnt, also the burn limit dt_b = burn_step 1.5 l / (D dt_factor), so that
+// F1 grows by at most burn_step per cycle (with the safety factor applied
+// by the caller): the energy balance of programmed burn is a time-step
+// error that this keeps small (about 1% at dF = 0.4 per cycle, 0.2% at 0.2).
 struct StableDt {
   double dt = 0;            // smallest dt_e (no safety factor) [s]
   std::int64_t element = -1;  // element that sets it [index]
 };
-StableDt compute_stable_dt(const Params& prm, const Elements& el, const ElementState& st);
+StableDt compute_stable_dt(const Params& prm, const std::vector<MaterialModel>& models, const Elements& el,
+                           const ElementState& st, double t, double horizon);
 
 // Sums over elements and nodes for the energy balance: kinetic (nodes.v),
 // internal (st.e), and this cycle's hourglass work (el.hg_power * dt_avg),

@@ -33,6 +33,7 @@ struct Params {
   double dt_initial = 0;            // first step cap [s] (0 = stable step only)
   double dt_floor = 0;              // a stable step below this is a numerical failure [s] (0 = none)
   double dt_growth = 1.2;           // largest ratio of one step to the previous [-]
+  double burn_step = 0.2;           // largest growth of a burning element's F1 in one step [-] (0 = no limit)
   HourglassForm hourglass_form = HourglassForm::viscous;
   double hourglass = 0.05;          // hourglass coefficient [-]
   double q_linear = 0.06;           // linear artificial viscosity coefficient c_l [-]
