@@ -32,3 +32,26 @@ TEST(Failure, CrushedElementStopsWithAMessageNamingIt) {
   for (double x : sim.nodes().x) EXPECT_TRUE(std::isfinite(x));
   for (double p : sim.state().p) EXPECT_TRUE(std::isfinite(p));
 }
+
+// A part's initial velocity: a free iron block in uniform motion translates
+// rigidly (no stress, kinetic energy and momentum kept, energy error zero).
+TEST(InitialVelocity, FreeBlockTranslatesRigidly) {
+  frag::Mesh m = solver_test::make_box(3, 3, 3, 3e-3, 3e-3, 3e-3, {"armco_iron"});
+  m.parts[0].velocity = {100.0, -50.0, 20.0};
+  Params prm;
+  Simulation sim(m, solver_test::setup_for(m, prm));
+  double mass = 0;
+  for (double e : m.mass) mass += e;
+  const double ke0 = 0.5 * mass * (100.0 * 100.0 + 50.0 * 50.0 + 20.0 * 20.0);
+  EXPECT_NEAR(sim.energy().kinetic, ke0, 1e-12 * ke0);
+  const double t = 2e-6;
+  sim.run_to(t);
+  for (std::size_t i = 0; i < m.num_nodes(); ++i) {
+    EXPECT_NEAR(sim.nodes().x[3 * i] - m.x[3 * i], 100.0 * t, 1e-12);
+    EXPECT_NEAR(sim.nodes().x[3 * i + 1] - m.x[3 * i + 1], -50.0 * t, 1e-12);
+    EXPECT_NEAR(sim.nodes().x[3 * i + 2] - m.x[3 * i + 2], 20.0 * t, 1e-12);
+  }
+  EXPECT_NEAR(sim.energy().kinetic, ke0, 1e-9 * ke0);
+  for (double p : sim.state().p) EXPECT_LT(std::fabs(p), 1e-3);
+  EXPECT_LT(sim.energy().error, 1e-9);
+}
