@@ -22,12 +22,17 @@ const char* F = "collision.toml";
 double R(const char* k) { return sphtest::ref(F, k); }
 }  // namespace
 
-TEST(SphCollision, InterfaceVelocityStressNoInterpenetrationConservation) {
+namespace {
+struct Outcome {
+  double vi = 0, vi_ref = 0, sig = 0, gap = 0, momentum = 0, energy = 0;
+};
+
+Outcome collide(bool strength) {
   const std::string mat = sphtest::ref_string(F, "problem.material");
   const double v = R("problem.impact_speed"), dx = R("problem.spacing"), t_end = R("problem.time");
   const int nx = static_cast<int>(R("problem.length_cells")), nw = static_cast<int>(R("problem.width_cells"));
   Params prm;
-  prm.materials.push_back(sphtest::library_laws(mat, false, false));
+  prm.materials.push_back(sphtest::library_laws(mat, strength, false));
   const double rho0 = prm.materials[0].eos.rho0;
   const double W = nw * dx;
   prm.planes = {{{0, 0, 0}, {0, 1, 0}}, {{0, W, 0}, {0, -1, 0}}, {{0, 0, 0}, {0, 0, 1}}, {{0, 0, W}, {0, 0, -1}}};
@@ -46,7 +51,7 @@ TEST(SphCollision, InterfaceVelocityStressNoInterpenetrationConservation) {
     worst_gap = std::min(worst_gap, bmin - amax);
     const Totals t = totals(p);
     worst_px = std::max(worst_px, std::abs(t.momentum[0] - t0.momentum[0]) / t0.abs_momentum);
-    EXPECT_EQ(t.mass, t0.mass);
+    EXPECT_EQ(t.mass, t0.mass);  // exact: particles carry constant masses
   });
   EXPECT_GT(steps, 20);
 
@@ -72,14 +77,45 @@ TEST(SphCollision, InterfaceVelocityStressNoInterpenetrationConservation) {
   }
   vi /= ni;
   sig /= ns;
-  const double vi_ref = R("exact.interface_velocity"), sig_ref = R("exact.stress");
-  std::printf("steps %ld, interface at %.4g m moving %.5g m/s (exact %.5g); stress %.5g Pa (exact %.5g); "
+  const Totals t1 = totals(p);
+  const double energy_error = std::abs(t1.kinetic + t1.internal - t0.kinetic - t0.internal) / t0.kinetic;
+  std::printf("energy: kinetic %.6g -> %.6g J, internal %.6g -> %.6g J, error %.3g of the initial kinetic energy\n",
+              t0.kinetic, t1.kinetic, t0.internal, t1.internal, energy_error);
+  const double vi_ref = R("exact.interface_velocity");
+  std::printf("strength %s: steps %ld, interface at %.4g m moving %.5g m/s (exact %.5g); stress %.5g Pa; "
               "smallest gap A-B %.3g m; momentum error %.3g\n",
-              steps, xi, vi, vi_ref, sig, sig_ref, worst_gap, worst_px);
-  EXPECT_NEAR(vi, vi_ref, R("tolerance.interface_velocity") * vi_ref);
-  EXPECT_NEAR(sig, sig_ref, R("tolerance.stress") * sig_ref);
-  EXPECT_GT(worst_gap, 0.0);
-  EXPECT_LT(worst_px, R("tolerance.momentum"));
+              strength ? "on" : "off", steps, xi, vi, vi_ref, sig, worst_gap, worst_px);
   // The interface has moved v/2 t (within the 5% of the velocity).
   EXPECT_NEAR(xi, vi_ref * t_end, 0.05 * vi_ref * t_end + 0.1 * dx);
+  return {vi, vi_ref, sig, worst_gap, worst_px, energy_error};
+}
+}  // namespace
+
+// Strength off: hydrodynamic shocks, the Hugoniot stress is the reference.
+TEST(SphCollision, InterfaceVelocityStressNoInterpenetrationConservation) {
+  const Outcome o = collide(false);
+  EXPECT_NEAR(o.vi, o.vi_ref, R("tolerance.interface_velocity") * o.vi_ref);
+  EXPECT_NEAR(o.sig, R("exact.stress"), R("tolerance.stress") * R("exact.stress"));
+  EXPECT_LT(o.energy, R("tolerance.energy"));
+  EXPECT_GT(o.gap, 0.0);
+  EXPECT_LT(o.momentum, R("tolerance.momentum"));
+}
+
+// Strength on (Johnson-Cook): an elastic precursor and a plastic wave. The
+// interface velocity v/2 is still exact (the symmetry of equal materials). In
+// uniaxial strain behind the plastic wave sigma_xx = p + 2/3 Y: the axial
+// stress exceeds that of the strength-off run by 2/3 of a flow stress, between
+// 2/3 A and 2/3 of the largest JC flow stress the wave can reach (data file).
+TEST(SphCollision, WithStrengthInterfaceVelocityAndNoInterpenetration) {
+  const Outcome o = collide(true);
+  const Outcome hydro = collide(false);
+  const double extra = o.sig - hydro.sig;
+  std::printf("deviatoric part of the axial stress: %.4g Pa (bounds %.4g .. %.4g)\n", extra,
+              R("strength.extra_stress_min"), R("strength.extra_stress_max"));
+  EXPECT_NEAR(o.vi, o.vi_ref, R("tolerance.interface_velocity") * o.vi_ref);
+  EXPECT_GT(extra, R("strength.extra_stress_min"));
+  EXPECT_LT(extra, R("strength.extra_stress_max"));
+  EXPECT_LT(o.energy, R("tolerance.energy"));
+  EXPECT_GT(o.gap, 0.0);
+  EXPECT_LT(o.momentum, R("tolerance.momentum"));
 }

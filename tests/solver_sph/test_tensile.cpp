@@ -32,7 +32,8 @@ struct BarResult {
 BarResult stretch(bool remedy, bool confined) {
   const std::string mat = sphtest::ref_string(F, "problem.material");
   const double rate = R("problem.strain_rate"), strain = R("problem.strain"), dx = R("problem.spacing");
-  const int nx = static_cast<int>(R("problem.length_cells")), nw = static_cast<int>(R("problem.width_cells"));
+  const int nx = static_cast<int>(R("problem.length_cells"));
+  const int nw = static_cast<int>(R(confined ? "problem.confined_width_cells" : "problem.width_cells"));
   Params prm;
   prm.artificial_stress = remedy;
   prm.materials.push_back(sphtest::library_laws(mat, true, false));
@@ -111,9 +112,11 @@ TEST(SphTensile, FreeBarStaysEvenWithArtificialStress) {
 // With it the confined bar still separates beyond ~6 GPa of tension (~7%
 // strain; the mean axial stress then falls): the remedy keeps the particle
 // arrangement even, it does not make SPH hold unlimited tension.
-TEST(SphTensile, ConfinedBarClumpsWithoutTheRemedyAndNotWithIt) {
+TEST(SphTensile, ConfinedBarClumpsWithoutTheRemedy) {
   const BarResult off = stretch(false, true);
   EXPECT_GT(off.cov_max, R("limit.cov_max"));
+}
+TEST(SphTensile, ConfinedBarStaysEvenWithTheRemedy) {
   const BarResult on = stretch(true, true);
   EXPECT_LT(on.cov_max, R("limit.cov_max"));
 }
