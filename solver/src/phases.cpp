@@ -380,8 +380,7 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
         next.q[e] = q;
         el.release[e] = release;
         el.qwork[e] = -q * (vn - vo);
-        const double c2 = frag::mat::longitudinal_sound_speed2(
-            frag::mat::eos_sound_speed2(mm.eos, rho, en + unrel), G, rho);
+        const double c2 = frag::mat::longitudinal_sound_speed2(es.c2, G, rho);  // bulk c2 at (rho, e + unreleased)
         next.c[e] = std::sqrt(c2);
         if (!std::isfinite(es.p) || !std::isfinite(en) || !std::isfinite(q) || !std::isfinite(next.c[e]) ||
             !finite6(s) || !std::isfinite(eps_p) || !std::isfinite(rate) || !std::isfinite(temp))
