@@ -41,7 +41,7 @@ endif
 
 .PHONY: all demo run FORCE clean test2 test5 reprocess ensemble sensitivity
 .DELETE_ON_ERROR:
-.PRECIOUS: %/scene.toml $(WORK)/%.stamp
+.SECONDARY:
 
 all: run
 demo: run
