@@ -5,6 +5,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 
@@ -40,7 +41,8 @@ void setup(Params& prm, Particles& p, int nx, int n, bool planes) {
         }
 }
 
-double measure(int threads, int nx, int n, bool planes, int steps, std::size_t& np, std::size_t& ng, double& pairs) {
+double measure(int threads, int nx, int n, bool planes, int steps, std::size_t& np, std::size_t& ng, double& pairs,
+               double& cpu_ns) {
   omp_set_num_threads(threads);
   Params prm;
   Particles p;
@@ -49,8 +51,10 @@ double measure(int threads, int nx, int n, bool planes, int steps, std::size_t& 
   double dt = initialise(prm, p, w);
   for (int s = 0; s < 3; ++s) dt = step(prm, p, w, dt);  // warm-up: the work arrays reach their size
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   for (int s = 0; s < steps; ++s) dt = step(prm, p, w, dt);
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  cpu_ns = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC * 1e9 / (static_cast<double>(steps) * p.n);
   np = p.n;
   ng = p.n_ghost;
   pairs = static_cast<double>(w.nl.pairs()) / p.n;
@@ -61,8 +65,9 @@ double measure(int threads, int nx, int n, bool planes, int steps, std::size_t& 
 int main(int argc, char** argv) {
   // 2. options: [steps] (default 20)
   const int steps = argc > 1 ? std::atoi(argv[1]) : 20;
-  std::printf("bench_sph: ns per particle-step (wall), %d steps after 3 warm-up steps\n", steps);
-  std::printf("%-34s %8s %8s %9s %10s %10s %8s\n", "case", "real", "ghosts", "nbr/part", "1 thread", "2 threads",
+  std::printf("bench_sph: ns per particle-step, wall (and process CPU time), %d steps after 3 warm-up steps\n",
+              steps);
+  std::printf("%-38s %6s %7s %8s %16s %16s %8s\n", "case", "real", "ghosts", "nbr/part", "1 thread", "2 threads",
               "speedup");
   // 3. cases
   struct Case {
@@ -73,9 +78,11 @@ int main(int argc, char** argv) {
   for (const Case& c : cases) {
     std::size_t np = 0, ng = 0;
     double pairs = 0;
-    const double t1 = measure(1, c.nx, c.n, c.planes, steps, np, ng, pairs);
-    const double t2 = measure(2, c.nx, c.n, c.planes, steps, np, ng, pairs);
-    std::printf("%-34s %8zu %8zu %9.1f %10.0f %10.0f %8.2f\n", c.name, np, ng, pairs, t1, t2, t1 / t2);
+    double c1 = 0, c2 = 0;
+    const double t1 = measure(1, c.nx, c.n, c.planes, steps, np, ng, pairs, c1);
+    const double t2 = measure(2, c.nx, c.n, c.planes, steps, np, ng, pairs, c2);
+    std::printf("%-38s %6zu %7zu %8.1f %7.0f (%6.0f) %7.0f (%6.0f) %8.2f\n", c.name, np, ng, pairs, t1, c1, t2, c2,
+                t1 / t2);
   }
   return 0;
 }
