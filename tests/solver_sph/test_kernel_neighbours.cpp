@@ -187,3 +187,31 @@ TEST(SphStep, SameBitsOnOneAndTwoThreads) {
   EXPECT_EQ(0, std::memcmp(a.internal_energy.data(), b.internal_energy.data(), a.n * sizeof(double)));
   EXPECT_EQ(0, std::memcmp(a.history.eps_p.data(), b.history.eps_p.data(), a.n * sizeof(double)));
 }
+
+// Failed particles (damage >= 1) carry no tension: a block of failed iron set
+// expanding (v = rate x) feels no force at all, its velocities stay exactly
+// as they were; the same block intact is slowed by its tension.
+TEST(SphFailure, FailedParticlesCarryNoTension) {
+  auto expand = [](bool failed) {
+    Params prm;
+    prm.materials.push_back(sphtest::library_laws("armco_iron", true, false));
+    Particles p;
+    const double dx = 0.5e-3;
+    sphtest::add_block(p, {-4 * dx, -4 * dx, -4 * dx}, {8, 8, 8}, dx, 7890, {0, 0, 0});
+    for (std::size_t i = 0; i < p.n; ++i) {
+      for (int c = 0; c < 3; ++c) p.velocity[3 * i + c] = 1e4 * p.position[3 * i + c];
+      if (failed) p.history.damage[i] = 1.0;
+      p.stress_dev[6 * i] = 1e8;  // a stress at conversion, which the failed particle drops
+    }
+    const Totals t0 = totals(p);
+    Work w;
+    double dt = initialise(prm, p, w);
+    for (int s = 0; s < 30; ++s) dt = step(prm, p, w, dt);
+    return std::pair{t0.kinetic, totals(p).kinetic};
+  };
+  const auto [k0f, k1f] = expand(true);
+  const auto [k0i, k1i] = expand(false);
+  std::printf("kinetic energy: failed %.6g -> %.6g J, intact %.6g -> %.6g J\n", k0f, k1f, k0i, k1i);
+  EXPECT_EQ(k1f, k0f);
+  EXPECT_LT(k1i, 0.99 * k0i);
+}

@@ -72,6 +72,12 @@ void set_ghost(Particles& p, std::size_t g, std::size_t parent, const SymmetryPl
   p.material[g] = p.material[parent];
 }
 
+// A failed point: no deviatoric stress, no tension.
+void fail_point(double* s, double& pressure) {
+  for (int c = 0; c < 6; ++c) s[c] = 0.0;
+  pressure = std::max(pressure, 0.0);
+}
+
 }  // namespace
 
 void update_smoothing_length(const Params& prm, Particles& p) {
@@ -356,6 +362,7 @@ void update_materials(const Params& prm, Particles& p, double dt, std::span<cons
       hist.damage[i] +=
           frag::mat::jc_damage_increment(M.damage, hist.eps_p_rate[i] * dt, hist.fracture_factor[i], ef);
     }
+    if (prm.failed_no_tension && hist.damage[i] >= 1.0) fail_point(s, p.pressure[i]);
   }
 }
 
@@ -370,6 +377,7 @@ void evaluate_state(const Params& prm, Particles& p) {
     p.sound_speed[i] =
         std::sqrt(frag::mat::longitudinal_sound_speed2(p.sound_speed2[i], M.strength.shear_modulus, rho));
     p.volume[i] = p.mass[i] / rho;
+    if (prm.failed_no_tension && p.history.damage[i] >= 1.0) fail_point(&p.stress_dev[6 * i], p.pressure[i]);
   }
 }
 

@@ -41,6 +41,12 @@
 // (corners). Particles are not allowed behind a plane (drift_positions
 // mirrors one that got there back, with its normal velocity reversed).
 //
+// Failed material: a particle whose damage has reached 1 (most converted
+// particles: D >= 1 is a conversion criterion) keeps its history and record
+// but, with failed_no_tension (default), no deviatoric stress and no negative
+// pressure: it resists compression only, so particles do not hold fragments
+// or each other together in tension (our choice; the issue is silent).
+//
 // Stable time step (Monaghan 1992, with the particle speed):
 //   dt = cfl min_i h_i / (c_i + |v_i| + 1.2 (alpha c_i + beta max_j |mu_ij|)),
 // c_i the longitudinal sound speed (the signal speed of a solid).
@@ -94,6 +100,8 @@ struct Params {
   double art_stress_eps = 0.3;       // its coefficient epsilon [-]
   int art_stress_n = 4;              // exponent n of f_ij^n [-]
   double cfl = 0.3;                  // safety factor of the stable time step [-]
+  bool failed_no_tension = true;     // a particle with damage >= 1 carries no deviatoric stress and no
+                                     // tension (s = 0, p >= 0): failed material flows, in compression only
   std::vector<SymmetryPlane> planes; // symmetry planes (ghost particles)
   std::vector<MaterialLaws> materials;  // indexed by Particles::material
 };
