@@ -54,7 +54,13 @@ TEST(SphKernel, DerivativeMatchesFiniteDifference) {
 // Cell lists find exactly the pairs r < 2 hbar of a brute-force search, the
 // lists are symmetric, and their order is deterministic (increasing index
 // within a cell, cells in a fixed order).
-TEST(SphNeighbours, SameAsBruteForceAndSymmetric) {
+// Run for a compact set (dense cell table) and a sparse one (half the
+// particles moved far away: sorted cells and binary searches).
+class SphNeighbours : public ::testing::TestWithParam<double> {};
+INSTANTIATE_TEST_SUITE_P(CompactAndSparse, SphNeighbours, ::testing::Values(0.0, 1000.0));
+
+TEST_P(SphNeighbours, SameAsBruteForceAndSymmetric) {
+  const double shift = GetParam();
   Params prm;
   prm.dim = 3;
   prm.materials.push_back(sphtest::ideal_gas(1.4));
@@ -67,6 +73,7 @@ TEST(SphNeighbours, SameAsBruteForceAndSymmetric) {
   for (int i = 0; i < 600; ++i) {
     NewParticle q;
     for (int c = 0; c < 3; ++c) q.position[c] = rnd();
+    if (i % 2) q.position[0] += shift;
     q.mass = 1;
     q.density = 1;
     q.h = 0.04 + 0.04 * rnd();
@@ -91,7 +98,7 @@ TEST(SphNeighbours, SameAsBruteForceAndSymmetric) {
       }
     }
   EXPECT_EQ(brute, nl.pairs());
-  EXPECT_GT(brute, 1000u);
+  EXPECT_GT(brute, 250u);
 }
 
 // A ghost is the mirror image of its source: position and normal velocity

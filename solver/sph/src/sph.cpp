@@ -191,9 +191,34 @@ void find_neighbours(const Params& prm, const Particles& p, NeighbourList& nl) {
     Idx c[3];
     cell_of(e, c);
     nl.cell_key[e] = key_of(c);
-    nl.sorted[e] = {nl.cell_key[e], static_cast<std::int32_t>(e)};
   }
-  std::sort(nl.sorted.begin(), nl.sorted.end());
+  // Entries ordered by (cell, index). A compact set (cells at most 8 per
+  // entry) gets a dense table of where each cell starts (counting sort, O(N));
+  // a sparse one (particles flying apart) a sort and binary searches. Both
+  // give the same order, so the same lists.
+  const Idx ncells = nc[0] * nc[1] * nc[2];
+  const bool dense = ncells <= 8 * static_cast<Idx>(N) + 1024;
+  if (dense) {
+    nl.cell_start.assign(ncells + 1, 0);
+    for (std::size_t e = 0; e < N; ++e) ++nl.cell_start[nl.cell_key[e] + 1];
+    for (Idx c = 0; c < ncells; ++c) nl.cell_start[c + 1] += nl.cell_start[c];
+    nl.count.assign(std::max<Idx>(ncells, n), 0);  // fill cursor per cell (reused below as counts)
+    for (std::size_t e = 0; e < N; ++e) {
+      const Idx key = nl.cell_key[e];
+      nl.sorted[nl.cell_start[key] + nl.count[key]++] = {key, static_cast<std::int32_t>(e)};
+    }
+  } else {
+    for (std::size_t e = 0; e < N; ++e) nl.sorted[e] = {nl.cell_key[e], static_cast<std::int32_t>(e)};
+    std::sort(nl.sorted.begin(), nl.sorted.end());
+  }
+  // Entries of the cells with keys [ka, kb] (consecutive along x) in nl.sorted.
+  auto row = [&](Idx ka, Idx kb) {
+    if (dense) return std::pair<Idx, Idx>{nl.cell_start[ka], nl.cell_start[kb + 1]};
+    const auto b = nl.sorted.begin();
+    const auto it = std::lower_bound(b, nl.sorted.end(), std::pair<Idx, std::int32_t>{ka, -1});
+    const auto last = std::lower_bound(it, nl.sorted.end(), std::pair<Idx, std::int32_t>{kb + 1, -1});
+    return std::pair<Idx, Idx>{it - b, last - b};
+  };
   const Idx ry = dim >= 2 ? 2 : 0, rz = dim >= 3 ? 2 : 0;
   const double sigma = kernel_sigma(dim);
 
@@ -211,11 +236,9 @@ void find_neighbours(const Params& prm, const Particles& p, NeighbourList& nl) {
         const Idx cy = c[1] + dy, cz = c[2] + dz;
         if (cy < 0 || cy >= nc[1] || cz < 0 || cz >= nc[2]) continue;
         const Idx a[3] = {x0, cy, cz}, b[3] = {x1, cy, cz};
-        auto it = std::lower_bound(nl.sorted.begin(), nl.sorted.end(), std::pair<Idx, std::int32_t>{key_of(a), -1});
-        const auto last =
-            std::lower_bound(it, nl.sorted.end(), std::pair<Idx, std::int32_t>{key_of(b) + 1, -1});
-        for (; it != last; ++it) {
-          const std::int32_t j = it->second;
+        const auto [first_e, last_e] = row(key_of(a), key_of(b));
+        for (Idx q = first_e; q < last_e; ++q) {
+          const std::int32_t j = nl.sorted[q].second;
           if (j == i) continue;
           const double* xj = &p.position[3 * j];
           const double r[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};

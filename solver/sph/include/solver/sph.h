@@ -115,6 +115,7 @@ struct NeighbourList {
   // cell-list scratch
   std::vector<std::int64_t> cell_key;                        // cell of each entry (real and ghost) [-]
   std::vector<std::pair<std::int64_t, std::int32_t>> sorted;  // (cell, entry), sorted [-]
+  std::vector<std::int64_t> cell_start;                      // dense table: cell c's entries start at cell_start[c] [-]
   std::vector<std::int32_t> count;                           // neighbours of each real particle [-]
   std::vector<std::vector<std::int32_t>> t_index;            // per-thread lists before joining [-]
   std::vector<std::vector<double>> t_w;                      // per-thread W [m^-dim]
