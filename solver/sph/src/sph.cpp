@@ -72,6 +72,11 @@ void set_ghost(Particles& p, std::size_t g, std::size_t parent, const SymmetryPl
   p.material[g] = p.material[parent];
 }
 
+// grad_i W_ij = (dW/dr / r)(x_i - x_j).
+inline void pair_gradient(double dwr, const double* xi, const double* xj, double* g) {
+  for (int a = 0; a < 3; ++a) g[a] = dwr * (xi[a] - xj[a]);
+}
+
 // A failed point: no deviatoric stress, no tension.
 void fail_point(double* s, double& pressure) {
   for (int c = 0; c < 6; ++c) s[c] = 0.0;
@@ -164,7 +169,7 @@ void find_neighbours(const Params& prm, const Particles& p, NeighbourList& nl) {
   nl.offset.assign(p.n + 1, 0);
   nl.index.clear();
   nl.w.clear();
-  nl.grad.clear();
+  nl.dwr.clear();
   if (p.n == 0) return;
   // Cells of edge h_max: a pair's support 2 hbar <= 2 h_max spans two cells,
   // so the candidates of a particle are in the 5^dim cells around its own.
@@ -281,14 +286,13 @@ void find_neighbours(const Params& prm, const Particles& p, NeighbourList& nl) {
     tg.clear();
     for (Idx i = i0; i < i1; ++i) {
       const std::size_t before = ti.size();
-      visit(i, [&](std::int32_t j, const double* r, double r2, double hb) {
+      visit(i, [&](std::int32_t j, const double*, double r2, double hb) {
         // W and dW/dr of sph_kernel.h with the shared factors computed once
         const double rr = std::sqrt(r2), ih = 1.0 / hb, q = rr * ih;
         const double norm = sigma * (dim == 1 ? ih : dim == 2 ? ih * ih : ih * ih * ih);
         ti.push_back(j);
         tw.push_back(norm * kernel_shape(q));
-        const double f = rr > 0.0 ? norm * ih * kernel_shape_derivative(q) / rr : 0.0;
-        tg.insert(tg.end(), {f * r[0], f * r[1], f * r[2]});
+        tg.push_back(rr > 0.0 ? norm * ih * kernel_shape_derivative(q) / rr : 0.0);
       });
       nl.count[i] = static_cast<std::int32_t>(ti.size() - before);
     }
@@ -299,13 +303,13 @@ void find_neighbours(const Params& prm, const Particles& p, NeighbourList& nl) {
       const std::size_t pairs = static_cast<std::size_t>(nl.offset[p.n]);
       nl.index.resize(pairs);
       nl.w.resize(pairs);
-      nl.grad.resize(3 * pairs);
+      nl.dwr.resize(pairs);
     }
     if (i1 > i0) {
       const Idx k0 = nl.offset[i0];
       std::copy(ti.begin(), ti.end(), nl.index.begin() + k0);
       std::copy(tw.begin(), tw.end(), nl.w.begin() + k0);
-      std::copy(tg.begin(), tg.end(), nl.grad.begin() + 3 * k0);
+      std::copy(tg.begin(), tg.end(), nl.dwr.begin() + k0);
     }
   }
 }
@@ -317,11 +321,13 @@ void compute_velocity_gradient(const Params& prm, const Particles& p, const Neig
   for (Idx i = 0; i < n; ++i) {
     double L[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
     const double* vi = &p.velocity[3 * i];
+    const double* xi = &p.position[3 * i];
     for (Idx k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
       const std::int32_t j = nl.index[k];
       const double vol = p.mass[j] / p.density[j];
       const double* vj = &p.velocity[3 * j];
-      const double* g = &nl.grad[3 * k];
+      double g[3];
+      pair_gradient(nl.dwr[k], xi, &p.position[3 * j], g);
       for (int a = 0; a < 3; ++a) {
         const double dv = vol * (vj[a] - vi[a]);
         for (int b = 0; b < 3; ++b) L[3 * a + b] += dv * g[b];
@@ -337,6 +343,7 @@ void update_density(const Params& prm, Particles& p, const NeighbourList& nl, do
 #pragma omp parallel for schedule(static)
   for (Idx i = 0; i < n; ++i) {
     const double* vi = &p.velocity[3 * i];
+    const double* xi = &p.position[3 * i];
     double sum = summation ? p.mass[i] * kernel_w(0.0, p.h[i], prm.dim) : 0.0;
     for (Idx k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
       const std::int32_t j = nl.index[k];
@@ -345,7 +352,9 @@ void update_density(const Params& prm, Particles& p, const NeighbourList& nl, do
       } else {
         const double* vj = &p.velocity[3 * j];
         const double vij[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
-        sum += p.mass[j] * dot3(vij, &nl.grad[3 * k]);
+        double g[3];
+        pair_gradient(nl.dwr[k], xi, &p.position[3 * j], g);
+        sum += p.mass[j] * dot3(vij, g);
       }
     }
     p.density[i] = summation ? sum : p.density[i] + dt * sum;
@@ -457,7 +466,6 @@ void compute_accelerations(const Params& prm, const Particles& p, const Neighbou
     for (Idx k = nl.offset[i]; k < nl.offset[i + 1]; ++k) {
       const std::int32_t j = nl.index[k];
       const double* Aj = &sig_rho2[6 * j];
-      const double* g = &nl.grad[3 * k];
       double M[6];
       for (int c = 0; c < 6; ++c) M[c] = Ai[c] + Aj[c];
       const double hb = 0.5 * (p.h[i] + p.h[j]);
@@ -472,6 +480,8 @@ void compute_accelerations(const Params& prm, const Particles& p, const Neighbou
       const double* vj = &p.velocity[3 * j];
       const double xij[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
       const double vij[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
+      const double dwr = nl.dwr[k];
+      const double g[3] = {dwr * xij[0], dwr * xij[1], dwr * xij[2]};
       const double vx = dot3(vij, xij);
       double Pi = 0;
       if (vx < 0.0) {

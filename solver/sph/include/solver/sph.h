@@ -106,12 +106,14 @@ struct Params {
   std::vector<MaterialLaws> materials;  // indexed by Particles::material
 };
 
-// Neighbour lists (CSR over the real particles) and the kernel of each pair.
+// Neighbour lists (CSR over the real particles) and the kernel of each pair
+// (W and dW/dr / r: 20 bytes a pair with the index; the gradient is formed
+// from the positions where it is used).
 struct NeighbourList {
   std::vector<std::int64_t> offset;  // neighbours of i are [offset[i], offset[i+1]) [-]
   std::vector<std::int32_t> index;   // neighbour entry j (real or ghost) [-]
   std::vector<double> w;             // W(r_ij, hbar_ij) [m^-dim]
-  std::vector<double> grad;          // grad_i W_ij, 3 per pair [m^-(dim+1)]
+  std::vector<double> dwr;           // (dW/dr)(r_ij, hbar_ij) / r_ij: grad_i W_ij = dwr (x_i - x_j) [m^-(dim+2)]
   // cell-list scratch
   std::vector<std::int64_t> cell_key;                        // cell of each entry (real and ghost) [-]
   std::vector<std::pair<std::int64_t, std::int32_t>> sorted;  // (cell, entry), sorted [-]
@@ -119,7 +121,7 @@ struct NeighbourList {
   std::vector<std::int32_t> count;                           // neighbours of each real particle [-]
   std::vector<std::vector<std::int32_t>> t_index;            // per-thread lists before joining [-]
   std::vector<std::vector<double>> t_w;                      // per-thread W [m^-dim]
-  std::vector<std::vector<double>> t_grad;                   // per-thread grad W [m^-(dim+1)]
+  std::vector<std::vector<double>> t_grad;                   // per-thread dwr [m^-(dim+2)]
   std::vector<std::int64_t> t_first;                         // first particle of each thread's block [-]
   std::size_t pairs() const { return index.size(); }
 };

@@ -26,6 +26,11 @@
 // on any thread count. The face search is brute force over the faces whose
 // bounding box (grown by r) holds the particle: cost particles x faces (a
 // cell list over faces is the next step for large meshes).
+//
+// Use in the solver's cycle: after sph::step (which leaves the particles'
+// accelerations of t_{n+1} in Work::accel) and the mesh's force evaluation at
+// the same positions, call particle_face_contact; add particle_force / m to
+// Work::accel and node_force to the nodal forces, before the next kick.
 #include <cstdint>
 #include <span>
 #include <vector>
