@@ -95,3 +95,68 @@ TEST(SphContact, ParticleAndFreeFaceConserveMomentum) {
   // (m - 4m)/(m + 4m) v = -0.6 v, i.e. it rebounds at 60 m/s
   EXPECT_NEAR(r.vz_after, 60.0, 2.0);
 }
+
+// The face grid finds, for every particle, the same face as testing every
+// face one by one (a wavy surface of 20 x 20 faces, 400 particles at
+// heights across the contact range, some on shared edges), and the forces
+// on particles and nodes sum to zero (momentum to round-off).
+TEST(SphContact, FaceGridSameAsEveryFace) {
+  const int m = 20;
+  const double a = 1e-3;
+  std::vector<double> X;
+  for (int j = 0; j <= m; ++j)
+    for (int i = 0; i <= m; ++i) {
+      X.push_back(i * a);
+      X.push_back(j * a);
+      X.push_back(0.2 * a * std::sin(0.7 * i) * std::cos(0.5 * j));
+    }
+  std::vector<std::int64_t> faces;
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i) {
+      const std::int64_t n0 = j * (m + 1) + i;
+      faces.insert(faces.end(), {n0, n0 + 1, n0 + m + 2, n0 + m + 1});
+    }
+  std::vector<double> V(X.size(), 0.0), M(X.size() / 3, 1e-3);
+  std::vector<double> px, pm, pr;
+  unsigned s = 7u;
+  auto rnd = [&] {
+    s = s * 1664525u + 1013904223u;
+    return (s >> 8) / 16777216.0;
+  };
+  for (int k = 0; k < 400; ++k) {
+    const bool edge = k % 10 == 0;
+    px.push_back(edge ? (1 + k % 17) * a : rnd() * m * a);
+    px.push_back(rnd() * m * a);
+    px.push_back((rnd() * 0.8 - 0.3) * a);
+    pm.push_back(1e-4);
+    pr.push_back(0.25e-3);
+  }
+  const std::size_t np = pm.size();
+  ContactParams prm;
+  ContactState st;
+  std::vector<double> fp(3 * np, 0.0), fn(X.size(), 0.0);
+  particle_face_contact(prm, {px, pm, pr}, {faces, X, V, M}, 1e-8, st, fp, fn);
+  EXPECT_GT(st.contacts, 50u);
+  for (int c = 0; c < 3; ++c) {
+    double sum = 0, mag = 0;
+    for (std::size_t i = 0; i < np; ++i) sum += fp[3 * i + c], mag += std::abs(fp[3 * i + c]);
+    for (std::size_t n = 0; n < M.size(); ++n) sum += fn[3 * n + c];
+    EXPECT_LE(std::abs(sum), 1e-12 * mag + 1e-300) << c;
+  }
+  ContactState one;
+  std::vector<double> f1(3, 0.0), n1(X.size(), 0.0);  // forces of the one-face calls (not checked)
+  for (std::size_t i = 0; i < np; ++i) {
+    std::int64_t best = -1;
+    double gbest = 0;
+    for (std::size_t e = 0; e < faces.size() / 4; ++e) {
+      particle_face_contact(prm, {std::span<const double>(&px[3 * i], 3), {&pm[i], 1}, {&pr[i], 1}},
+                            {std::span<const std::int64_t>(&faces[4 * e], 4), X, V, M}, 1e-8, one, f1, n1);
+      if (one.face[0] >= 0 && (best < 0 || one.gap[0] < gbest)) {
+        best = static_cast<std::int64_t>(e);
+        gbest = one.gap[0];
+      }
+    }
+    EXPECT_EQ(st.face[i], best) << "particle " << i;
+    if (best >= 0) EXPECT_EQ(st.gap[i], gbest);
+  }
+}

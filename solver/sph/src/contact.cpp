@@ -78,21 +78,79 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
   st.weights.resize(4 * np);
   st.normal.resize(3 * np);
   static constexpr double sx[4] = {-1, 1, 1, -1}, sy[4] = {-1, -1, 1, 1};
-  // 1. each particle: the face it penetrates most, and its force
+  // 0. faces binned in a uniform grid (cells no smaller than a face's box grown
+  //    by the largest radius, so a face touches at most 2 cells per direction);
+  //    (cell, face) pairs sorted: the faces of a cell in increasing index.
+  double rmax = 0;
+  for (const double r : p.radius) rmax = std::max(rmax, r);
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0}, edge = 0;
+  auto face_box = [&](std::int64_t e, double* blo, double* bhi) {
+    for (int k = 0; k < 3; ++k) {
+      blo[k] = std::numeric_limits<double>::infinity();
+      bhi[k] = -blo[k];
+      for (int a = 0; a < 4; ++a) {
+        const double x = f.node_position[3 * f.face_nodes[4 * e + a] + k];
+        blo[k] = std::min(blo[k], x);
+        bhi[k] = std::max(bhi[k], x);
+      }
+      blo[k] -= rmax;
+      bhi[k] += rmax;
+    }
+  };
+  for (std::int64_t e = 0; e < nf; ++e) {
+    double blo[3], bhi[3];
+    face_box(e, blo, bhi);
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = e == 0 ? blo[k] : std::min(lo[k], blo[k]);
+      hi[k] = e == 0 ? bhi[k] : std::max(hi[k], bhi[k]);
+      edge = std::max(edge, bhi[k] - blo[k]);
+    }
+  }
+  const double cell = edge > 0 ? edge : 1.0;
+  std::int64_t nc[3];
+  for (int k = 0; k < 3; ++k) nc[k] = nf > 0 ? static_cast<std::int64_t>(std::floor((hi[k] - lo[k]) / cell)) + 1 : 1;
+  auto cell_index = [&](double x, int k) {
+    return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x - lo[k]) / cell)), 0, nc[k] - 1);
+  };
+  auto key = [&](std::int64_t a, std::int64_t b, std::int64_t c) { return a + nc[0] * (b + nc[1] * c); };
+  st.bins.clear();
+  for (std::int64_t e = 0; e < nf; ++e) {
+    double blo[3], bhi[3];
+    face_box(e, blo, bhi);
+    std::int64_t c0[3], c1[3];
+    for (int k = 0; k < 3; ++k) {
+      c0[k] = cell_index(blo[k], k);
+      c1[k] = cell_index(bhi[k], k);
+    }
+    for (std::int64_t c = c0[2]; c <= c1[2]; ++c)
+      for (std::int64_t b = c0[1]; b <= c1[1]; ++b)
+        for (std::int64_t a = c0[0]; a <= c1[0]; ++a) st.bins.push_back({key(a, b, c), e});
+  }
+  std::sort(st.bins.begin(), st.bins.end());
+  // 1. each particle: the face it penetrates most (ties: the lower index), and its force
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < np; ++i) {
     const double* x = &p.position[3 * i];
     const double r = p.radius[i];
     std::int64_t best = -1;
     FaceHit hb;
-    for (std::int64_t e = 0; e < nf; ++e) {
+    bool inside = nf > 0;
+    for (int k = 0; k < 3; ++k) inside = inside && x[k] >= lo[k] && x[k] <= hi[k];
+    auto it = st.bins.end(), last = st.bins.end();
+    if (inside) {
+      const std::int64_t kk = key(cell_index(x[0], 0), cell_index(x[1], 1), cell_index(x[2], 2));
+      it = std::lower_bound(st.bins.begin(), st.bins.end(), std::pair<std::int64_t, std::int64_t>{kk, -1});
+      last = std::lower_bound(it, st.bins.end(), std::pair<std::int64_t, std::int64_t>{kk + 1, -1});
+    }
+    for (; it != last; ++it) {
+      const std::int64_t e = it->second;
       const double* X[4];
       bool in_box = true;
       for (int a = 0; a < 4; ++a) X[a] = &f.node_position[3 * f.face_nodes[4 * e + a]];
       for (int k = 0; k < 3 && in_box; ++k) {
-        const double lo = std::min({X[0][k], X[1][k], X[2][k], X[3][k]}) - r;
-        const double hi = std::max({X[0][k], X[1][k], X[2][k], X[3][k]}) + r;
-        in_box = x[k] >= lo && x[k] <= hi;
+        const double lo_ = std::min({X[0][k], X[1][k], X[2][k], X[3][k]}) - r;
+        const double hi_ = std::max({X[0][k], X[1][k], X[2][k], X[3][k]}) + r;
+        in_box = x[k] >= lo_ && x[k] <= hi_;
       }
       if (!in_box) continue;
       const FaceHit h = project(X, x, r);

@@ -23,9 +23,10 @@
 //
 // Threads: each particle finds its face on its own (a parallel loop); the
 // nodal reactions are then added in particle order, so the result is the same
-// on any thread count. The face search is brute force over the faces whose
-// bounding box (grown by r) holds the particle: cost particles x faces (a
-// cell list over faces is the next step for large meshes).
+// on any thread count. Face search: a uniform grid whose cells are as large
+// as the largest face box grown by the largest radius; each face is binned in
+// the cells its grown box overlaps, each particle tests the faces of its own
+// cell (a bounding-box test, then the projection).
 //
 // Use in the solver's cycle: after sph::step (which leaves the particles'
 // accelerations of t_{n+1} in Work::accel) and the mesh's force evaluation at
@@ -33,6 +34,7 @@
 // Work::accel and node_force to the nodal forces, before the next kick.
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace frag::sph {
@@ -63,6 +65,7 @@ struct ContactState {
   std::vector<double> weights;       // bilinear weights of the contact point, 4 per particle [-]
   std::vector<double> normal;        // the face's unit normal, 3 per particle [-]
   std::size_t contacts = 0;          // particles in contact [count]
+  std::vector<std::pair<std::int64_t, std::int64_t>> bins;  // (grid cell, face), sorted: the face grid [-]
 };
 
 // Adds the contact forces to particle_force (3 per particle) and node_force
