@@ -5,6 +5,8 @@
 // velocity kept exactly, normal speed restored within 2%); particle and mesh
 // exchange equal and opposite impulses (momentum to round-off), for a fixed
 // face and for a free face whose nodes move.
+#include <omp.h>
+
 #include <cmath>
 #include <vector>
 
@@ -145,6 +147,8 @@ TEST(SphContact, FaceGridSameAsEveryFace) {
   }
   ContactState one;
   std::vector<double> f1(3, 0.0), n1(X.size(), 0.0);  // forces of the one-face calls (not checked)
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);  // 160000 one-particle calls: no thread start-up each
   for (std::size_t i = 0; i < np; ++i) {
     std::int64_t best = -1;
     double gbest = 0;
@@ -159,4 +163,5 @@ TEST(SphContact, FaceGridSameAsEveryFace) {
     EXPECT_EQ(st.face[i], best) << "particle " << i;
     if (best >= 0) EXPECT_EQ(st.gap[i], gbest);
   }
+  omp_set_num_threads(threads);
 }
