@@ -8,7 +8,7 @@ endif()
 file(GLOB SOLVER_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(solver_lib STATIC ${SOLVER_LIB_SOURCES})
 target_include_directories(solver_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(solver_lib PUBLIC solver_materials common OpenMP::OpenMP_CXX)
+target_link_libraries(solver_lib PUBLIC solver_materials solver_fracture solver_sph common OpenMP::OpenMP_CXX)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(solver main.cpp)

@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <unordered_map>
 
 #include "frag/error.h"
 #include "frag/h5.h"
@@ -52,6 +53,41 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
   if (p.max_retries < 0) throw bad("max_retries", "must be >= 0");
   if (p.hourglass < 0) throw bad("hourglass", "must be >= 0");
   if (p.q_linear < 0 || p.q_quadratic < 0) throw bad("q_linear/q_quadratic", "must be >= 0");
+
+  // [fracture]: damage, Weibull factors, conversion criteria.
+  {
+    const frag::Section& f = scene.section("fracture");
+    FractureParams& fp = p.fracture;
+    fp.enabled = f.boolean("enabled");
+    fp.convert_on_damage = f.boolean("convert_on_damage");
+    fp.max_volume_ratio = f.number("max_volume_ratio");
+    fp.min_volume_ratio = f.number("min_volume_ratio");
+    fp.max_aspect_ratio = f.number("max_aspect_ratio");
+    fp.min_scaled_jacobian = f.number("min_scaled_jacobian");
+    fp.min_time_step = f.number("min_time_step");
+    fp.failure_pressure = f.number("failure_pressure");
+    auto badf = [&](const std::string& key, const std::string& what) {
+      return input_error(f.where() + ", key " + key + ": " + what);
+    };
+    for (const char* k : {"max_volume_ratio", "min_volume_ratio", "max_aspect_ratio", "min_scaled_jacobian",
+                          "min_time_step", "failure_pressure"})
+      if (!(f.number(k) >= 0)) throw badf(k, "must be >= 0 (0 turns the criterion off)");
+    if (fp.max_volume_ratio > 0 && fp.max_volume_ratio <= 1) throw badf("max_volume_ratio", "must be > 1 (or 0: off)");
+    if (fp.min_volume_ratio >= 1) throw badf("min_volume_ratio", "must be < 1 (or 0: off)");
+    if (fp.max_aspect_ratio > 0 && fp.max_aspect_ratio <= 1) throw badf("max_aspect_ratio", "must be > 1 (or 0: off)");
+    if (fp.min_scaled_jacobian >= 1) throw badf("min_scaled_jacobian", "must be < 1 (or 0: off)");
+    su.weibull = f.boolean("weibull");
+    su.weibull_params.shape = f.number("weibull_shape");
+    su.weibull_params.scale = f.number("weibull_scale");
+    su.weibull_params.cutoff = f.number("weibull_cutoff");
+    su.weibull_params.volume_scaling = f.boolean("weibull_volume_scaling");
+    su.weibull_params.reference_volume = f.number("weibull_reference_volume");
+    if (!(su.weibull_params.shape > 0)) throw badf("weibull_shape", "must be > 0");
+    if (!(su.weibull_params.scale > 0)) throw badf("weibull_scale", "must be > 0");
+    if (!(su.weibull_params.cutoff >= 0)) throw badf("weibull_cutoff", "must be >= 0");
+    if (!(su.weibull_params.reference_volume > 0)) throw badf("weibull_reference_volume", "must be > 0");
+    su.seed = static_cast<std::uint64_t>(scene.seed());
+  }
 
   for (const auto& name : mesh.materials) {
     if (!scene.materials().has(name))
@@ -188,10 +224,16 @@ frag::Snapshot make_snapshot(const Simulation& sim, const std::vector<std::strin
   s.x = sim.nodes().x;
   s.v = sim.nodes().v;  // v^(n+1/2), the velocity of the last half step
   const std::size_t ne = sim.elements().size();
-  s.status.assign(ne, static_cast<std::uint8_t>(frag::ElementStatus::active));
+  s.status = sim.elements().status;
   const ElementState& st = sim.state();
+  const bool fracture = sim.params().fracture.enabled;
+  if (fracture) {  // with fracture on, status, criterion, damage and factors are always written
+    s.criterion = sim.elements().criterion;
+    s.damage = st.hist.damage;
+    s.fracture_factor = st.hist.fracture_factor;
+  }
   for (const auto& f : fields) {
-    if (f == "criterion") s.criterion.assign(ne, 0);
+    if (f == "criterion") s.criterion = sim.elements().criterion;
     if (f == "damage") s.damage = st.hist.damage;
     if (f == "fracture_factor") s.fracture_factor = st.hist.fracture_factor;
     if (f == "density") {
@@ -210,7 +252,32 @@ frag::Snapshot make_snapshot(const Simulation& sim, const std::vector<std::strin
     if (f == "internal_energy") s.internal_energy = st.e;
     if (f == "strain_rate") s.strain_rate = st.d;
   }
-  s.has_particles = true;  // none yet: an empty particles group (fracture issue)
+  // Particles: the converted elements (positions and velocities at t^(n+1)).
+  const frag::sph::Particles& pp = sim.particles();
+  std::unordered_map<std::int64_t, std::int64_t> row;  // global element id -> row of /mesh/elements
+  if (pp.n > 0)
+    for (std::size_t e = 0; e < ne; ++e) row.emplace(sim.elements().id[e], static_cast<std::int64_t>(e));
+  frag::Particles& P = s.particles;
+  P.resize(pp.n);
+  for (std::size_t i = 0; i < pp.n; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      P.x[3 * i + k] = pp.position[3 * i + k];
+      P.v[3 * i + k] = pp.velocity[3 * i + k];
+    }
+    P.mass[i] = pp.mass[i];
+    P.volume[i] = pp.volume[i];
+    P.material[i] = pp.material[i];
+    P.internal_energy[i] = pp.mass[i] * pp.internal_energy[i];
+    for (int k = 0; k < 6; ++k) P.stress[6 * i + k] = pp.stress_dev[6 * i + k] - (k < 3 ? pp.pressure[i] : 0.0);
+    P.damage[i] = pp.history.damage[i];
+    P.conversion_time[i] = pp.conversion_time[i];
+    for (int k = 0; k < 6; ++k) P.conversion_strain_rate[6 * i + k] = pp.conversion_strain_rate[6 * i + k];
+    const auto it = row.find(pp.source_element[i]);
+    P.source_element[i] = it == row.end() ? -1 : it->second;
+    P.relative_kinetic_energy[i] = pp.relative_kinetic_energy[i];
+    P.criterion[i] = static_cast<std::uint8_t>(pp.criterion[i] < 0 ? 0 : pp.criterion[i]);
+  }
+  s.has_particles = true;
   return s;
 }
 

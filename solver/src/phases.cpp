@@ -10,6 +10,7 @@
 
 #include "solver/hex8.h"
 #include "solver/materials.h"
+#include "solver/tensor6.h"
 
 namespace frag::solver {
 
@@ -84,10 +85,15 @@ void compute_element_forces(const Params& prm, const Nodes& nodes, Elements& el,
   const double chg = prm.hourglass;
 #pragma omp parallel for schedule(static) if (ne > kParallelMin)
   for (I64 e = 0; e < ne; ++e) {
+    double* fc = &el.fcorner[24 * e];
+    if (el.status[e]) {  // converted: no longer part of the mesh
+      for (int k = 0; k < 24; ++k) fc[k] = 0.0;
+      el.hg_power[e] = 0;
+      continue;
+    }
     const std::int32_t* cn = &el.conn[8 * e];
     double x[8], y[8], z[8], bx[8], by[8], bz[8];
     gather(nodes, cn, x, y, z);
-    double* fc = &el.fcorner[24 * e];
     double vol = 0;
     for (int a = 0; a < 8; ++a) {
       bx[a] = fc[a];
@@ -249,6 +255,7 @@ FailureInfo update_kinematics(const Nodes& nodes, Elements& el, ElementState& ne
     FirstFailure ff;
 #pragma omp for schedule(static)
     for (I64 e = 0; e < ne; ++e) {
+      if (el.status[e]) continue;  // converted
       const std::int32_t* cn = &el.conn[8 * e];
       double x[8], y[8], z[8], vx[8], vy[8], vz[8], bx[8], by[8], bz[8];
       gather(nodes, cn, x, y, z);
@@ -325,12 +332,18 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
     const bool strength = mm.has_strength && prm.strength;
     const double G = strength ? mm.strength.shear_modulus : 0.0;
     const frag::mat::ViscosityParams vp{prm.q_linear, prm.q_quadratic};
+    const bool damage_on = prm.fracture.enabled && mm.damage.enabled && strength;
 #pragma omp parallel if (n > kParallelMin)
     {
       FirstFailure ff;
 #pragma omp for schedule(static)
       for (I64 j = 0; j < n; ++j) {
         const std::size_t e = static_cast<std::size_t>(list[static_cast<std::size_t>(j)]);
+        if (el.status[e]) {  // converted: frozen at its conversion state
+          el.release[e] = 0;
+          el.qwork[e] = 0;
+          continue;
+        }
         const double m = el.mass[e];
         const double vo = cur.vol[e], vn = next.vol[e];
         const double rho_o = m / vo, rho = m / vn;
@@ -367,6 +380,7 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
         next.hist.eps_p[e] = eps_p;
         next.hist.eps_p_rate[e] = rate;
         next.hist.temperature[e] = temp;
+        double damage = cur.hist.damage[e];
         // Energy equation with the pressure time-centred and implicit (eos.h).
         // For JWL the products' energy includes the not yet released part
         // (1 - F) E0/rho0, constant over the step, so that F P_JWL is
@@ -382,6 +396,14 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
         el.qwork[e] = -q * (vn - vo);
         const double c2 = frag::mat::longitudinal_sound_speed2(es.c2, G, rho);  // bulk c2 at (rho, e + unreleased)
         next.c[e] = std::sqrt(c2);
+        // Johnson-Cook damage (5) from this step's plastic increment, with the
+        // fracture strain (4) at the end-of-step pressure and stress.
+        if (damage_on && rate > 0) {
+          const double triax = frag::mat::jc_triaxiality(mm.damage, es.p, frag::mat::von_mises6(s));
+          const double eps_f = frag::mat::jc_fracture_strain(mm.damage, triax, rate, temp);
+          damage += frag::mat::jc_damage_increment(mm.damage, rate * dt, cur.hist.fracture_factor[e], eps_f);
+        }
+        next.hist.damage[e] = damage;
         if (!std::isfinite(es.p) || !std::isfinite(en) || !std::isfinite(q) || !std::isfinite(next.c[e]) ||
             !finite6(s) || !std::isfinite(eps_p) || !std::isfinite(rate) || !std::isfinite(temp))
           ff.add(static_cast<I64>(e), Failure::non_finite);
@@ -415,6 +437,7 @@ StableDt compute_stable_dt(const Params& prm, const std::vector<MaterialModel>& 
     for (I64 b = 0; b < nb; ++b) {
       const std::size_t hi = std::min(ne, static_cast<std::size_t>(b + 1) * kBlock);
       for (std::size_t e = static_cast<std::size_t>(b) * kBlock; e < hi; ++e) {
+        if (el.status[e]) continue;  // converted
         const double* d = &st.d[6 * e];
         const double trd = d[0] + d[1] + d[2];
         const double l = st.len[e], c = st.c[e];
@@ -448,7 +471,7 @@ CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementStat
     double ie = 0, hg = 0, qw = 0, rel = 0;
     const std::size_t hi = std::min(ne, static_cast<std::size_t>(b + 1) * kBlock);
     for (std::size_t e = static_cast<std::size_t>(b) * kBlock; e < hi; ++e) {
-      ie += el.mass[e] * st.e[e];
+      if (!el.status[e]) ie += el.mass[e] * st.e[e];  // a converted element's energy is its particle's
       hg += el.hg_power[e];
       qw += el.qwork[e];
       rel += el.release[e];

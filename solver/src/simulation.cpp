@@ -12,6 +12,8 @@
 #include <utility>
 
 #include "frag/error.h"
+#include "solver/conversion.h"
+#include "solver/conversion_phase.h"
 #include "solver/hex8.h"
 #include "solver/materials.h"
 
@@ -28,6 +30,79 @@ std::string fmt_time(double t) {
   char b[64];
   std::snprintf(b, sizeof b, "%.6g us", t * 1e6);
   return b;
+}
+
+// Particles in a checkpoint: one row of doubles per particle (integers are
+// stored exactly as doubles: ids below 2^53), kColumns columns in this order.
+constexpr std::size_t kParticleColumns = 3 + 3 + 1 + 1 + 1 + 1 + 1 + 6 + 1 + 1 + 1 + 1 + 7 + 1 + 1 + 6 + 1 + 1 + 1;
+
+std::vector<double> pack_particles(const frag::sph::Particles& p) {
+  std::vector<double> r;
+  r.reserve(p.n * kParticleColumns);
+  for (std::size_t i = 0; i < p.n; ++i) {
+    for (int k = 0; k < 3; ++k) r.push_back(p.position[3 * i + k]);
+    for (int k = 0; k < 3; ++k) r.push_back(p.velocity[3 * i + k]);
+    r.push_back(p.mass[i]);
+    r.push_back(p.density[i]);
+    r.push_back(p.pressure[i]);
+    r.push_back(p.sound_speed[i]);
+    r.push_back(p.h[i]);
+    for (int k = 0; k < 6; ++k) r.push_back(p.stress_dev[6 * i + k]);
+    r.push_back(static_cast<double>(p.material[i]));
+    r.push_back(p.volume[i]);
+    r.push_back(p.internal_energy[i]);
+    r.push_back(p.sound_speed2[i]);
+    const auto& h = p.history;
+    for (const auto* f : {&h.eps_p, &h.eps_p_rate, &h.temperature, &h.damage, &h.fracture_factor, &h.burn_fraction,
+                          &h.lighting_time})
+      r.push_back((*f)[i]);
+    r.push_back(static_cast<double>(p.prescribed[i]));
+    r.push_back(p.conversion_time[i]);
+    for (int k = 0; k < 6; ++k) r.push_back(p.conversion_strain_rate[6 * i + k]);
+    r.push_back(static_cast<double>(p.source_element[i]));
+    r.push_back(static_cast<double>(p.criterion[i]));
+    r.push_back(p.relative_kinetic_energy[i]);
+  }
+  return r;
+}
+
+frag::sph::Particles unpack_particles(const std::vector<double>& r) {
+  frag::sph::Particles p;
+  const std::size_t n = r.size() / kParticleColumns;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double* q = &r[i * kParticleColumns];
+    frag::sph::NewParticle np;
+    for (int k = 0; k < 3; ++k) np.position[k] = *q++;
+    for (int k = 0; k < 3; ++k) np.velocity[k] = *q++;
+    np.mass = *q++;
+    np.density = *q++;
+    np.pressure = *q++;
+    const double sound_speed = *q++;
+    np.h = *q++;
+    for (int k = 0; k < 6; ++k) np.stress_dev[k] = *q++;
+    np.material = static_cast<std::int32_t>(*q++);
+    const double volume = *q++;
+    np.internal_energy = *q++;
+    const double sound_speed2 = *q++;
+    np.eps_p = *q++;
+    np.eps_p_rate = *q++;
+    np.temperature = *q++;
+    np.damage = *q++;
+    np.fracture_factor = *q++;
+    np.burn_fraction = *q++;
+    np.lighting_time = *q++;
+    np.prescribed = *q++ != 0;
+    np.conversion_time = *q++;
+    for (int k = 0; k < 6; ++k) np.conversion_strain_rate[k] = *q++;
+    np.source_element = static_cast<std::int64_t>(*q++);
+    np.criterion = static_cast<std::int32_t>(*q++);
+    np.relative_kinetic_energy = *q++;
+    const std::size_t j = frag::sph::append(p, np);
+    p.sound_speed[j] = sound_speed;
+    p.volume[j] = volume;  // exactly as stored (append recomputes m / rho)
+    p.sound_speed2[j] = sound_speed2;
+  }
+  return p;
 }
 
 }  // namespace
@@ -49,6 +124,7 @@ MaterialModel make_material_model(const frag::Material& m, const Params& prm) {
   mm.strength = frag::mat::strength_params(m, opt);
   mm.has_strength = prm.strength && mm.strength.shear_modulus > 0;
   mm.eos = frag::mat::eos_params(m);
+  mm.damage = frag::mat::damage_params(m, prm.rate_floor);
   mm.explosive = m.eos == frag::EosKind::jwl;
   if (mm.explosive) {
     const double xd[3] = {prm.initiation_point[0], prm.initiation_point[1], prm.initiation_point[2]};
@@ -121,6 +197,8 @@ void Simulation::build(const frag::Mesh& mesh) {
     if (!(el_.mass[e] > 0))
       throw input_error("solver: element " + std::to_string(el_.id[e]) + " has non-positive mass");
   }
+  el_.status.assign(ne, 0);
+  el_.criterion.assign(ne, 0);
   resize_all<double>(24 * ne, {&el_.fcorner});
   resize_all<double>(3 * ne, {&el_.w});
   resize_all<double>(ne, {&el_.hg_power, &el_.release, &el_.qwork});
@@ -189,6 +267,32 @@ void Simulation::build(const frag::Mesh& mesh) {
     for (int c = 0; c < 3; ++c) bc_.vpres.push_back(vel ? vel->velocity[c] : 0.0);
   }
 
+  // Particles: every symmetry plane and rigid wall acts on them (a particle
+  // that crosses one is mirrored back), the normal pointing into the mesh.
+  {
+    double cen[3] = {0, 0, 0};
+    for (std::size_t i = 0; i < nn; ++i)
+      for (int c = 0; c < 3; ++c) cen[c] += nodes_.x[3 * i + c] / static_cast<double>(nn);
+    for (const auto& b : setup_.boundaries) {
+      if (b.kind == BcKind::velocity || b.nodes.empty()) continue;
+      frag::sph::SymmetryPlane pl;
+      const double* x0 = &nodes_.x[3 * static_cast<std::size_t>(b.nodes.front())];
+      double len = 0, side = 0;
+      for (int c = 0; c < 3; ++c) len += b.normal[c] * b.normal[c];
+      len = std::sqrt(len);
+      for (int c = 0; c < 3; ++c) {
+        pl.point[static_cast<std::size_t>(c)] = x0[c];
+        pl.normal[static_cast<std::size_t>(c)] = b.normal[c] / len;
+        side += (cen[c] - x0[c]) * pl.normal[static_cast<std::size_t>(c)];
+      }
+      if (side < 0)
+        for (auto& c : pl.normal) c = -c;
+      sph_params_.planes.push_back(pl);
+    }
+  }
+  active_per_node_.assign(nn, 0);
+  for (std::size_t k = 0; k < 8 * ne; ++k) ++active_per_node_[static_cast<std::size_t>(el_.conn[k])];
+
   partial_.assign(std::max({4 * num_blocks(ne), num_blocks(nn), num_blocks(bc_.node.size()), std::size_t{1}}),
                   0.0);
 }
@@ -227,6 +331,13 @@ void Simulation::initialize_state() {
     const double G = mm.has_strength ? mm.strength.shear_modulus : 0.0;
     cur_.c[e] = std::sqrt(
         frag::mat::longitudinal_sound_speed2(frag::mat::eos_sound_speed2(mm.eos, rho, cur_.e[e] + unrel), G, rho));
+  }
+  // Weibull factors on the fracture strain, by global element id (weibull.h).
+  if (prm.fracture.enabled && setup_.weibull && ne > 0) {
+    std::int64_t max_id = static_cast<std::int64_t>(ne);
+    for (auto id : el_.id) max_id = std::max(max_id, id + 1);
+    frag::fracture::weibull_factors(setup_.weibull_params, setup_.seed, el_.id, el_.vol0, max_id,
+                                    cur_.hist.fracture_factor);
   }
   next_ = cur_;
   compute_gradients(nodes_, el_);
@@ -300,6 +411,30 @@ void Simulation::step(double t_stop) {
     lap(times_.nodes);
     FailureInfo fi = update_kinematics(nodes_, el_, next_, dt);
     lap(times_.kinematics);
+    if (fi.failed() && fi.reason == Failure::jacobian && prm.fracture.catches_tangled()) {
+      // Tangled elements that the geometric criteria catch become particles
+      // at the start-of-cycle state, and the cycle is repeated with the same
+      // step (not counted as a retry): a tangle stops the run only where no
+      // criterion catches it.
+      const std::vector<std::int32_t> tangled = tangled_elements(nodes_, el_, dt);
+      if (!tangled.empty()) {
+        std::swap(nodes_.x, nodes_.x_prev);  // back to x^n, v^(n-1/2)
+        std::swap(nodes_.v, nodes_.v_prev);
+        ConversionList cl;
+        cl.element = tangled;
+        cl.criterion.assign(tangled.size(), prm.fracture.min_scaled_jacobian > 0 ? frag::Criterion::skew
+                                                                               : frag::Criterion::volume_ratio);
+        convert_failed_elements(prm, setup_.models, cl, nodes_, el_, cur_, next_, active_per_node_, particles_, t_);
+        compute_gradients(nodes_, el_);
+        compute_element_forces(prm, nodes_, el_, cur_, next_, dt_prev_);
+        assemble_nodal_forces(nodes_, el_);
+        std::swap(nodes_.x, nodes_.x_prev);
+        std::swap(nodes_.v, nodes_.v_prev);
+        lap(times_.conversion);
+        --attempt;
+        continue;
+      }
+    }
     if (!fi.failed()) fi = update_materials(prm, setup_.models, groups_, el_, cur_, next_, t_ + dt, dt);
     lap(times_.materials);
     if (!fi.failed()) break;
@@ -311,6 +446,17 @@ void Simulation::step(double t_stop) {
     dt *= 0.5;
     ++retries_;
   }
+
+  // Particles move from t^n to t^(n+1) (ballistic: x += v dt, mirrored at
+  // symmetry planes and walls); then the elements that meet a conversion
+  // criterion at t^(n+1) become particles.
+  if (particles_.n > 0) frag::sph::drift_positions(sph_params_, particles_, dt);
+  if (prm.fracture.enabled) {
+    const ConversionList cl = find_failed_elements(prm, setup_.models, nodes_, el_, next_);
+    if (cl.size() > 0)
+      convert_failed_elements(prm, setup_.models, cl, nodes_, el_, next_, cur_, active_per_node_, particles_, t_ + dt);
+  }
+  lap(times_.conversion);
 
   // Commit.
   std::swap(cur_, next_);
@@ -324,17 +470,39 @@ void Simulation::step(double t_stop) {
   lap(times_.dt);
   if (prm.dt_floor > 0 && prm.dt_factor * sd.dt < prm.dt_floor) fail({Failure::dt_floor, sd.element}, t_);
 
+  refresh_energy(dt_avg, wb, true);
+  lap(times_.energy);
+}
+
+void Simulation::refresh_energy(double dt_avg, double wb, bool accumulate) {
   const CycleSums s = sum_energies(nodes_, el_, cur_, dt_avg, partial_);
   energy_.kinetic = s.kinetic;
   energy_.internal = s.internal;
-  energy_.hourglass += s.hourglass;
-  energy_.viscous_work += s.viscous;
-  energy_.released += s.released;
-  energy_.boundary_work += wb;
+  if (accumulate) {
+    energy_.hourglass += s.hourglass;
+    energy_.viscous_work += s.viscous;
+    energy_.released += s.released;
+    energy_.boundary_work += wb;
+  }
+  const frag::sph::Totals pt = frag::sph::totals(particles_);
+  energy_.particle_kinetic = pt.kinetic;
+  energy_.particle_internal = pt.internal;
   const double den = std::max(energy_.released, energy_.kinetic);
   const double num = std::fabs(energy_.total() - energy_.initial_total - energy_.boundary_work - energy_.released);
   energy_.error = den > 0 ? num / den : 0.0;
-  lap(times_.energy);
+}
+
+void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Criterion c) {
+  ConversionList cl;
+  for (auto e : elements) {
+    if (e < 0 || static_cast<std::size_t>(e) >= el_.size())
+      throw Error(ExitCode::internal, "convert_now: element index " + std::to_string(e) + " out of range");
+    cl.element.push_back(e);
+    cl.criterion.push_back(c);
+  }
+  convert_failed_elements(setup_.params, setup_.models, cl, nodes_, el_, cur_, next_, active_per_node_, particles_,
+                          t_);
+  refresh_energy(0.0, 0.0, false);
 }
 
 void Simulation::run_to(double t_stop) {
@@ -376,6 +544,14 @@ void Simulation::write_checkpoint(const h5::Group& g) const {
   g.write<double>("fracture_factor", h.fracture_factor, "1", raw);
   g.write<double>("burn_fraction", h.burn_fraction, "1", raw);
   g.write<double>("lighting_time", h.lighting_time, "s", raw);
+  // Fracture: element status and criterion, the nodal masses the conversions
+  // reduced, and the particles.
+  std::vector<double> st(el_.size());
+  for (std::size_t e = 0; e < el_.size(); ++e) st[e] = el_.status[e] + 256.0 * el_.criterion[e];
+  g.write<double>("element_status", st, "1", raw);
+  g.write<double>("node_mass", nodes_.mass, "kg", raw);
+  g.set_attr("num_particles", static_cast<long long>(particles_.n));
+  if (particles_.n > 0) g.write_rows<double>("particles", pack_particles(particles_), kParticleColumns, "1", raw);
 }
 
 void Simulation::read_checkpoint(const h5::Group& g) {
@@ -428,6 +604,26 @@ void Simulation::read_checkpoint(const h5::Group& g) {
   rd("fracture_factor", h.fracture_factor, 1, "1");
   rd("burn_fraction", h.burn_fraction, 1, "1");
   rd("lighting_time", h.lighting_time, 1, "s");
+  std::vector<double> st(el_.size());
+  rd("element_status", st, 1, "1");
+  for (std::size_t e = 0; e < el_.size(); ++e) {
+    const auto code = static_cast<unsigned>(st[e]);
+    el_.status[e] = static_cast<std::uint8_t>(code & 255u);
+    el_.criterion[e] = static_cast<std::uint8_t>(code >> 8);
+  }
+  rd("node_mass", nodes_.mass, 1, "kg");
+  const long long np = g.attr_int("num_particles");
+  particles_ = frag::sph::Particles{};
+  if (np > 0) {
+    auto r = g.read<double>("particles", h5::Expect{std::vector<long long>{np, static_cast<long long>(kParticleColumns)}, "1"});
+    particles_ = unpack_particles(r);
+  }
+  {
+    std::vector<std::int64_t> conn(el_.conn.begin(), el_.conn.end());
+    std::vector<std::uint8_t> active(el_.size());
+    for (std::size_t e = 0; e < el_.size(); ++e) active[e] = el_.status[e] ? 0 : 1;
+    active_per_node_ = frag::fracture::active_elements_per_node(nodes_.size(), 8, conn, active);
+  }
   next_ = cur_;
   compute_gradients(nodes_, el_);
   nodes_.x_prev = nodes_.x;

@@ -77,6 +77,8 @@ Bare bare(const frag::Mesh& m) {
   b.el.w.assign(3 * ne, 0.0);
   b.el.fcorner.assign(24 * ne, 0.0);
   b.el.hg_power.assign(ne, 0.0);
+  b.el.status.assign(ne, 0);
+  b.el.criterion.assign(ne, 0);
   b.st.resize(ne, false);
   return b;
 }

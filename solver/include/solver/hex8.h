@@ -110,6 +110,40 @@ inline double min_corner_jacobian(const double* x, const double* y, const double
   return m;
 }
 
+// Smallest scaled corner Jacobian (the corner's triple product over the
+// product of its three edge lengths): 1 for a right-angled corner, 0 for a
+// flat one, negative for an inverted one [-].
+inline double min_scaled_jacobian(const double* x, const double* y, const double* z) {
+  double m = INFINITY;
+  for (int k = 0; k < 8; ++k) {
+    const int a = kCornerNb[k][0], b = kCornerNb[k][1], c = kCornerNb[k][2];
+    const double ax = x[a] - x[k], ay = y[a] - y[k], az = z[a] - z[k];
+    const double bx_ = x[b] - x[k], by_ = y[b] - y[k], bz_ = z[b] - z[k];
+    const double cx = x[c] - x[k], cy = y[c] - y[k], cz = z[c] - z[k];
+    const double det = ax * (by_ * cz - bz_ * cy) - ay * (bx_ * cz - bz_ * cx) + az * (bx_ * cy - by_ * cx);
+    const double l = std::sqrt((ax * ax + ay * ay + az * az) * (bx_ * bx_ + by_ * by_ + bz_ * bz_) *
+                               (cx * cx + cy * cy + cz * cz));
+    const double j = l > 0 ? kCornerSign[k] * det / l : -1.0;
+    m = j < m ? j : m;
+  }
+  return m;
+}
+
+// Edge aspect ratio: longest of the 12 edges over the shortest [-] (inf for a collapsed edge).
+inline double edge_aspect_ratio(const double* x, const double* y, const double* z) {
+  double lo = INFINITY, hi = 0;
+  for (int k = 0; k < 8; ++k)
+    for (int j = 0; j < 3; ++j) {
+      const int a = kCornerNb[k][j];
+      if (a < k) continue;  // each edge once
+      const double dx = x[a] - x[k], dy = y[a] - y[k], dz = z[a] - z[k];
+      const double l2 = dx * dx + dy * dy + dz * dz;
+      lo = l2 < lo ? l2 : lo;
+      hi = l2 > hi ? l2 : hi;
+    }
+  return lo > 0 ? std::sqrt(hi / lo) : INFINITY;
+}
+
 // The six faces (any winding; used for areas only).
 inline constexpr int kFaces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
                                       {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};

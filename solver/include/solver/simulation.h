@@ -10,8 +10,12 @@
 
 #include "frag/h5.h"
 #include "frag/mesh.h"
+#include "frag/run_file.h"
 #include "solver/phases.h"
+#include "solver/sph.h"
+#include "solver/sph_particles.h"
 #include "solver/state.h"
+#include "solver/weibull.h"
 
 namespace frag::solver {
 
@@ -20,6 +24,10 @@ struct SolverSetup {
   std::vector<MaterialModel> models;         // one per mesh material (same order as Mesh::materials)
   std::vector<BoundaryCondition> boundaries;  // resolved on the mesh's node indices
   std::vector<double> initial_energy;        // specific internal energy per element [J/kg] (empty: 0)
+  // Weibull variability of the fracture strain (used when params.fracture.enabled)
+  bool weibull = false;                      // draw a factor per element (else 1)
+  frag::fracture::WeibullParams weibull_params;
+  std::uint64_t seed = 0;                    // the scene's seed [-]
 };
 
 // A material model from a library entry and the solver's options.
@@ -27,8 +35,8 @@ MaterialModel make_material_model(const frag::Material& m, const Params& prm);
 
 // Wall time spent in each phase (seconds, accumulated over cycles).
 struct PhaseTimes {
-  double forces = 0, assemble = 0, nodes = 0, kinematics = 0, materials = 0, dt = 0, energy = 0;
-  double total() const { return forces + assemble + nodes + kinematics + materials + dt + energy; }
+  double forces = 0, assemble = 0, nodes = 0, kinematics = 0, materials = 0, conversion = 0, dt = 0, energy = 0;
+  double total() const { return forces + assemble + nodes + kinematics + materials + conversion + dt + energy; }
 };
 
 class Simulation {
@@ -59,6 +67,14 @@ class Simulation {
   const ElementState& state() const { return cur_; }
   const std::vector<MaterialModel>& models() const { return setup_.models; }
   const std::vector<std::string>& part_names() const { return part_names_; }
+  // SPH particles made from converted elements (moved ballistically: see solver/README.md).
+  const frag::sph::Particles& particles() const { return particles_; }
+  std::size_t conversions() const { return particles_.n; }
+
+  // Converts the listed elements (local indices) at the current state with
+  // criterion c, as the conversion phase does, and refreshes the energy terms
+  // that are states (kinetic, internal, particle terms). For tests and tools.
+  void convert_now(const std::vector<std::int32_t>& elements, frag::Criterion c);
 
   // Checkpoint: everything the next cycle reads, stored exactly (a restart
   // continues bit for bit). Written into / read from the group given.
@@ -69,6 +85,7 @@ class Simulation {
   void build(const frag::Mesh& mesh);
   void initialize_state();
   [[noreturn]] void fail(const FailureInfo& f, double t) const;
+  void refresh_energy(double dt_avg, double wb, bool accumulate);
 
   SolverSetup setup_;
   Nodes nodes_;
@@ -87,6 +104,9 @@ class Simulation {
   double dt_next_ = 0;           // stable step for the next cycle (safety factor applied) [s]
   std::int64_t dt_elem_ = -1;
   int retries_ = 0;
+  frag::sph::Particles particles_;          // converted elements
+  frag::sph::Params sph_params_;            // symmetry planes and walls acting on the particles
+  std::vector<std::int32_t> active_per_node_;  // active elements at each node [count]
 };
 
 }  // namespace frag::solver

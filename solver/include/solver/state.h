@@ -19,12 +19,30 @@
 #include "frag/materials.h"
 #include "solver/point_history.h"
 #include "solver/burn.h"
+#include "solver/damage.h"
 #include "solver/eos.h"
 #include "solver/strength.h"
 
 namespace frag::solver {
 
 enum class HourglassForm { viscous, stiffness };
+
+// Fracture and element-to-particle conversion (scene [fracture]; physics.md,
+// "Damage, variability, conversion"). A criterion with value 0 is off.
+struct FractureParams {
+  bool enabled = false;             // accumulate JC damage and convert failed elements
+  bool convert_on_damage = true;    // convert when D >= 1
+  double max_volume_ratio = 0;      // convert when V/V0 > this [-]
+  double min_volume_ratio = 0;      // convert when V/V0 < this [-]
+  double max_aspect_ratio = 0;      // convert when longest / shortest edge > this [-]
+  double min_scaled_jacobian = 0;   // convert when the smallest scaled corner Jacobian < this [-]
+  double min_time_step = 0;         // convert when the element's stable step (no safety factor) < this [s]
+  double failure_pressure = 0;      // convert when p < -failure_pressure (tension) [Pa]
+  double particle_h_factor = 1.3;   // particle smoothing length h = factor * V^(1/3) [-]
+  // A tangled element (non-positive Jacobian) is caught by the geometric
+  // criteria when min_scaled_jacobian or min_volume_ratio is on.
+  bool catches_tangled() const { return enabled && (min_scaled_jacobian > 0 || min_volume_ratio > 0); }
+};
 
 // Numerical parameters (scene [solver] section), all SI.
 struct Params {
@@ -44,6 +62,7 @@ struct Params {
   bool rate_floor = true;           // JC rate term uses max(rate*, 1)
   std::array<double, 3> initiation_point{0, 0, 0};  // detonation point [m]
   double initiation_time = 0;       // time of initiation [s]
+  FractureParams fracture;          // damage and conversion
 };
 
 // Per-material data the kernels use (converted once from frag::Material).
@@ -52,6 +71,7 @@ struct MaterialModel {
   frag::mat::StrengthParams strength;  // strength parameters (solver_materials: strength.h)
   frag::mat::EosParams eos;         // equation of state (eos.h)
   frag::mat::BurnParams burn;       // programmed burn (burn.h; explosives only)
+  frag::mat::DamageParams damage;   // Johnson-Cook damage (damage.h; enabled when damage = johnson_cook)
   bool has_strength = false;        // deviatoric stress computed (G > 0 and strength on)
   bool explosive = false;           // JWL products with programmed burn
   double unreleased_e = 0;          // E0 / rho0, chemical energy per unit mass before burn [J/kg]
@@ -97,6 +117,8 @@ struct Elements {
   std::vector<std::int32_t> material;  // material index (into Model::materials) [index]
   std::vector<double> mass;         // mass (constant: Lagrangian) [kg]
   std::vector<double> vol0;         // initial volume [m^3]
+  std::vector<std::uint8_t> status;     // frag::ElementStatus: 0 active, 1 converted to a particle [flag]
+  std::vector<std::uint8_t> criterion;  // frag::Criterion that converted it (0 none) [flag]
   // Scratch, rewritten every cycle
   // Corner forces of each element, 24 per element (8 corners x 3) [N], from
   // compute_element_forces to assemble_nodal_forces; from update_kinematics to

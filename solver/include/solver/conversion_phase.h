@@ -1,0 +1,58 @@
+#pragma once
+// The conversion phase of a cycle (issue #4; physics.md, "Damage, variability,
+// conversion"): after update_materials, every active element is tested
+// against the enabled [fracture] criteria; those that meet one leave the mesh
+// and become SPH particles, through solver_fracture's convert_element (the
+// exact mass, momentum and energy bookkeeping; nodes whose elements are all
+// gone carry no mass). Conversions are applied serially in increasing global
+// element id, so the result does not depend on the thread count.
+//
+// A cycle in which an element tangles (non-positive Jacobian) is handled by
+// Simulation::step: when the geometric criteria are on, the tangled elements
+// are converted at the start-of-cycle state and the cycle is repeated; only
+// an element that no criterion catches leads to the halving retries and,
+// after them, the numerical-failure stop.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "frag/run_file.h"
+#include "solver/sph_particles.h"
+#include "solver/state.h"
+
+namespace frag::solver {
+
+// The first criterion (frag::Criterion order) that element e meets in the
+// state st with its nodes at nodes.x; Criterion::none when none is met or the
+// element is already converted.
+frag::Criterion element_criterion(const Params& prm, const MaterialModel& mm, const Nodes& nodes,
+                                  const Elements& el, const ElementState& st, std::size_t e);
+
+// Active elements that element_criterion flags, with their criteria
+// (parallel over elements; the list is in increasing local index).
+struct ConversionList {
+  std::vector<std::int32_t> element;       // local element index [index]
+  std::vector<frag::Criterion> criterion;  // criterion that fired
+  std::size_t size() const { return element.size(); }
+};
+ConversionList find_failed_elements(const Params& prm, const std::vector<MaterialModel>& models,
+                                    const Nodes& nodes, const Elements& el, const ElementState& st);
+
+// Active elements whose corner Jacobian or volume is not positive at the node
+// positions nodes.x, or whose mid-step volume (x - dt/2 v) is not (what makes
+// update_kinematics fail), in increasing index.
+std::vector<std::int32_t> tangled_elements(const Nodes& nodes, const Elements& el, double dt);
+
+// Converts the listed elements (in increasing global id): each becomes a
+// particle appended to `particles` with the element's material, density,
+// deviatoric stress and pressure, history, strain rate st.d, the time, the
+// criterion, its source element (global id) and K_rel. The nodes lose the
+// element's mass shares (nodes.mass); active_per_node is kept up to date.
+// The element's state in st is copied into `other` (the second time level),
+// so that both hold the state at conversion. Returns the number converted.
+std::size_t convert_failed_elements(const Params& prm, const std::vector<MaterialModel>& models,
+                                    const ConversionList& list, Nodes& nodes, Elements& el, ElementState& st,
+                                    ElementState& other, std::span<std::int32_t> active_per_node,
+                                    frag::sph::Particles& particles, double time);
+
+}  // namespace frag::solver

@@ -1,0 +1,158 @@
+// The element-to-particle conversion phase (see solver/conversion_phase.h).
+#include "solver/conversion_phase.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+#include "solver/conversion.h"
+#include "solver/hex8.h"
+#include "solver/phases.h"
+#include "solver/viscosity.h"
+
+namespace frag::solver {
+
+namespace {
+
+void gather_x(const Nodes& nodes, const Elements& el, std::size_t e, double* x, double* y, double* z) {
+  for (int a = 0; a < 8; ++a) {
+    const double* p = &nodes.x[3 * static_cast<std::size_t>(el.conn[8 * e + static_cast<std::size_t>(a)])];
+    x[a] = p[0];
+    y[a] = p[1];
+    z[a] = p[2];
+  }
+}
+
+// Copies element e's state from one time level to the other.
+void copy_element(const ElementState& a, ElementState& b, std::size_t e) {
+  b.vol[e] = a.vol[e];
+  b.p[e] = a.p[e];
+  b.q[e] = a.q[e];
+  b.e[e] = a.e[e];
+  b.c[e] = a.c[e];
+  b.len[e] = a.len[e];
+  for (int k = 0; k < 6; ++k) {
+    b.s[6 * e + k] = a.s[6 * e + k];
+    b.d[6 * e + k] = a.d[6 * e + k];
+  }
+  if (!a.hg.empty())
+    for (int k = 0; k < 12; ++k) b.hg[12 * e + k] = a.hg[12 * e + k];
+  b.hist.eps_p[e] = a.hist.eps_p[e];
+  b.hist.eps_p_rate[e] = a.hist.eps_p_rate[e];
+  b.hist.temperature[e] = a.hist.temperature[e];
+  b.hist.damage[e] = a.hist.damage[e];
+  b.hist.fracture_factor[e] = a.hist.fracture_factor[e];
+  b.hist.burn_fraction[e] = a.hist.burn_fraction[e];
+  b.hist.lighting_time[e] = a.hist.lighting_time[e];
+}
+
+}  // namespace
+
+frag::Criterion element_criterion(const Params& prm, const MaterialModel& mm, const Nodes& nodes,
+                                  const Elements& el, const ElementState& st, std::size_t e) {
+  using frag::Criterion;
+  const FractureParams& f = prm.fracture;
+  if (!f.enabled || el.status[e]) return Criterion::none;
+  if (f.convert_on_damage && mm.damage.enabled && st.hist.damage[e] >= 1.0) return Criterion::damage;
+  const double r = st.vol[e] / el.vol0[e];
+  if ((f.max_volume_ratio > 0 && r > f.max_volume_ratio) || (f.min_volume_ratio > 0 && r < f.min_volume_ratio))
+    return Criterion::volume_ratio;
+  if (f.max_aspect_ratio > 0 || f.min_scaled_jacobian > 0) {
+    double x[8], y[8], z[8];
+    gather_x(nodes, el, e, x, y, z);
+    if (f.max_aspect_ratio > 0 && !(hex8::edge_aspect_ratio(x, y, z) <= f.max_aspect_ratio))
+      return Criterion::aspect_ratio;
+    if (f.min_scaled_jacobian > 0 && !(hex8::min_scaled_jacobian(x, y, z) >= f.min_scaled_jacobian))
+      return Criterion::skew;
+  }
+  if (f.min_time_step > 0) {
+    const frag::mat::ViscosityParams vp{prm.q_linear, prm.q_quadratic};
+    const double* d = &st.d[6 * e];
+    const double l = st.len[e];
+    const double dte = l / frag::mat::effective_wave_speed(vp, st.c[e], l, d[0] + d[1] + d[2]);
+    if (!(dte >= f.min_time_step)) return Criterion::time_step;
+  }
+  if (f.failure_pressure > 0 && st.p[e] < -f.failure_pressure) return Criterion::failure_pressure;
+  return Criterion::none;
+}
+
+ConversionList find_failed_elements(const Params& prm, const std::vector<MaterialModel>& models,
+                                    const Nodes& nodes, const Elements& el, const ElementState& st) {
+  ConversionList out;
+  if (!prm.fracture.enabled) return out;
+  const std::int64_t ne = static_cast<std::int64_t>(el.size());
+  std::vector<std::uint8_t> crit(el.size(), 0);
+#pragma omp parallel for schedule(static) if (ne > kParallelMin)
+  for (std::int64_t e = 0; e < ne; ++e) {
+    const auto ue = static_cast<std::size_t>(e);
+    crit[ue] = static_cast<std::uint8_t>(
+        element_criterion(prm, models[static_cast<std::size_t>(el.material[ue])], nodes, el, st, ue));
+  }
+  for (std::size_t e = 0; e < el.size(); ++e)
+    if (crit[e]) {
+      out.element.push_back(static_cast<std::int32_t>(e));
+      out.criterion.push_back(static_cast<frag::Criterion>(crit[e]));
+    }
+  return out;
+}
+
+std::vector<std::int32_t> tangled_elements(const Nodes& nodes, const Elements& el, double dt) {
+  std::vector<std::int32_t> out;
+  for (std::size_t e = 0; e < el.size(); ++e) {
+    if (el.status[e]) continue;
+    double x[8], y[8], z[8], xm[8], ym[8], zm[8], bx[8], by[8], bz[8];
+    gather_x(nodes, el, e, x, y, z);
+    for (int a = 0; a < 8; ++a) {
+      const double* v = &nodes.v[3 * static_cast<std::size_t>(el.conn[8 * e + static_cast<std::size_t>(a)])];
+      xm[a] = x[a] - 0.5 * dt * v[0];
+      ym[a] = y[a] - 0.5 * dt * v[1];
+      zm[a] = z[a] - 0.5 * dt * v[2];
+    }
+    const double vol = hex8::gradients(x, y, z, bx, by, bz);
+    const double vmid = hex8::gradients(xm, ym, zm, bx, by, bz);
+    if (!(hex8::min_corner_jacobian(x, y, z) > 0) || !(vol > 0) || !(vmid > 0))
+      out.push_back(static_cast<std::int32_t>(e));
+  }
+  return out;
+}
+
+std::size_t convert_failed_elements(const Params& prm, const std::vector<MaterialModel>& models,
+                                    const ConversionList& list, Nodes& nodes, Elements& el, ElementState& st,
+                                    ElementState& other, std::span<std::int32_t> active_per_node,
+                                    frag::sph::Particles& particles, double time) {
+  (void)models;
+  // Serial, in increasing global element id.
+  std::vector<std::size_t> order(list.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return el.id[static_cast<std::size_t>(list.element[a])] < el.id[static_cast<std::size_t>(list.element[b])];
+  });
+  const frag::fracture::NodeView nv{std::span<double>(nodes.mass), std::span<const double>(nodes.x),
+                                    std::span<const double>(nodes.v), active_per_node};
+  std::size_t count = 0;
+  for (std::size_t k : order) {
+    const auto e = static_cast<std::size_t>(list.element[k]);
+    if (el.status[e]) continue;
+    std::int64_t cn[8];
+    double share[8];
+    for (int a = 0; a < 8; ++a) {
+      cn[a] = el.conn[8 * e + static_cast<std::size_t>(a)];
+      share[a] = 0.125 * el.mass[e];  // the lumped-mass share of each corner (set-up)
+    }
+    const frag::fracture::ConvertedParticle c =
+        frag::fracture::convert_element(el.id[e], cn, share, el.mass[e] * st.e[e], nv);
+    const double density = el.mass[e] / st.vol[e];
+    frag::sph::NewParticle np = frag::sph::from_conversion(
+        c, el.material[e], density, &st.s[6 * e], st.hist, e, time, &st.d[6 * e],
+        static_cast<std::int32_t>(list.criterion[k]), prm.fracture.particle_h_factor);
+    np.pressure = st.p[e];
+    frag::sph::append(particles, np);
+    el.status[e] = static_cast<std::uint8_t>(frag::ElementStatus::converted);
+    el.criterion[e] = static_cast<std::uint8_t>(list.criterion[k]);
+    copy_element(st, other, e);
+    ++count;
+  }
+  return count;
+}
+
+}  // namespace frag::solver
