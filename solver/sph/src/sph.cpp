@@ -87,12 +87,10 @@ void fail_point(double* s, double& pressure) {
 
 void update_smoothing_length(const Params& prm, Particles& p) {
   const Idx n = static_cast<Idx>(p.n);
-  const double inv_d = 1.0 / prm.dim;
 #pragma omp parallel for schedule(static)
   for (Idx i = 0; i < n; ++i) {
     const double v = p.mass[i] / p.density[i];
     p.h[i] = prm.h_factor * (prm.dim == 1 ? v : prm.dim == 2 ? std::sqrt(v) : std::cbrt(v));
-    (void)inv_d;
   }
 }
 
