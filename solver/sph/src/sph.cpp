@@ -554,6 +554,11 @@ double step(const Params& prm, Particles& p, Work& w, double dt) {
   size_work(p, w);
   kick_velocities(p, w.accel, 0.5 * (w.dt_prev + dt));
   drift_positions(prm, p, dt);
+  return interact(prm, p, w, dt);
+}
+
+double interact(const Params& prm, Particles& p, Work& w, double dt) {
+  size_work(p, w);
   make_ghosts(prm, p);
   find_neighbours(prm, p, w.nl);
   compute_velocity_gradient(prm, p, w.nl, w.vel_grad);

@@ -180,7 +180,15 @@ double compute_stable_dt(const Params& prm, const Particles& p, std::span<const 
 // at the initial time; returns the first stable dt.
 double initialise(const Params& prm, Particles& p, Work& w, double time = 0);
 // One leapfrog step of length dt (see the top of this file); returns the next stable dt.
+// = kick_velocities, drift_positions, interact.
 double step(const Params& prm, Particles& p, Work& w, double dt);
+// Everything of a step after the particles have moved by dt (make_ghosts ..
+// update_smoothing_length): for a driver that kicks and drifts the particles
+// itself (the hex solver's cycle). Work::accel then holds a_{n+1}; contact
+// forces (sph_contact.h) are added to it before the next kick. Particles
+// appended since the last call get their work arrays here, but their state
+// (pressure, sound speed) must come from evaluate_state first.
+double interact(const Params& prm, Particles& p, Work& w, double dt);
 
 // --- diagnostics -------------------------------------------------------------
 struct Totals {
