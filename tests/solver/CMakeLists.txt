@@ -17,3 +17,21 @@ if(TARGET mesher AND TARGET solver)
            COMMAND sh -c "mkdir -p ${_g} && $<TARGET_FILE:mesher> ${CMAKE_CURRENT_SOURCE_DIR}/data/gurney_sector_scene.toml -o ${_g}/mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_g}/mesh.h5 -o ${_g}/run.h5 --force --quiet && $<TARGET_FILE:check_gurney> ${_g}/run.h5 ${CMAKE_CURRENT_SOURCE_DIR}/data/gurney.toml")
   set_tests_properties(solver.GurneySector PROPERTIES LABELS "verification" TIMEOUT 300)
 endif()
+
+# The default scene's sector (mesher-made, 6 mm, 45 degrees, to 60 us) with
+# element-to-particle conversion: runs past the point (17 us) where the pure
+# Lagrangian mesh tangles, to its end; mass exact, energy error < 2%. And the
+# same mesh without the geometric criteria stops with the numerical-failure
+# error (exit code 4), never a NaN.
+add_executable(check_fracture_run check_fracture_run.cpp)
+target_link_libraries(check_fracture_run PRIVATE common tomlplusplus::tomlplusplus)
+if(TARGET mesher AND TARGET solver)
+  set(_f ${CMAKE_CURRENT_BINARY_DIR}/fracture_sector)
+  set(_d ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  add_test(NAME solver.DefaultSectorWithConversion
+           COMMAND sh -c "mkdir -p ${_f} && $<TARGET_FILE:mesher> ${_d}/default_sector_fracture.toml -o ${_f}/mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_f}/mesh.h5 -o ${_f}/run.h5 --force --quiet && $<TARGET_FILE:check_fracture_run> ${_f}/run.h5 ${_d}/default_sector_fracture_check.toml")
+  set_tests_properties(solver.DefaultSectorWithConversion PROPERTIES LABELS "unit" TIMEOUT 120)
+  add_test(NAME solver.DefaultSectorTanglesWithoutConversion
+           COMMAND sh -c "mkdir -p ${_f} && $<TARGET_FILE:mesher> ${_d}/default_sector_fracture.toml -o ${_f}/mesh0.h5 --force --quiet && sed 's/^min_scaled_jacobian = .*/min_scaled_jacobian = 0/' ${_d}/default_sector_fracture.toml > ${_f}/noconv.toml && $<TARGET_FILE:solver> ${_f}/mesh0.h5 -o ${_f}/run0.h5 --scene ${_f}/noconv.toml --force --quiet 2> ${_f}/noconv.err; rc=$?; cat ${_f}/noconv.err; test $rc -eq 4 && grep -q 'numerical failure' ${_f}/noconv.err && grep -q Jacobian ${_f}/noconv.err")
+  set_tests_properties(solver.DefaultSectorTanglesWithoutConversion PROPERTIES LABELS "unit" TIMEOUT 120)
+endif()
