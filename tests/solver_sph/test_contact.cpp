@@ -8,6 +8,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -164,4 +165,42 @@ TEST(SphContact, FaceGridSameAsEveryFace) {
     if (best >= 0) EXPECT_EQ(st.gap[i], gbest);
   }
   omp_set_num_threads(threads);
+}
+
+// The contact gives the same bits on 1 and 2 threads (each particle finds its
+// face alone; reactions added in particle order).
+TEST(SphContact, SameBitsOnOneAndTwoThreads) {
+  const int m = 12;
+  const double a = 1e-3;
+  std::vector<double> X;
+  for (int j = 0; j <= m; ++j)
+    for (int i = 0; i <= m; ++i) X.insert(X.end(), {i * a, j * a, 0.1 * a * std::sin(1.3 * i + 0.4 * j)});
+  std::vector<std::int64_t> faces;
+  for (int j = 0; j < m; ++j)
+    for (int i = 0; i < m; ++i) {
+      const std::int64_t n0 = j * (m + 1) + i;
+      faces.insert(faces.end(), {n0, n0 + 1, n0 + m + 2, n0 + m + 1});
+    }
+  std::vector<double> V(X.size(), 0.0), M(X.size() / 3, 2e-3), px, pm, pr;
+  for (int k = 0; k < 2000; ++k) {
+    px.insert(px.end(), {(k % 47) * 0.255 * a, (k % 43) * 0.27 * a, ((k % 13) / 13.0 - 0.4) * 0.6 * a});
+    pm.push_back(1e-4);
+    pr.push_back(0.25e-3);
+  }
+  auto run = [&](int threads) {
+    omp_set_num_threads(threads);
+    ContactState st;
+    std::vector<double> fp(px.size(), 0.0), fn(X.size(), 0.0);
+    particle_face_contact({}, {px, pm, pr}, {faces, X, V, M}, 1e-8, st, fp, fn);
+    fp.insert(fp.end(), fn.begin(), fn.end());
+    return fp;
+  };
+  const int threads = omp_get_max_threads();
+  const std::vector<double> a1 = run(1), a2 = run(2);
+  omp_set_num_threads(threads);
+  ASSERT_EQ(a1.size(), a2.size());
+  EXPECT_EQ(0, std::memcmp(a1.data(), a2.data(), a1.size() * sizeof(double)));
+  double nonzero = 0;
+  for (const double v : a1) nonzero += v != 0.0;
+  EXPECT_GT(nonzero, 100);
 }
