@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <unordered_map>
 #include <sstream>
 #include <utility>
 
@@ -290,6 +291,17 @@ void Simulation::build(const frag::Mesh& mesh) {
       sph_params_.planes.push_back(pl);
     }
   }
+  for (const auto& mm : setup_.models) {
+    frag::sph::MaterialLaws laws;
+    laws.eos = mm.eos;
+    laws.strength = mm.strength;
+    if (!mm.has_strength) laws.strength.shear_modulus = 0;
+    laws.damage = mm.damage;
+    if (!setup_.params.fracture.enabled) laws.damage.enabled = false;
+    sph_params_.materials.push_back(laws);
+  }
+  sph_params_.h_factor = setup_.params.fracture.particle_h_factor;
+  sph_dt_ = std::numeric_limits<double>::infinity();
   active_per_node_.assign(nn, 0);
   for (std::size_t k = 0; k < 8 * ne; ++k) ++active_per_node_[static_cast<std::size_t>(el_.conn[k])];
 
@@ -424,7 +436,9 @@ void Simulation::step(double t_stop) {
         cl.element = tangled;
         cl.criterion.assign(tangled.size(), prm.fracture.min_scaled_jacobian > 0 ? frag::Criterion::skew
                                                                                : frag::Criterion::volume_ratio);
+        const std::size_t first = particles_.n;
         convert_failed_elements(prm, setup_.models, cl, nodes_, el_, cur_, next_, active_per_node_, particles_, t_);
+        new_particles_limit(first);
         compute_gradients(nodes_, el_);
         compute_element_forces(prm, nodes_, el_, cur_, next_, dt_prev_);
         assemble_nodal_forces(nodes_, el_);
@@ -447,14 +461,23 @@ void Simulation::step(double t_stop) {
     ++retries_;
   }
 
-  // Particles move from t^n to t^(n+1) (ballistic: x += v dt, mirrored at
-  // symmetry planes and walls); then the elements that meet a conversion
+  // Particles move from t^n to t^(n+1) (ballistic by default: x += v dt,
+  // mirrored at symmetry planes and walls; no particle forces); then the elements that meet a conversion
   // criterion at t^(n+1) become particles.
-  if (particles_.n > 0) frag::sph::drift_positions(sph_params_, particles_, dt);
+  sph_dt_ = std::numeric_limits<double>::infinity();
+  if (particles_.n > 0) {
+    if (prm.fracture.sph_particles)
+      sph_dt_ = frag::sph::step(sph_params_, particles_, sph_work_, dt);  // experimental (state.h)
+    else
+      frag::sph::drift_positions(sph_params_, particles_, dt);
+  }
   if (prm.fracture.enabled) {
     const ConversionList cl = find_failed_elements(prm, setup_.models, nodes_, el_, next_);
-    if (cl.size() > 0)
+    if (cl.size() > 0) {
+      const std::size_t first = particles_.n;
       convert_failed_elements(prm, setup_.models, cl, nodes_, el_, next_, cur_, active_per_node_, particles_, t_ + dt);
+      new_particles_limit(first);
+    }
   }
   lap(times_.conversion);
 
@@ -466,6 +489,7 @@ void Simulation::step(double t_stop) {
   const StableDt sd = compute_stable_dt(prm, setup_.models, el_, cur_, t_, prm.dt_growth * dt);
   const double base = dt < dt_planned ? dt : std::max(dt, dt_next_);
   dt_next_ = std::min(prm.dt_factor * sd.dt, prm.dt_growth * base);
+  if (prm.fracture.sph_particles && particles_.n > 0) dt_next_ = std::min(dt_next_, sph_dt_);
   dt_elem_ = sd.element;
   lap(times_.dt);
   if (prm.dt_floor > 0 && prm.dt_factor * sd.dt < prm.dt_floor) fail({Failure::dt_floor, sd.element}, t_);
@@ -492,6 +516,23 @@ void Simulation::refresh_energy(double dt_avg, double wb, bool accumulate) {
   energy_.error = den > 0 ? num / den : 0.0;
 }
 
+// New particles take the longitudinal sound speed of their element, and
+// bound the particles' next step with it (their first SPH step has no
+// neighbour signal speed yet).
+void Simulation::new_particles_limit(std::size_t first) {
+  if (particles_.n == first) return;
+  std::unordered_map<std::int64_t, std::size_t> row;
+  for (std::size_t e = 0; e < el_.size(); ++e)
+    if (el_.status[e]) row.emplace(el_.id[e], e);
+  std::vector<double> mu(particles_.n, 0.0);
+  for (std::size_t i = first; i < particles_.n; ++i) {
+    const auto it = row.find(particles_.source_element[i]);
+    if (it != row.end()) particles_.sound_speed[i] = cur_.c[it->second];
+  }
+  if (setup_.params.fracture.sph_particles)
+    sph_dt_ = std::min(sph_dt_, frag::sph::compute_stable_dt(sph_params_, particles_, mu));
+}
+
 void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Criterion c) {
   ConversionList cl;
   for (auto e : elements) {
@@ -500,8 +541,11 @@ void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Cr
     cl.element.push_back(e);
     cl.criterion.push_back(c);
   }
+  const std::size_t first = particles_.n;
   convert_failed_elements(setup_.params, setup_.models, cl, nodes_, el_, cur_, next_, active_per_node_, particles_,
                           t_);
+  new_particles_limit(first);
+  if (setup_.params.fracture.sph_particles) dt_next_ = std::min(dt_next_, sph_dt_);
   refresh_energy(0.0, 0.0, false);
 }
 
@@ -551,7 +595,19 @@ void Simulation::write_checkpoint(const h5::Group& g) const {
   g.write<double>("element_status", st, "1", raw);
   g.write<double>("node_mass", nodes_.mass, "kg", raw);
   g.set_attr("num_particles", static_cast<long long>(particles_.n));
-  if (particles_.n > 0) g.write_rows<double>("particles", pack_particles(particles_), kParticleColumns, "1", raw);
+  if (particles_.n > 0) {
+    g.write_rows<double>("particles", pack_particles(particles_), kParticleColumns, "1", raw);
+    // SPH state carried between steps: accelerations, viscous heating, previous step.
+    std::vector<double> acc(sph_work_.accel), dev(sph_work_.de_visc);
+    acc.resize(3 * particles_.n, 0.0);
+    dev.resize(particles_.n, 0.0);
+    g.write_rows<double>("sph_accel", acc, 3, "m/s^2", raw);
+    g.write<double>("sph_de_visc", dev, "W/kg", raw);
+  }
+  g.set_attr("sph_dt_prev", sph_work_.dt_prev);
+  g.set_attr("sph_time", sph_work_.time);
+  g.set_attr("sph_steps", static_cast<long long>(sph_work_.steps));
+  g.set_attr("sph_dt", sph_dt_);
 }
 
 void Simulation::read_checkpoint(const h5::Group& g) {
@@ -617,7 +673,16 @@ void Simulation::read_checkpoint(const h5::Group& g) {
   if (np > 0) {
     auto r = g.read<double>("particles", h5::Expect{std::vector<long long>{np, static_cast<long long>(kParticleColumns)}, "1"});
     particles_ = unpack_particles(r);
+    sph_work_ = frag::sph::Work{};
+    sph_work_.accel = g.read<double>("sph_accel", h5::Expect{std::vector<long long>{np, 3}, "m/s^2"});
+    sph_work_.de_visc = g.read<double>("sph_de_visc", h5::Expect{std::vector<long long>{np}, "W/kg"});
+  } else {
+    sph_work_ = frag::sph::Work{};
   }
+  sph_work_.dt_prev = g.attr_double("sph_dt_prev");
+  sph_work_.time = g.attr_double("sph_time");
+  sph_work_.steps = g.attr_int("sph_steps");
+  sph_dt_ = g.attr_double("sph_dt");
   {
     std::vector<std::int64_t> conn(el_.conn.begin(), el_.conn.end());
     std::vector<std::uint8_t> active(el_.size());

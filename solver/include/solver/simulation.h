@@ -67,7 +67,9 @@ class Simulation {
   const ElementState& state() const { return cur_; }
   const std::vector<MaterialModel>& models() const { return setup_.models; }
   const std::vector<std::string>& part_names() const { return part_names_; }
-  // SPH particles made from converted elements (moved ballistically: see solver/README.md).
+  // SPH particles made from converted elements. They move ballistically
+  // (Params::fracture.sph_particles off, the default): no particle forces, no
+  // particle-mesh contact yet; see solver/README.md.
   const frag::sph::Particles& particles() const { return particles_; }
   std::size_t conversions() const { return particles_.n; }
 
@@ -86,6 +88,7 @@ class Simulation {
   void initialize_state();
   [[noreturn]] void fail(const FailureInfo& f, double t) const;
   void refresh_energy(double dt_avg, double wb, bool accumulate);
+  void new_particles_limit(std::size_t first);
 
   SolverSetup setup_;
   Nodes nodes_;
@@ -105,7 +108,9 @@ class Simulation {
   std::int64_t dt_elem_ = -1;
   int retries_ = 0;
   frag::sph::Particles particles_;          // converted elements
-  frag::sph::Params sph_params_;            // symmetry planes and walls acting on the particles
+  frag::sph::Params sph_params_;            // SPH parameters: materials, symmetry planes and walls acting on the particles
+  frag::sph::Work sph_work_;                // SPH scratch and the accelerations carried between steps
+  double sph_dt_ = 0;                       // stable step of the particles (cfl applied) [s]; inf without particles
   std::vector<std::int32_t> active_per_node_;  // active elements at each node [count]
 };
 

@@ -39,6 +39,13 @@ struct FractureParams {
   double min_time_step = 0;         // convert when the element's stable step (no safety factor) < this [s]
   double failure_pressure = 0;      // convert when p < -failure_pressure (tension) [Pa]
   double particle_h_factor = 1.3;   // particle smoothing length h = factor * V^(1/3) [-]
+  // Particle motion. false (default): ballistic, x += v dt, mirrored at the
+  // symmetry planes and walls (solver_sph drift_positions). true: solver_sph's
+  // full step (pair forces, ghosts); EXPERIMENTAL, not reachable from a scene:
+  // on the default sector the expanding products' smoothing length grew to
+  // ~1 m, the continuity density of expanding products went negative, and
+  // the run stopped (solver/README.md).
+  bool sph_particles = false;
   // A tangled element (non-positive Jacobian) is caught by the geometric
   // criteria when min_scaled_jacobian or min_volume_ratio is on.
   bool catches_tangled() const { return enabled && (min_scaled_jacobian > 0 || min_volume_ratio > 0); }
