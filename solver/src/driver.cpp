@@ -147,6 +147,11 @@ OutputPlan output_plan(const frag::Scene& scene) {
     }
     o.fields.push_back(f);
   }
+  // With fracture on, every snapshot has the element criterion, damage and
+  // fracture-strain factor (issue #4), also shown in the XDMF.
+  if (scene.section("fracture").boolean("enabled"))
+    for (const char* f : {"criterion", "damage", "fracture_factor"})
+      if (std::find(o.fields.begin(), o.fields.end(), f) == o.fields.end()) o.fields.push_back(f);
   o.checkpoint_interval = s.number("checkpoint_interval");
   o.history_interval = s.integer("history_interval");
   if (o.history_interval < 1) throw input_error(s.where() + ", key history_interval: must be >= 1");
@@ -226,8 +231,7 @@ frag::Snapshot make_snapshot(const Simulation& sim, const std::vector<std::strin
   const std::size_t ne = sim.elements().size();
   s.status = sim.elements().status;
   const ElementState& st = sim.state();
-  const bool fracture = sim.params().fracture.enabled;
-  if (fracture) {  // with fracture on, status, criterion, damage and factors are always written
+  if (sim.params().fracture.enabled) {  // with fracture on, criterion, damage and factors are always written
     s.criterion = sim.elements().criterion;
     s.damage = st.hist.damage;
     s.fracture_factor = st.hist.fracture_factor;
