@@ -19,10 +19,15 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
+// The distinct points. CGAL 5.5's quickhull reads past its buffers when a point
+// repeats (CGAL issue #6543: it erases the same list iterator twice); nodes of a
+// crushed element can coincide exactly, so duplicates are removed first.
 std::vector<Point> to_points(std::span<const double> pts) {
   std::vector<Point> p;
   p.reserve(pts.size() / 3);
   for (std::size_t i = 0; i + 2 < pts.size(); i += 3) p.emplace_back(pts[i], pts[i + 1], pts[i + 2]);
+  std::sort(p.begin(), p.end());
+  p.erase(std::unique(p.begin(), p.end()), p.end());
   return p;
 }
 }  // namespace

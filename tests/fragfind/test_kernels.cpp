@@ -531,3 +531,16 @@ TEST(BadInput, NonFiniteNodeOfARemainingElementIsNamed) {
   s.status[0] = 1;
   EXPECT_EQ(find(b.mesh, s).fragments.size(), 1u);
 }
+
+// Nodes of a crushed element can coincide exactly; CGAL 5.5's quickhull reads
+// out of bounds on repeated points (CGAL issue #6543), so they are removed first.
+TEST(Geometry, HullOfPointsWithRepeatsIsTheHullOfTheDistinctPoints) {
+  const double a = 2e-3, b = 3e-3, c = 5e-3;
+  std::vector<double> pts;
+  for (int rep = 0; rep < 3; ++rep)
+    for (int i = 0; i < 8; ++i) pts.insert(pts.end(), {(i & 1) * a, ((i >> 1) & 1) * b, ((i >> 2) & 1) * c});
+  pts.insert(pts.end(), {a / 2, b / 2, c / 2, a / 2, b / 2, c / 2});  // an interior point, twice
+  auto r = frag::fragfind::convex_hull(pts);
+  EXPECT_NEAR(r.volume, a * b * c, 1e-12 * a * b * c);
+  EXPECT_NEAR(r.area, 2 * (a * b + b * c + c * a), 1e-12 * (a * b + b * c + c * a));
+}
