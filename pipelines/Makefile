@@ -39,7 +39,7 @@ endif
 endif
 endif
 
-.PHONY: all demo run FORCE clean test2 test5 reprocess ensemble sensitivity
+.PHONY: all demo run FORCE clean test2 test5 reprocess ensemble sensitivity validate-test5
 .DELETE_ON_ERROR:
 .SECONDARY:
 
@@ -136,6 +136,17 @@ $(SENS)/shape_%/scene.toml: $(SCENE)
 	$(PY) scene_with.py $(SCENE) fracture.weibull_shape=$* > $@.tmp && mv $@.tmp $@
 $(SENS)/shape_%/debris.h5: $(SENS)/shape_%/scene.toml FORCE
 	$(MAKE) --no-print-directory $@ SCENE=$< WORK=$(SENS)/shape_$*
+
+# Test 5 expansion (validation, not in CI): the scene in a sector (SECTOR degrees, at RES m
+# or the scene's 2 mm), probe at 178 mm: CSV and PNG under docs/validation/.
+SECTOR ?= 45
+VAL := work/test5-sector$(SECTOR)$(if $(RES),-$(RES))
+validate-test5: $(VAL)/scene.toml
+	$(MAKE) --no-print-directory $(VAL)/run.h5 SCENE=$< WORK=$(VAL) MESH_ARGS="$(MESH_ARGS)"
+	$(PY) expansion.py $(VAL)/run.h5 z178 ../docs/validation/test5_sector$(SECTOR)$(if $(RES),_$(RES))
+$(VAL)/scene.toml: ../scenes/mock_holt_test5.toml
+	mkdir -p $(@D)
+	$(PY) scene_with.py $< 'domain.kind="sector"' 'domain.sector_angle="$(SECTOR) deg"' > $@.tmp && mv $@.tmp $@
 
 clean:
 	rm -rf work
