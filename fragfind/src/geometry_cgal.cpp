@@ -1,8 +1,8 @@
 // The only translation unit that includes CGAL (about 13 s and 1 GB to
 // compile): the convex hull of a fragment's nodes and CGAL's optimal oriented
 // bounding box. Linked privately into fragfind_lib.
+#include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/convex_hull_3.h>
 #include <CGAL/optimal_bounding_box.h>
 
 #include <algorithm>
@@ -17,11 +17,10 @@ namespace frag::fragfind {
 namespace {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point = K::Point_3;
+using DT = CGAL::Delaunay_triangulation_3<K>;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The distinct points. CGAL 5.5's quickhull reads past its buffers when a point
-// repeats (CGAL issue #6543: it erases the same list iterator twice); nodes of a
-// crushed element can coincide exactly, so duplicates are removed first.
+// The distinct points, sorted (a fixed insertion order: the same hull terms on any thread).
 std::vector<Point> to_points(std::span<const double> pts) {
   std::vector<Point> p;
   p.reserve(pts.size() / 3);
@@ -30,49 +29,55 @@ std::vector<Point> to_points(std::span<const double> pts) {
   p.erase(std::unique(p.begin(), p.end()), p.end());
   return p;
 }
+
+double tet_volume(const Point& a, const Point& b, const Point& c, const Point& d) {
+  const double u[3] = {b.x() - a.x(), b.y() - a.y(), b.z() - a.z()};
+  const double v[3] = {c.x() - a.x(), c.y() - a.y(), c.z() - a.z()};
+  const double w[3] = {d.x() - a.x(), d.y() - a.y(), d.z() - a.z()};
+  return std::abs(u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
+                  u[2] * (v[0] * w[1] - v[1] * w[0])) / 6.0;
+}
+
+double triangle_area(const Point& a, const Point& b, const Point& c) {
+  const double u[3] = {b.x() - a.x(), b.y() - a.y(), b.z() - a.z()};
+  const double v[3] = {c.x() - a.x(), c.y() - a.y(), c.z() - a.z()};
+  const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  return 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+}
+
+double sorted_sum(std::vector<double>& v) {
+  std::sort(v.begin(), v.end());
+  double s = 0;
+  for (double x : v) s += x;
+  return s;
+}
 }  // namespace
 
+// The hull from a Delaunay triangulation (exact predicates): its finite cells fill
+// the hull, the facets facing the infinite vertex are the hull's surface. CGAL
+// 5.5's quickhull (convex_hull_3) reads out of bounds on some inputs (CGAL issue
+// #6543; it crashed here on a real run and on a sorted regular block), so it is
+// not used. Terms are summed in sorted order, so the result does not depend on
+// CGAL's internal cell order.
 HullResult convex_hull(std::span<const double> pts) {
   HullResult r{kNaN, kNaN};
   auto p = to_points(pts);
   if (p.size() < 4) return r;
-  // Triangle soup output (cheaper than a Surface_mesh): hull vertices and
-  // triangles as index triples, outward oriented.
-  std::vector<Point> hv;
-  std::vector<std::array<std::size_t, 3>> tri;
-  CGAL::convex_hull_3(p.begin(), p.end(), hv, tri);
-  if (tri.size() < 4 || hv.size() < 4) return r;  // flat or degenerate set
-  // Volume and area from the triangles. CGAL's face order depends on memory
-  // addresses (it differs between threads), so the terms are made canonical
-  // before summing: each triangle rotated to start at its smallest vertex,
-  // and the terms summed in ascending order. Volume about the lowest vertex.
-  Point o = hv[0];
-  for (const auto& v : hv)
-    if (v < o) o = v;
-  std::vector<double> areas, vols;
-  areas.reserve(tri.size());
-  vols.reserve(tri.size());
-  for (const auto& t0 : tri) {
-    std::array<std::size_t, 3> t = t0;
-    int m = 0;
-    for (int i = 1; i < 3; ++i)
-      if (hv[t[i]] < hv[t[m]]) m = i;
-    std::rotate(t.begin(), t.begin() + m, t.end());
-    const Point &a = hv[t[0]], &b = hv[t[1]], &c = hv[t[2]];
-    const double ab[3] = {b.x() - a.x(), b.y() - a.y(), b.z() - a.z()};
-    const double ac[3] = {c.x() - a.x(), c.y() - a.y(), c.z() - a.z()};
-    const double n[3] = {ab[1] * ac[2] - ab[2] * ac[1], ab[2] * ac[0] - ab[0] * ac[2], ab[0] * ac[1] - ab[1] * ac[0]};
-    areas.push_back(0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]));
-    const double oa[3] = {a.x() - o.x(), a.y() - o.y(), a.z() - o.z()};
-    vols.push_back((oa[0] * n[0] + oa[1] * n[1] + oa[2] * n[2]) / 6.0);
+  DT dt(p.begin(), p.end());
+  if (dt.dimension() < 3) return r;  // flat or degenerate set
+  std::vector<double> vols, areas;
+  for (auto c = dt.finite_cells_begin(); c != dt.finite_cells_end(); ++c)
+    vols.push_back(tet_volume(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(),
+                              c->vertex(3)->point()));
+  std::vector<DT::Cell_handle> outside;
+  dt.incident_cells(dt.infinite_vertex(), std::back_inserter(outside));
+  for (auto c : outside) {
+    const int i = c->index(dt.infinite_vertex());
+    areas.push_back(triangle_area(c->vertex((i + 1) % 4)->point(), c->vertex((i + 2) % 4)->point(),
+                                  c->vertex((i + 3) % 4)->point()));
   }
-  std::sort(areas.begin(), areas.end());
-  std::sort(vols.begin(), vols.end());
-  double vol = 0, area = 0;
-  for (double x : areas) area += x;
-  for (double x : vols) vol += x;
-  r.volume = std::abs(vol);
-  r.area = area;
+  r.volume = sorted_sum(vols);
+  r.area = sorted_sum(areas);
   return r;
 }
 
@@ -80,8 +85,17 @@ std::array<double, 3> optimal_box(std::span<const double> pts) {
   std::array<double, 3> len{kNaN, kNaN, kNaN};
   auto p = to_points(pts);
   if (p.size() < 4) return len;
+  // The box of the hull's vertices is the box of the points; they come from the
+  // Delaunay triangulation, not CGAL's quickhull (see convex_hull above).
+  DT dt(p.begin(), p.end());
+  if (dt.dimension() < 3) return len;
+  std::vector<DT::Vertex_handle> hv;
+  dt.adjacent_vertices(dt.infinite_vertex(), std::back_inserter(hv));
+  std::vector<Point> hull;
+  for (auto v : hv) hull.push_back(v->point());
+  std::sort(hull.begin(), hull.end());
   std::array<Point, 8> c;
-  CGAL::oriented_bounding_box(p, c, CGAL::parameters::use_convex_hull(true).random_seed(0));  // fixed seed: same box every run
+  CGAL::oriented_bounding_box(hull, c, CGAL::parameters::use_convex_hull(false).random_seed(0));  // fixed seed: same box every run
   // The three edges at corner 0: of the 7 vectors from it, the mutually
   // orthogonal triple (independent of CGAL's corner order).
   double d[7][3], n[7];
