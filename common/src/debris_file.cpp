@@ -161,30 +161,9 @@ void write_debris(const h5::File& f, const DebrisFile& d) {
   for (int s = 0; s < particle_status_count; ++s)
     gn.set_attr(particle_status_name(static_cast<ParticleStatus>(s)), N.by_status[s]);
 
-  auto gm = f.create_group("materials");
-  gm.write_strings("name", d.materials.name);
-  gm.write<double>("density", d.materials.density, "kg/m^3");
-  gm.write<double>("sound_speed", d.materials.sound_speed, "m/s");
-
-  auto gs = f.create_group("symmetry_planes");
-  std::vector<std::string> names;
-  std::vector<double> pts, nrm;
-  for (const auto& p : d.symmetry_planes) {
-    names.push_back(p.name);
-    pts.insert(pts.end(), p.point, p.point + 3);
-    nrm.insert(nrm.end(), p.normal, p.normal + 3);
-  }
-  gs.write_strings("name", names);
-  gs.write<double>("point", std::span<const double>(pts), {names.size(), 3}, "m");
-  gs.write<double>("normal", std::span<const double>(nrm), {names.size(), 3}, "1");
-
-  auto gl = f.create_group("lumped");
-  gl.set_attr("mass_limit", d.lumped.mass_limit);
-  gl.set_attr("count", d.lumped.count);
-  gl.set_attr("n_elements", d.lumped.n_elements);
-  gl.set_attr("mass", d.lumped.mass);
-  gl.set_attr("momentum", std::vector<double>(d.lumped.momentum, d.lumped.momentum + 3));
-  gl.set_attr("kinetic_energy", d.lumped.kinetic_energy);
+  write_material_table(f, d.materials);
+  write_symmetry_planes(f, d.symmetry_planes);
+  write_lumped(f, d.lumped);
 }
 
 DebrisFile read_debris(const std::string& path) {
@@ -293,39 +272,12 @@ DebrisFile read_debris(const std::string& path) {
   for (int s = 0; s < particle_status_count; ++s)
     N.by_status[s] = gn.attr_int(particle_status_name(static_cast<ParticleStatus>(s)));
 
-  auto gm = f.open_group("materials");
-  d.materials.name = gm.read_strings("name");
-  d.materials.density = gm.read<double>("density", h5::Expect{{-1}, "kg/m^3"});
-  d.materials.sound_speed = gm.read<double>("sound_speed", h5::Expect{{-1}, "m/s"});
-  if (d.materials.density.size() != d.materials.name.size() ||
-      d.materials.sound_speed.size() != d.materials.name.size())
-    throw input_error(gm.where("density") + ": material columns differ in length from 'name'");
+  d.materials = read_material_table(f);
   for (std::size_t i = 0; i < n; ++i)
     if (D.material[i] < -1 || D.material[i] >= static_cast<std::int32_t>(d.materials.name.size()))
       throw input_error(gd.where("material") + ": row " + std::to_string(i) + " outside /materials");
-
-  auto gs = f.open_group("symmetry_planes");
-  auto names = gs.read_strings("name");
-  auto pts = gs.read<double>("point", h5::Expect{{-1, 3}, "m"});
-  auto nrm = gs.read<double>("normal", h5::Expect{{-1, 3}, "1"});
-  if (pts.size() != 3 * names.size() || nrm.size() != 3 * names.size())
-    throw input_error(gs.where("point") + ": rows differ from 'name'");
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    SymmetryPlane p;
-    p.name = names[i];
-    for (int c = 0; c < 3; ++c) p.point[c] = pts[3 * i + c], p.normal[c] = nrm[3 * i + c];
-    d.symmetry_planes.push_back(p);
-  }
-
-  auto gl = f.open_group("lumped");
-  d.lumped.mass_limit = gl.attr_double("mass_limit");
-  d.lumped.count = gl.attr_int("count");
-  d.lumped.n_elements = gl.attr_int("n_elements");
-  d.lumped.mass = gl.attr_double("mass");
-  auto mom = gl.attr_doubles("momentum");
-  if (mom.size() != 3) throw input_error(gl.where("") + ": attribute 'momentum' must have 3 values");
-  for (int k = 0; k < 3; ++k) d.lumped.momentum[k] = mom[k];
-  d.lumped.kinetic_energy = gl.attr_double("kinetic_energy");
+  d.symmetry_planes = read_symmetry_planes(f);
+  d.lumped = read_lumped(f);
   return d;
 }
 

@@ -89,6 +89,90 @@ void Fragments::resize(std::size_t n) {
   for (const auto& c : kUint32Cols) (this->*(c.member)).resize(c.cols * n);
 }
 
+// The tables that fragments.h5 and debris.h5 share (debris.h5 copies them from its input).
+
+void write_material_table(const h5::Group& g, const MaterialTable& t) {
+  if (t.density.size() != t.name.size() || t.sound_speed.size() != t.name.size())
+    throw Error(ExitCode::internal, "material table writer: columns differ in length");
+  auto gm = g.create_group("materials");
+  gm.write_strings("name", t.name);
+  gm.write<double>("density", t.density, "kg/m^3");
+  gm.write<double>("sound_speed", t.sound_speed, "m/s");
+}
+
+MaterialTable read_material_table(const h5::Group& g) {
+  auto gm = g.open_group("materials");
+  for (const char* d : {"name", "density", "sound_speed"})
+    if (!gm.has(d)) throw input_error(gm.where(d) + ": missing (material table)");
+  MaterialTable t;
+  t.name = gm.read_strings("name");
+  t.density = gm.read<double>("density", h5::Expect{{-1}, "kg/m^3"});
+  t.sound_speed = gm.read<double>("sound_speed", h5::Expect{{-1}, "m/s"});
+  const std::size_t nm = t.name.size();
+  if (t.density.size() != nm || t.sound_speed.size() != nm)
+    throw input_error(gm.where("density") + ": material columns differ in length from 'name' (" +
+                      std::to_string(nm) + ")");
+  return t;
+}
+
+void write_symmetry_planes(const h5::Group& g, const std::vector<SymmetryPlane>& planes) {
+  auto gs = g.create_group("symmetry_planes");
+  std::vector<std::string> names;
+  std::vector<double> pts, nrm;
+  for (const auto& p : planes) {
+    names.push_back(p.name);
+    pts.insert(pts.end(), p.point, p.point + 3);
+    nrm.insert(nrm.end(), p.normal, p.normal + 3);
+  }
+  gs.write_strings("name", names);
+  gs.write<double>("point", std::span<const double>(pts), {names.size(), 3}, "m");
+  gs.write<double>("normal", std::span<const double>(nrm), {names.size(), 3}, "1");
+}
+
+std::vector<SymmetryPlane> read_symmetry_planes(const h5::Group& g) {
+  auto gs = g.open_group("symmetry_planes");
+  auto names = gs.read_strings("name");
+  auto pts = gs.read<double>("point", h5::Expect{{-1, 3}, "m"});
+  auto nrm = gs.read<double>("normal", h5::Expect{{-1, 3}, "1"});
+  if (pts.size() != 3 * names.size() || nrm.size() != 3 * names.size())
+    throw input_error(gs.where("point") + ": rows differ from 'name'");
+  std::vector<SymmetryPlane> out;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    SymmetryPlane p;
+    p.name = names[i];
+    for (int c = 0; c < 3; ++c) {
+      p.point[c] = pts[3 * i + c];
+      p.normal[c] = nrm[3 * i + c];
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+void write_lumped(const h5::Group& g, const LumpedClass& l) {
+  auto gl = g.create_group("lumped");
+  gl.set_attr("mass_limit", l.mass_limit);
+  gl.set_attr("count", l.count);
+  gl.set_attr("n_elements", l.n_elements);
+  gl.set_attr("mass", l.mass);
+  gl.set_attr("momentum", std::vector<double>(l.momentum, l.momentum + 3));
+  gl.set_attr("kinetic_energy", l.kinetic_energy);
+}
+
+LumpedClass read_lumped(const h5::Group& g) {
+  auto gl = g.open_group("lumped");
+  LumpedClass l;
+  l.mass_limit = gl.attr_double("mass_limit");
+  l.count = gl.attr_int("count");
+  l.n_elements = gl.attr_int("n_elements");
+  l.mass = gl.attr_double("mass");
+  auto mom = gl.attr_doubles("momentum");
+  if (mom.size() != 3) throw input_error(g.where("lumped") + ": attribute 'momentum' must have 3 values");
+  for (int c = 0; c < 3; ++c) l.momentum[c] = mom[c];
+  l.kinetic_energy = gl.attr_double("kinetic_energy");
+  return l;
+}
+
 void write_fragment_set(const h5::Group& g, const FragmentSet& s) {
   g.set_attr("time", s.time);
   g.set_attr("cycle", s.cycle);
@@ -107,33 +191,9 @@ void write_fragment_set(const h5::Group& g, const FragmentSet& s) {
 
   write_particles(g.create_group("particles"), s.particles);
 
-  auto gm = g.create_group("materials");
-  if (s.materials.density.size() != s.materials.name.size() ||
-      s.materials.sound_speed.size() != s.materials.name.size())
-    throw Error(ExitCode::internal, "fragments writer: material table columns differ in length");
-  gm.write_strings("name", s.materials.name);
-  gm.write<double>("density", s.materials.density, "kg/m^3");
-  gm.write<double>("sound_speed", s.materials.sound_speed, "m/s");
-
-  auto gs = g.create_group("symmetry_planes");
-  std::vector<std::string> names;
-  std::vector<double> pts, nrm;
-  for (const auto& p : s.symmetry_planes) {
-    names.push_back(p.name);
-    pts.insert(pts.end(), p.point, p.point + 3);
-    nrm.insert(nrm.end(), p.normal, p.normal + 3);
-  }
-  gs.write_strings("name", names);
-  gs.write<double>("point", std::span<const double>(pts), {names.size(), 3}, "m");
-  gs.write<double>("normal", std::span<const double>(nrm), {names.size(), 3}, "1");
-
-  auto gl = g.create_group("lumped");
-  gl.set_attr("mass_limit", s.lumped.mass_limit);
-  gl.set_attr("count", s.lumped.count);
-  gl.set_attr("n_elements", s.lumped.n_elements);
-  gl.set_attr("mass", s.lumped.mass);
-  gl.set_attr("momentum", std::vector<double>(s.lumped.momentum, s.lumped.momentum + 3));
-  gl.set_attr("kinetic_energy", s.lumped.kinetic_energy);
+  write_material_table(g, s.materials);
+  write_symmetry_planes(g, s.symmetry_planes);
+  write_lumped(g, s.lumped);
 
   g.write_strings("selection", s.selection);
   g.write<std::int64_t>("element_fragment", s.element_fragment, "index");
@@ -162,44 +222,13 @@ FragmentSet read_fragment_set(const h5::Group& g) {
   for (const auto& c : kInt32Cols) read_col(gf, c, s.fragments, n);
   for (const auto& c : kUint32Cols) read_col(gf, c, s.fragments, n);
 
-  auto gm = g.open_group("materials");
-  for (const char* d : {"name", "density", "sound_speed"})
-    if (!gm.has(d)) throw input_error(gm.where(d) + ": missing (material table)");
-  s.materials.name = gm.read_strings("name");
-  s.materials.density = gm.read<double>("density", h5::Expect{{-1}, "kg/m^3"});
-  s.materials.sound_speed = gm.read<double>("sound_speed", h5::Expect{{-1}, "m/s"});
+  s.materials = read_material_table(g);
   const std::size_t nm = s.materials.name.size();
-  if (s.materials.density.size() != nm || s.materials.sound_speed.size() != nm)
-    throw input_error(gm.where("density") + ": material columns differ in length from 'name' (" +
-                      std::to_string(nm) + ")");
 
   s.particles = read_particles(g.open_group("particles"), static_cast<long long>(nm), -1);
 
-  auto gs = g.open_group("symmetry_planes");
-  auto names = gs.read_strings("name");
-  auto pts = gs.read<double>("point", h5::Expect{{-1, 3}, "m"});
-  auto nrm = gs.read<double>("normal", h5::Expect{{-1, 3}, "1"});
-  if (pts.size() != 3 * names.size() || nrm.size() != 3 * names.size())
-    throw input_error(gs.where("point") + ": rows differ from 'name'");
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    SymmetryPlane p;
-    p.name = names[i];
-    for (int c = 0; c < 3; ++c) {
-      p.point[c] = pts[3 * i + c];
-      p.normal[c] = nrm[3 * i + c];
-    }
-    s.symmetry_planes.push_back(p);
-  }
-
-  auto gl = g.open_group("lumped");
-  s.lumped.mass_limit = gl.attr_double("mass_limit");
-  s.lumped.count = gl.attr_int("count");
-  s.lumped.n_elements = gl.attr_int("n_elements");
-  s.lumped.mass = gl.attr_double("mass");
-  auto mom = gl.attr_doubles("momentum");
-  if (mom.size() != 3) throw input_error(g.where("lumped") + ": attribute 'momentum' must have 3 values");
-  for (int c = 0; c < 3; ++c) s.lumped.momentum[c] = mom[c];
-  s.lumped.kinetic_energy = gl.attr_double("kinetic_energy");
+  s.symmetry_planes = read_symmetry_planes(g);
+  s.lumped = read_lumped(g);
 
   if (g.has("selection")) s.selection = g.read_strings("selection");
   if (!g.has("element_fragment")) throw input_error(g.where("element_fragment") + ": missing");

@@ -87,6 +87,15 @@ struct SymmetryPlane {
 };
 
 // Everything a fragments file holds about one output time.
+// The material table, symmetry planes and lumped class as groups /materials,
+// /symmetry_planes and /lumped of `g` (shared by fragments.h5 and debris.h5).
+void write_material_table(const h5::Group& g, const MaterialTable& t);
+MaterialTable read_material_table(const h5::Group& g);
+void write_symmetry_planes(const h5::Group& g, const std::vector<SymmetryPlane>& planes);
+std::vector<SymmetryPlane> read_symmetry_planes(const h5::Group& g);
+void write_lumped(const h5::Group& g, const LumpedClass& l);
+LumpedClass read_lumped(const h5::Group& g);
+
 struct FragmentSet {
   double time = 0;                              // output time of the run [s]
   long long cycle = 0;                          // its solver cycle
