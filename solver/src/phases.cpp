@@ -62,6 +62,14 @@ struct FirstFailure {
       reason = r;
     }
   }
+  FailureInfo info() const {
+    FailureInfo fi;
+    if (element != std::numeric_limits<I64>::max()) {
+      fi.element = element;
+      fi.reason = reason;
+    }
+    return fi;
+  }
 };
 
 }  // namespace
@@ -248,8 +256,7 @@ void update_positions(Nodes& nodes, double dt) {
 // ---------------------------------------------------------------------------
 FailureInfo update_kinematics(const Nodes& nodes, Elements& el, ElementState& next, double dt) {
   const I64 ne = static_cast<I64>(el.size());
-  I64 fail_elem = std::numeric_limits<I64>::max();
-  int fail_reason = 0;
+  FirstFailure first;  // over all threads
 #pragma omp parallel if (ne > kParallelMin)
   {
     FirstFailure ff;
@@ -305,25 +312,16 @@ FailureInfo update_kinematics(const Nodes& nodes, Elements& el, ElementState& ne
         ff.add(e, Failure::non_finite);
     }
 #pragma omp critical(solver_kinematics_failure)
-    if (ff.element < fail_elem) {
-      fail_elem = ff.element;
-      fail_reason = static_cast<int>(ff.reason);
-    }
+    first.add(ff.element, ff.reason);
   }
-  FailureInfo fi;
-  if (fail_elem != std::numeric_limits<I64>::max()) {
-    fi.element = fail_elem;
-    fi.reason = static_cast<Failure>(fail_reason);
-  }
-  return fi;
+  return first.info();
 }
 
 // ---------------------------------------------------------------------------
 FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>& models,
                              const MaterialGroups& groups, Elements& el, const ElementState& cur,
                              ElementState& next, double t_new, double dt) {
-  I64 fail_elem = std::numeric_limits<I64>::max();
-  int fail_reason = 0;
+  FirstFailure first;  // over all threads
   for (std::size_t mi = 0; mi < models.size(); ++mi) {
     const MaterialModel& mm = models[mi];
     const std::vector<std::int32_t>& list = groups.elems[mi];
@@ -409,18 +407,10 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
           ff.add(static_cast<I64>(e), Failure::non_finite);
       }
 #pragma omp critical(solver_materials_failure)
-      if (ff.element < fail_elem) {
-        fail_elem = ff.element;
-        fail_reason = static_cast<int>(ff.reason);
-      }
+      first.add(ff.element, ff.reason);
     }
   }
-  FailureInfo fi;
-  if (fail_elem != std::numeric_limits<I64>::max()) {
-    fi.element = fail_elem;
-    fi.reason = static_cast<Failure>(fail_reason);
-  }
-  return fi;
+  return first.info();
 }
 
 // ---------------------------------------------------------------------------
