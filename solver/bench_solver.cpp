@@ -33,6 +33,13 @@ using namespace frag::solver;
 
 namespace {
 
+// CPU time of the process [s] (both threads summed on two).
+double cpu_now() {
+  timespec ts;
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 long peak_rss_kb() {
   std::ifstream f("/proc/self/status");
   std::string k;
@@ -82,11 +89,6 @@ frag::Mesh box(int n, int nz, double h, double charge_height) {
 void time_rounds(Simulation& sim, int cycles) {
   const std::size_t ne = sim.elements().size();
   std::vector<double> cpu1, one, two;
-  auto cpu_now = [] {
-    timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-  };
   auto round = [&](int threads) {
     omp_set_num_threads(threads);
     const double t0 = omp_get_wtime(), c0 = cpu_now();
@@ -190,11 +192,6 @@ int main(int argc, char** argv) {
   // by other processes on a shared machine does not inflate (on one thread it
   // is the cost of the cycle; on two, the sum over both threads).
   std::vector<double> cpu1, cpu2;
-  auto cpu_now = [] {
-    timespec ts;
-    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-  };
   auto round = [&](int threads) {
     omp_set_num_threads(threads);
     sim.reset_phase_times();

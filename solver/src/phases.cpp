@@ -33,22 +33,20 @@ inline bool finite6(const double* a) {
          std::isfinite(a[4]) && std::isfinite(a[5]);
 }
 
-// Gathers the coordinates (and optionally velocities) of element e's nodes.
-inline void gather(const Nodes& nodes, const std::int32_t* cn, double* x, double* y, double* z) {
+// Gathers a nodal vector field (positions nodes.x or velocities nodes.v) at element e's nodes.
+inline void gather_field(const std::vector<double>& f, const std::int32_t* cn, double* x, double* y, double* z) {
   for (int a = 0; a < 8; ++a) {
-    const double* p = &nodes.x[3 * static_cast<std::size_t>(cn[a])];
+    const double* p = &f[3 * static_cast<std::size_t>(cn[a])];
     x[a] = p[0];
     y[a] = p[1];
     z[a] = p[2];
   }
 }
+inline void gather(const Nodes& nodes, const std::int32_t* cn, double* x, double* y, double* z) {
+  gather_field(nodes.x, cn, x, y, z);
+}
 inline void gather_v(const Nodes& nodes, const std::int32_t* cn, double* x, double* y, double* z) {
-  for (int a = 0; a < 8; ++a) {
-    const double* p = &nodes.v[3 * static_cast<std::size_t>(cn[a])];
-    x[a] = p[0];
-    y[a] = p[1];
-    z[a] = p[2];
-  }
+  gather_field(nodes.v, cn, x, y, z);
 }
 
 // The earliest failure (lowest element index) of a loop, kept per thread and

@@ -94,17 +94,29 @@ inline constexpr int kCornerNb[8][3] = {{1, 3, 4}, {0, 2, 5}, {3, 1, 6}, {2, 0, 
                                          {5, 7, 0}, {4, 6, 1}, {7, 5, 2}, {6, 4, 3}};
 inline constexpr double kCornerSign[8] = {1, -1, 1, -1, -1, 1, -1, 1};
 
+// The three edges at corner k (to its neighbours kCornerNb[k]) and their signed
+// triple product, positive for a valid element [m^3].
+struct CornerEdges {
+  double a[3], b[3], c[3];
+  double det;
+};
+inline CornerEdges corner_edges(const double* x, const double* y, const double* z, int k) {
+  const int ia = kCornerNb[k][0], ib = kCornerNb[k][1], ic = kCornerNb[k][2];
+  CornerEdges e{{x[ia] - x[k], y[ia] - y[k], z[ia] - z[k]},
+                {x[ib] - x[k], y[ib] - y[k], z[ib] - z[k]},
+                {x[ic] - x[k], y[ic] - y[k], z[ic] - z[k]},
+                0.0};
+  e.det = kCornerSign[k] * (e.a[0] * (e.b[1] * e.c[2] - e.b[2] * e.c[1]) - e.a[1] * (e.b[0] * e.c[2] - e.b[2] * e.c[0]) +
+                            e.a[2] * (e.b[0] * e.c[1] - e.b[1] * e.c[0]));
+  return e;
+}
+
 // Smallest corner Jacobian (in units of volume: the triple product of the
 // three edges at the corner, positive for a valid element).
 inline double min_corner_jacobian(const double* x, const double* y, const double* z) {
   double m = INFINITY;
   for (int k = 0; k < 8; ++k) {
-    const int a = kCornerNb[k][0], b = kCornerNb[k][1], c = kCornerNb[k][2];
-    const double ax = x[a] - x[k], ay = y[a] - y[k], az = z[a] - z[k];
-    const double bx_ = x[b] - x[k], by_ = y[b] - y[k], bz_ = z[b] - z[k];
-    const double cx = x[c] - x[k], cy = y[c] - y[k], cz = z[c] - z[k];
-    const double det = ax * (by_ * cz - bz_ * cy) - ay * (bx_ * cz - bz_ * cx) + az * (bx_ * cy - by_ * cx);
-    const double j = kCornerSign[k] * det;
+    const double j = corner_edges(x, y, z, k).det;
     m = j < m ? j : m;
   }
   return m;
@@ -116,14 +128,10 @@ inline double min_corner_jacobian(const double* x, const double* y, const double
 inline double min_scaled_jacobian(const double* x, const double* y, const double* z) {
   double m = INFINITY;
   for (int k = 0; k < 8; ++k) {
-    const int a = kCornerNb[k][0], b = kCornerNb[k][1], c = kCornerNb[k][2];
-    const double ax = x[a] - x[k], ay = y[a] - y[k], az = z[a] - z[k];
-    const double bx_ = x[b] - x[k], by_ = y[b] - y[k], bz_ = z[b] - z[k];
-    const double cx = x[c] - x[k], cy = y[c] - y[k], cz = z[c] - z[k];
-    const double det = ax * (by_ * cz - bz_ * cy) - ay * (bx_ * cz - bz_ * cx) + az * (bx_ * cy - by_ * cx);
-    const double l = std::sqrt((ax * ax + ay * ay + az * az) * (bx_ * bx_ + by_ * by_ + bz_ * bz_) *
-                               (cx * cx + cy * cy + cz * cz));
-    const double j = l > 0 ? kCornerSign[k] * det / l : -1.0;
+    const CornerEdges e = corner_edges(x, y, z, k);
+    auto n2 = [](const double* v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; };
+    const double l = std::sqrt(n2(e.a) * n2(e.b) * n2(e.c));
+    const double j = l > 0 ? e.det / l : -1.0;
     m = j < m ? j : m;
   }
   return m;
