@@ -260,14 +260,13 @@ TEST(ParticleStability, StruckRodFinishesWithConversion) {
   EXPECT_TRUE(r.finite);
 }
 
-// NOT MET (disabled; solver/README.md, "Not yet"): the issue asks for an
-// energy error below 2% in the run with conversion. Measured: 0.06% while the
-// mesh alone runs (to 1.1 us), 4.3% at 6 us (was 6.5%, largest 8.1%, with the
-// contact that lost its springs' energy at each change of face). The contact
-// is now conservative (StruckRodContactIsConservative); what is left is a
-// gain of the SPH particles themselves, +10 J of 559 J (+12.5 J with the
-// contact off), while they slide along the wall.
-TEST(ParticleStability, DISABLED_StruckRodEnergyErrorBelowTwoPercent) {
+// The issue's bound: with conversion the energy error stays below 2%
+// (data/particle_stability.toml). Measured 1.1% at 6 us (largest after 0.5 us;
+// the mesh alone keeps 0.06% to 1.1 us). It was 4.3% while the SPH particles
+// that had failed took the work of an elastic trial stress each step that
+// their forces never exerted (+9.6 J of 559 J) and the artificial stress's
+// work was not in the particles' energy (solver/sph/README.md).
+TEST(ParticleStability, StruckRodEnergyErrorBelowTwoPercent) {
   const OneThread one;
   const auto d = solver_test::load_data("particle_stability.toml");
   const RodRun r = strike_rod(true);

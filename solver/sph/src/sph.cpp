@@ -403,10 +403,18 @@ void update_materials(const Params& prm, Particles& p, double dt, std::span<cons
     const double rho = p.density[i];
     double* s = &p.stress_dev[6 * i];
     double dev_work = 0;
-    if (M.strength.shear_modulus > 0) {
+    // A particle failed at the start of the step carries no deviatoric stress
+    // (fail_point): it takes no strength update. Else the elastic trial
+    // stress of each step, zeroed again below, would put its work
+    // s_trial : d dt / 2 into the energy though its forces never exerted it
+    // (the struck rod of tests/solver gained 1.8% of its energy in 5 us so).
+    const bool failed_before = prm.failed_no_tension && hist.damage[i] >= 1.0;
+    if (M.strength.shear_modulus > 0 && !failed_before) {
       dev_work = frag::mat::update_deviatoric_point(M.strength, dt, d, w, rho, s, hist.eps_p[i], hist.eps_p_rate[i],
                                                     hist.temperature[i])
                      .dev_work;
+    } else if (failed_before) {
+      hist.eps_p_rate[i] = 0.0;  // no stress, no plastic flow computed
     }
     const double unrel = unreleased_energy(M.eos, hist.burn_fraction[i]);
     const double e_n = p.internal_energy[i] + de_visc[i] * dt + unrel;
@@ -414,7 +422,7 @@ void update_materials(const Params& prm, Particles& p, double dt, std::span<cons
     // floored pressure as its forces (else the work of the tension it does not
     // exert would be stored as internal energy).
     frag::mat::EosParams eos_failed;
-    const bool failed = prm.failed_no_tension && hist.damage[i] >= 1.0;
+    const bool failed = failed_before;
     if (failed) {
       eos_failed = M.eos;
       eos_failed.p_min = std::max(eos_failed.p_min, 0.0);
@@ -425,7 +433,7 @@ void update_materials(const Params& prm, Particles& p, double dt, std::span<cons
     p.pressure[i] = es.p;
     p.sound_speed2[i] = es.c2;
     p.sound_speed[i] = std::sqrt(frag::mat::longitudinal_sound_speed2(es.c2, M.strength.shear_modulus, rho));
-    if (M.damage.enabled) {
+    if (M.damage.enabled && !failed_before) {
       const double seq = frag::mat::von_mises6(s);
       const double tri = frag::mat::jc_triaxiality(M.damage, es.p, seq);
       const double ef = frag::mat::jc_fracture_strain(M.damage, tri, hist.eps_p_rate[i], hist.temperature[i]);
@@ -507,19 +515,30 @@ void compute_accelerations(const Params& prm, const Particles& p, const Neighbou
       double M[6];
       for (int c = 0; c < 6; ++c) M[c] = Ai[c] + Aj[c];
       const double hb = 0.5 * (p.h[i] + p.h[j]);
-      if (art) {
-        const double* Rj = &art_stress[6 * j];
-        const double f = nl.w[k] / (wdp_shape * inv_h_pow(hb, prm.dim));
-        const double f2 = f * f;
-        const double fn = prm.art_stress_n == 4 ? f2 * f2 : std::pow(f, prm.art_stress_n);
-        for (int c = 0; c < 6; ++c) M[c] += fn * (Ri[c] + Rj[c]);
-      }
       const double* xj = &p.position[3 * j];
       const double* vj = &p.velocity[3 * j];
       const double xij[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
       const double vij[3] = {vi[0] - vj[0], vi[1] - vj[1], vi[2] - vj[2]};
       const double dwr = nl.dwr[k];
       const double g[3] = {dwr * xij[0], dwr * xij[1], dwr * xij[2]};
+      if (art) {
+        // The artificial stress is a pair force like the viscosity: its work
+        // on the pair's relative motion goes to (or comes from) the pair's
+        // internal energy, half to each, so that the total is conserved
+        // (without it the struck rod of tests/solver gained 0.45% of its
+        // energy in 3 us of tension at its mushroom's rim).
+        const double* Rj = &art_stress[6 * j];
+        const double f = nl.w[k] / (wdp_shape * inv_h_pow(hb, prm.dim));
+        const double f2 = f * f;
+        const double fn = prm.art_stress_n == 4 ? f2 * f2 : std::pow(f, prm.art_stress_n);
+        double Ra[6], fa[3];
+        for (int c = 0; c < 6; ++c) {
+          Ra[c] = fn * (Ri[c] + Rj[c]);
+          M[c] += Ra[c];
+        }
+        sym_times(Ra, g, fa);
+        heat -= 0.5 * p.mass[j] * dot3(vij, fa);
+      }
       const double vx = dot3(vij, xij);
       double Pi = 0;
       if (vx < 0.0) {
