@@ -6,7 +6,8 @@ add_executable(test_solver_sph
   test_collision.cpp
   test_tensile.cpp
   test_contact.cpp
-  test_axi_ring.cpp)
+  test_axi_ring.cpp
+  test_energy.cpp)
 target_link_libraries(test_solver_sph PRIVATE solver_sph GTest::gtest_main tomlplusplus::tomlplusplus)
 target_compile_definitions(test_solver_sph PRIVATE SOLVER_SPH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 # Passive OpenMP waiting: the tests share two cores with other test processes.

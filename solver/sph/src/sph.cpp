@@ -20,6 +20,10 @@ namespace {
 
 using Idx = std::int64_t;
 
+// Passes of make_ghosts over the planes (a sector of 360/m degrees closes in
+// at most m passes; 8 covers sectors down to 45 degrees with room).
+constexpr int kMaxGhostPasses = 16;
+
 double max_h(const Particles& p, std::size_t count) {
   double hm = 0;
   for (std::size_t i = 0; i < count; ++i) hm = std::max(hm, p.h[i]);
@@ -159,28 +163,85 @@ void make_ghosts(const Params& prm, Particles& p) {
   p.drop_ghosts();
   if (prm.planes.empty() || p.n == 0) return;
   const double range = 2.0 * max_h(p, p.n);
-  for (std::size_t k = 0; k < prm.planes.size(); ++k) {
-    const SymmetryPlane& pl = prm.planes[k];
-    const std::size_t tot = p.total();
-    auto near = [&](std::size_t e) {
-      const double* x = &p.position[3 * e];
-      const double r[3] = {x[0] - pl.point[0], x[1] - pl.point[1], x[2] - pl.point[2]};
-      const double d = dot3(r, pl.normal.data());
-      return d >= 0.0 && d < range;
-    };
-    std::size_t count = 0;
-    for (std::size_t e = 0; e < tot; ++e) count += near(e) ? 1 : 0;
-    const std::size_t old = p.n_ghost;
-    p.resize_ghosts(old + count);
-    std::size_t g = old;
-    for (std::size_t e = 0; e < tot; ++e) {
-      if (!near(e)) continue;
-      p.ghost_parent[g] = static_cast<std::int32_t>(e);
-      p.ghost_plane[g] = static_cast<std::int32_t>(k);
-      p.ghost_source[g] = e < p.n ? static_cast<std::int32_t>(e) : p.ghost_source[e - p.n];
-      set_ghost(p, p.n + g, e, pl);
-      ++g;
+  const std::size_t np = prm.planes.size();
+  // Each plane mirrors every entry (real or ghost) within range in front of
+  // it. Planes that are not orthogonal (a sector's two planes through the
+  // axis) need the images of images in any order: a particle near the axis
+  // of a 45 degree sector has 8 images, and a pair (i, ghost of j) is
+  // balanced by (j, ghost of i) only if the set is closed under the
+  // reflections (else the pair forces near the axis do not conserve
+  // energy). So the planes are passed over again, each mirroring the entries
+  // made since it last looked, until none adds an image; an image that the
+  // same real particle already has (the same place: for orthogonal planes
+  // the reflections commute) is not added again. For orthogonal planes the
+  // first pass is the whole set, as it was.
+  // Scratch kept between calls (make_ghosts runs outside parallel regions).
+  static thread_local std::vector<std::size_t> scanned;     // entries each plane has seen
+  static thread_local std::vector<std::size_t> candidates;  // entries to mirror (passes after the first)
+  static thread_local std::vector<std::int32_t> first, next;  // ghosts of each real particle (linked)
+  scanned.assign(np, 0);
+  auto distance = [&](const SymmetryPlane& pl, std::size_t e) {
+    const double* x = &p.position[3 * e];
+    const double r[3] = {x[0] - pl.point[0], x[1] - pl.point[1], x[2] - pl.point[2]};
+    return dot3(r, pl.normal.data());
+  };
+  auto add = [&](std::size_t g, std::size_t e, std::size_t k) {
+    p.ghost_parent[g] = static_cast<std::int32_t>(e);
+    p.ghost_plane[g] = static_cast<std::int32_t>(k);
+    p.ghost_source[g] = e < p.n ? static_cast<std::int32_t>(e) : p.ghost_source[e - p.n];
+    set_ghost(p, p.n + g, e, prm.planes[k]);
+  };
+  const double tol2 = 1e-18 * range * range;
+  for (int pass = 0; pass < kMaxGhostPasses; ++pass) {
+    bool added = false;
+    if (pass == 1) {  // index the ghosts by their real particle
+      first.assign(p.n, -1);
+      next.clear();
     }
+    for (std::size_t k = 0; k < np; ++k) {
+      const SymmetryPlane& pl = prm.planes[k];
+      const std::size_t tot = p.total(), old = p.n_ghost;
+      auto near = [&](std::size_t e) {
+        const double d = distance(pl, e);
+        return d >= 0.0 && d < range;
+      };
+      if (pass == 0) {
+        std::size_t count = 0;
+        for (std::size_t e = 0; e < tot; ++e) count += near(e) ? 1 : 0;
+        p.resize_ghosts(old + count);
+        std::size_t g = old;
+        for (std::size_t e = 0; e < tot; ++e)
+          if (near(e)) add(g++, e, k);
+      } else {
+        for (std::size_t g = next.size(); g < old; ++g) {  // link the ghosts made since
+          const auto src = static_cast<std::size_t>(p.ghost_source[g]);
+          next.push_back(first[src]);
+          first[src] = static_cast<std::int32_t>(g);
+        }
+        candidates.clear();
+        for (std::size_t e = scanned[k]; e < tot; ++e) {
+          if (!near(e)) continue;
+          const double d = distance(pl, e);
+          const double* x = &p.position[3 * e];
+          double y[3];
+          for (int c = 0; c < 3; ++c) y[c] = x[c] - 2.0 * d * pl.normal[static_cast<std::size_t>(c)];
+          const auto src = static_cast<std::size_t>(e < p.n ? static_cast<std::int32_t>(e) : p.ghost_source[e - p.n]);
+          bool known = false;
+          for (std::int32_t g = first[src]; g >= 0 && !known; g = next[static_cast<std::size_t>(g)]) {
+            const double* z = &p.position[3 * (p.n + static_cast<std::size_t>(g))];
+            const double dz[3] = {z[0] - y[0], z[1] - y[1], z[2] - y[2]};
+            known = dot3(dz, dz) <= tol2;
+          }
+          if (!known) candidates.push_back(e);
+        }
+        p.resize_ghosts(old + candidates.size());
+        std::size_t g = old;
+        for (const std::size_t e : candidates) add(g++, e, k);
+      }
+      scanned[k] = tot;
+      added = added || p.n_ghost > old;
+    }
+    if (!added) break;
   }
 }
 
@@ -364,7 +425,8 @@ void compute_velocity_gradient(const Params& prm, const Particles& p, const Neig
   }
 }
 
-void update_density(const Params& prm, Particles& p, const NeighbourList& nl, double dt, double mid_dt) {
+void update_density(const Params& prm, Particles& p, const NeighbourList& nl, double dt, double mid_dt,
+                    std::span<double> rho_kin) {
   const Idx n = static_cast<Idx>(p.n);
   const bool summation = prm.density == DensityForm::summation;
   const bool continuity = !summation;
@@ -387,11 +449,13 @@ void update_density(const Params& prm, Particles& p, const NeighbourList& nl, do
     const double rho_c = continuity ? p.density[i] * std::exp(dt * rate / p.density[i]) : 0.0;
     p.density[i] = summation ? sum : floor ? std::max(rho_c, p.mass[i] * kernel_w(0.0, p.h[i], prm.dim)) : rho_c;
     p.volume[i] = p.mass[i] / p.density[i];
+    if (!rho_kin.empty()) rho_kin[i] = continuity ? rho_c : p.density[i];
   }
 }
 
 void update_materials(const Params& prm, Particles& p, double dt, std::span<const double> rho_old,
-                      std::span<const double> vel_grad, std::span<const double> de_visc) {
+                      std::span<const double> vel_grad, std::span<const double> de_visc,
+                      std::span<const double> rho_kin) {
   const Idx n = static_cast<Idx>(p.n);
   auto& hist = p.history;
 #pragma omp parallel for schedule(static)
@@ -427,8 +491,14 @@ void update_materials(const Params& prm, Particles& p, double dt, std::span<cons
       eos_failed = M.eos;
       eos_failed.p_min = std::max(eos_failed.p_min, 0.0);
     }
-    const auto es = frag::mat::update_energy_point(failed ? eos_failed : M.eos, e_n, p.pressure[i], rho_old[i], rho,
-                                                   0.0, dev_work, hist.burn_fraction[i]);
+    // The work p dV of the step is that of the continuity equation's volume
+    // change (rho_kin), the one the pair forces do; the state (p, c) is at the
+    // density the particle carries. They differ only where the density is
+    // floored: a floored particle whose energy did not fall as it expanded
+    // would do work for nothing (the default scene's products gained 4% so).
+    const double rho_work = rho_kin.empty() ? rho : rho_kin[i];
+    const auto es = frag::mat::update_energy_point(failed ? eos_failed : M.eos, e_n, p.pressure[i], rho_old[i],
+                                                   rho_work, 0.0, dev_work, hist.burn_fraction[i], rho);
     p.internal_energy[i] = es.e - unrel;
     p.pressure[i] = es.p;
     p.sound_speed2[i] = es.c2;
@@ -580,6 +650,7 @@ void size_work(const Particles& p, Work& w) {
   w.de_visc.resize(p.n);
   w.vel_grad.resize(9 * p.n);
   w.rho_old.resize(p.n);
+  w.rho_kin.resize(p.n);
   w.mu_max.resize(p.n);
 }
 
@@ -624,8 +695,8 @@ double interact(const Params& prm, Particles& p, Work& w, double dt) {
   // gained 3 J/us of 500 J)
   compute_velocity_gradient(prm, p, w.nl, w.vel_grad, dt);
   std::copy(p.density.begin(), p.density.begin() + static_cast<std::ptrdiff_t>(p.n), w.rho_old.begin());
-  update_density(prm, p, w.nl, dt, dt);
-  update_materials(prm, p, dt, w.rho_old, w.vel_grad, w.de_visc);
+  update_density(prm, p, w.nl, dt, dt, w.rho_kin);
+  update_materials(prm, p, dt, w.rho_old, w.vel_grad, w.de_visc, w.rho_kin);
   refresh_ghosts(prm, p);
   compute_pair_stresses(prm, p, w);
   compute_accelerations(prm, p, w.nl, w.sig_rho2, w.art_stress, w.accel, w.de_visc, w.mu_max);

@@ -179,12 +179,17 @@ struct EnergyStep {
   double p = 0;   // p_{n+1} [Pa]
   double c2 = 0;  // squared bulk sound speed at (rho_{n+1}, e_{n+1}) [m^2/s^2]
 };
+//
+// rho_state (> 0): the density of the new state (p_{n+1}, c) when it is not
+// the one whose change is the step's volume change (an SPH particle whose
+// density is floored, sph.h); 0: rho_np1.
 inline EnergyStep update_energy_point(const EosParams& q, double e_n, double p_n, double rho_n, double rho_np1,
-                                      double visc, double dev_work, double F = 1.0) {
+                                      double visc, double dev_work, double F = 1.0, double rho_state = 0.0) {
   const double vn = 1.0 / rho_n, v1 = 1.0 / rho_np1;
   const double dv = v1 - vn;
   const double e_star = e_n + dev_work * 0.5 * (vn + v1) - (0.5 * p_n + visc) * dv;
-  const EosLinear l = eos_linear(q, rho_np1);
+  if (!(rho_state > 0.0)) rho_state = rho_np1;
+  const EosLinear l = eos_linear(q, rho_state);
   const double f = q.kind == frag::EosKind::jwl ? F : 1.0;
   const double a = f * l.a, b = f * l.b;  // p_{n+1} = a + b e_{n+1}
   const double den = 1.0 + 0.5 * b * dv;
@@ -200,7 +205,7 @@ inline EnergyStep update_energy_point(const EosParams& q, double e_n, double p_n
     r.p = q.p_min;
     r.e = e_star - 0.5 * q.p_min * dv;
   }
-  r.c2 = eos_sound_speed2_from(l, rho_np1, r.e, q.c2_min);
+  r.c2 = eos_sound_speed2_from(l, rho_state, r.e, q.c2_min);
   return r;
 }
 

@@ -162,6 +162,7 @@ struct Work {
   std::vector<double> de_visc;    // viscous heating rate, per real particle [W/kg]
   std::vector<double> vel_grad;   // L = grad v, 9 per real particle, L[3a+b] = dv_a/dx_b [1/s]
   std::vector<double> rho_old;    // density at t_n [kg/m^3]
+  std::vector<double> rho_kin;    // density of the continuity equation at t_n+1, before the floor [kg/m^3]
   std::vector<double> sig_rho2;   // sigma / rho^2, 6 per entry (real and ghost) [Pa m^6/kg^2]
   std::vector<double> art_stress; // R, 6 per entry [Pa m^6/kg^2]
   std::vector<double> mu_max;     // largest |mu_ij| of each real particle [m/s]
@@ -187,12 +188,18 @@ void find_neighbours(const Params& prm, const Particles& p, NeighbourList& nl);
 // mid-step positions x - v mid_dt/2 (as update_density; interact passes its dt).
 void compute_velocity_gradient(const Params& prm, const Particles& p, const NeighbourList& nl,
                                std::span<double> out, double mid_dt = 0);
-// rho_{n+1} (continuity from v and the old density, or summation).
-void update_density(const Params& prm, Particles& p, const NeighbourList& nl, double dt, double mid_dt = 0);
+// rho_{n+1} (continuity from v and the old density, or summation). rho_kin
+// (given: one per real particle) receives the continuity equation's density
+// before the floor of continuity_floor (the summation density otherwise).
+void update_density(const Params& prm, Particles& p, const NeighbourList& nl, double dt, double mid_dt = 0,
+                    std::span<double> rho_kin = {});
 // Strength, energy, pressure, sound speed, damage of every real particle over dt.
-// rho_old: density at t_n; vel_grad: L; de_visc: viscous heating rate [W/kg].
+// rho_old: density at t_n; vel_grad: L; de_visc: viscous heating rate [W/kg];
+// rho_kin (given): the density whose change from rho_old is the step's volume
+// change in the energy equation (update_density's; empty: the density).
 void update_materials(const Params& prm, Particles& p, double dt, std::span<const double> rho_old,
-                      std::span<const double> vel_grad, std::span<const double> de_visc);
+                      std::span<const double> vel_grad, std::span<const double> de_visc,
+                      std::span<const double> rho_kin = {});
 // Pressure, bulk and longitudinal sound speed from (rho, e) without a step (initial state).
 void evaluate_state(const Params& prm, Particles& p);
 // Artificial stress tensor R of every entry (real and ghost) into w.art_stress
