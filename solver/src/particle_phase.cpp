@@ -15,27 +15,43 @@ namespace {
 // its diagonals (x2 - x0) x (x3 - x1) points out of the element (sph_contact.h).
 constexpr int kContactFaces[6][4] = {{0, 3, 2, 1}, {4, 5, 6, 7}, {0, 1, 5, 4},
                                      {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
+// The four edges of a quadrilateral (nodes 0-1-2-3 counter-clockwise), edge k
+// from node k to node k + 1: its outward normal is the tangent turned clockwise.
+constexpr int kContactEdges[4][4] = {{0, 1, -1, -1}, {1, 2, -1, -1}, {2, 3, -1, -1}, {3, 0, -1, -1}};
+
+// Node a of face f of element e (the element's corner of the face table).
+std::int32_t face_node(const Elements& el, std::size_t e, int f, int a) {
+  const int corner = el.kind == ElementKind::hex8 ? kContactFaces[f][a] : kContactEdges[f][a];
+  return el.conn[static_cast<std::size_t>(el.npe) * e + static_cast<std::size_t>(corner)];
+}
 
 }  // namespace
 
 void build_particle_contact(const Elements& el, std::size_t num_nodes,
                             const std::vector<BoundaryCondition>& boundaries, ParticleContact& c) {
   const std::size_t ne = el.size();
-  // Faces keyed by their sorted nodes; equal keys are the two sides of one face.
-  std::vector<std::pair<std::array<std::int32_t, 4>, std::int64_t>> keys(6 * ne);
+  const bool hex = el.kind == ElementKind::hex8;
+  c.faces_per_element = hex ? 6 : 4;
+  c.nodes_per_face = hex ? 4 : 2;
+  const std::size_t fpe = static_cast<std::size_t>(c.faces_per_element);
+  const int npf = c.nodes_per_face;
+  // Faces keyed by their sorted nodes (unused entries -1); equal keys are the
+  // two sides of one face.
+  std::vector<std::pair<std::array<std::int32_t, 4>, std::int64_t>> keys(fpe * ne);
   for (std::size_t e = 0; e < ne; ++e)
-    for (int f = 0; f < 6; ++f) {
-      std::array<std::int32_t, 4> k;
-      for (int a = 0; a < 4; ++a) k[static_cast<std::size_t>(a)] = el.conn[8 * e + kContactFaces[f][a]];
+    for (std::size_t f = 0; f < fpe; ++f) {
+      std::array<std::int32_t, 4> k{-1, -1, -1, -1};
+      for (int a = 0; a < npf; ++a) k[static_cast<std::size_t>(a)] = face_node(el, e, static_cast<int>(f), a);
       std::sort(k.begin(), k.end());
-      keys[6 * e + static_cast<std::size_t>(f)] = {k, static_cast<std::int64_t>(6 * e + f)};
+      keys[fpe * e + f] = {k, static_cast<std::int64_t>(fpe * e + f)};
     }
   std::sort(keys.begin(), keys.end());
-  c.across.assign(6 * ne, -1);
+  c.across.assign(fpe * ne, -1);
+  const auto owner = [&](std::int64_t face) { return static_cast<std::int32_t>(face / static_cast<std::int64_t>(fpe)); };
   for (std::size_t i = 0; i + 1 < keys.size(); ++i)
     if (keys[i].first == keys[i + 1].first) {
-      c.across[static_cast<std::size_t>(keys[i].second)] = static_cast<std::int32_t>(keys[i + 1].second / 6);
-      c.across[static_cast<std::size_t>(keys[i + 1].second)] = static_cast<std::int32_t>(keys[i].second / 6);
+      c.across[static_cast<std::size_t>(keys[i].second)] = owner(keys[i + 1].second);
+      c.across[static_cast<std::size_t>(keys[i + 1].second)] = owner(keys[i].second);
       ++i;
     }
   // Faces on a plane boundary: all four nodes in one symmetry or wall set.
@@ -48,28 +64,29 @@ void build_particle_contact(const Elements& el, std::size_t num_nodes,
     ++bit;
   }
   for (std::size_t e = 0; e < ne; ++e)
-    for (int f = 0; f < 6; ++f) {
-      std::int32_t& a = c.across[6 * e + static_cast<std::size_t>(f)];
+    for (std::size_t f = 0; f < fpe; ++f) {
+      std::int32_t& a = c.across[fpe * e + f];
       if (a != -1) continue;
       std::uint64_t m = ~std::uint64_t{0};
-      for (int k = 0; k < 4; ++k) m &= mask[static_cast<std::size_t>(el.conn[8 * e + kContactFaces[f][k]])];
+      for (int k = 0; k < npf; ++k) m &= mask[static_cast<std::size_t>(face_node(el, e, static_cast<int>(f), k))];
       if (m != 0) a = -2;
     }
   c.face_nodes.clear();
-  c.face_nodes.reserve(24 * ne);
+  c.face_nodes.reserve(fpe * static_cast<std::size_t>(npf) * ne);
   c.node_force.assign(3 * num_nodes, 0.0);
   c.dirty = true;
 }
 
 void update_contact_faces(const Elements& el, ParticleContact& c) {
-  c.face_nodes.clear();  // capacity kept: 4 per face, 6 faces per element reserved
+  c.face_nodes.clear();  // capacity kept: every face of every element reserved
   const std::size_t ne = el.size();
+  const std::size_t fpe = static_cast<std::size_t>(c.faces_per_element);
   for (std::size_t e = 0; e < ne; ++e) {
     if (el.status[e]) continue;
-    for (int f = 0; f < 6; ++f) {
-      const std::int32_t a = c.across[6 * e + static_cast<std::size_t>(f)];
+    for (std::size_t f = 0; f < fpe; ++f) {
+      const std::int32_t a = c.across[fpe * e + f];
       if (a == -2 || (a >= 0 && !el.status[static_cast<std::size_t>(a)])) continue;
-      for (int k = 0; k < 4; ++k) c.face_nodes.push_back(el.conn[8 * e + kContactFaces[f][k]]);
+      for (int k = 0; k < c.nodes_per_face; ++k) c.face_nodes.push_back(face_node(el, e, static_cast<int>(f), k));
     }
   }
   c.dirty = false;
@@ -101,8 +118,19 @@ std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, con
                                        c.gap_offset, c.last_gap, c.stiffness, c.side};
   frag::sph::ContactFaces cf{c.face_nodes, nodes.x, nodes.v, nodes.mass};
   cf.changed = c.changed;
+  cf.nodes_per_face = c.nodes_per_face;
   c.changed = false;
   frag::sph::particle_face_contact(c.prm, cp, cf, dt, c.state, c.particle_force, c.node_force);
+  if (!nodes.amass.empty() && c.state.contacts > 0) {
+    // Axisymmetric: the reactions on the rings into the area-weighted measure
+    // of the nodal forces (a = f / amass): f = R amass / mass, so that the
+    // ring momentum mass dv = R dt of each node is the reaction's impulse.
+    const std::size_t nn = nodes.size();
+    for (std::size_t i = 0; i < nn; ++i) {
+      const double s = nodes.mass[i] > 0 ? nodes.amass[i] / nodes.mass[i] : 0.0;
+      for (int k = 0; k < 3; ++k) c.node_force[3 * i + k] *= s;
+    }
+  }
   return c.state.contacts;
 }
 
@@ -112,8 +140,15 @@ void add_contact_reactions(const ParticleContact& c, Nodes& nodes) {
   for (std::size_t k = 0; k < m; ++k) nodes.f[k] += c.node_force[k];
 }
 
-double move_particles(ParticleMotion motion, const frag::sph::Params& prm, frag::sph::Particles& p,
-                      frag::sph::Work& w, const ParticleContact* contact, double dt, double dt_kick) {
+double particle_accelerations(ElementKind kind, const frag::sph::Params& prm, frag::sph::Particles& p,
+                              frag::sph::axi::AxiWork& w) {
+  return kind == ElementKind::quad_axisymmetric ? frag::sph::axi::accelerations(prm, p, w)
+                                                : frag::sph::accelerations(prm, p, w);
+}
+
+double move_particles(ParticleMotion motion, ElementKind kind, const frag::sph::Params& prm,
+                      frag::sph::Particles& p, frag::sph::axi::AxiWork& w, const ParticleContact* contact, double dt,
+                      double dt_kick) {
   const std::size_t n = p.n;
   if (n == 0) return std::numeric_limits<double>::infinity();
   w.accel.resize(3 * n, 0.0);
@@ -124,7 +159,8 @@ double move_particles(ParticleMotion motion, const frag::sph::Params& prm, frag:
   frag::sph::kick_velocities(p, w.accel, dt_kick);
   frag::sph::drift_positions(prm, p, dt);
   if (motion == ParticleMotion::ballistic) return std::numeric_limits<double>::infinity();
-  return frag::sph::interact(prm, p, w, dt);
+  return kind == ElementKind::quad_axisymmetric ? frag::sph::axi::interact(prm, p, w, dt)
+                                                : frag::sph::interact(prm, p, w, dt);
 }
 
 }  // namespace frag::solver

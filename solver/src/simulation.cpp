@@ -288,7 +288,11 @@ void Simulation::build(frag::Mesh& mesh) {
   }
 
   // Particles: every symmetry plane and rigid wall acts on them (a particle
-  // that crosses one is mirrored back), the normal pointing into the mesh.
+  // that crosses one is mirrored back, and ghosts mirror the particles near
+  // it), the normal pointing into the mesh. Axisymmetric: only the planes
+  // z = const have ghosts (sph_axi.h); the axis and the planes r = const are
+  // walls that reflect only (particle_phase.h), the axis always.
+  const bool axi = el_.kind == ElementKind::quad_axisymmetric;
   {
     double cen[3] = {0, 0, 0};
     for (std::size_t i = 0; i < nn; ++i)
@@ -307,7 +311,18 @@ void Simulation::build(frag::Mesh& mesh) {
       }
       if (side < 0)
         for (auto& c : pl.normal) c = -c;
-      sph_params_.planes.push_back(pl);
+      const bool on_axis = axi && pl.normal[1] == 0.0 && pl.point[0] == 0.0;
+      if (axi && pl.normal[1] != 1.0 && pl.normal[1] != -1.0) {
+        if (!on_axis) sph_params_.walls.push_back(pl);
+      } else {
+        sph_params_.planes.push_back(pl);
+      }
+    }
+    if (axi) {
+      frag::sph::SymmetryPlane axis;  // r >= 0
+      axis.point = {0, 0, 0};
+      axis.normal = {1, 0, 0};
+      sph_params_.walls.insert(sph_params_.walls.begin(), axis);
     }
   }
   for (const auto& mm : setup_.models) {
@@ -319,15 +334,13 @@ void Simulation::build(frag::Mesh& mesh) {
     if (!setup_.params.fracture.enabled) laws.damage.enabled = false;
     sph_params_.materials.push_back(laws);
   }
+  sph_params_.dim = el_.kind == ElementKind::hex8 ? 3 : 2;  // the SPH step by element kind (particle_phase.h)
   sph_params_.h_factor = setup_.params.fracture.particle_h_factor;
   sph_params_.density = frag::sph::DensityForm::continuity_floor;
   sph_params_.h_min_ratio = kHMinRatio;
   sph_params_.h_max_ratio = kHMaxRatio;
-  // 2D: particles move ballistically and do not touch the mesh (the contact
-  // and the SPH step are 3D; solver_sph's axisymmetric forms are not coupled yet).
-  if (el_.kind != ElementKind::hex8 && setup_.params.fracture.particle_motion == ParticleMotion::sph)
-    throw input_error("solver: [fracture] particle_motion = \"sph\" is for 3D meshes; this mesh is 2D (use \"ballistic\")");
-  if (setup_.params.fracture.enabled && setup_.params.fracture.particle_contact && el_.kind == ElementKind::hex8) {
+  if (axi) frag::sph::axi::check(sph_params_, frag::sph::Particles{});  // the planes of the set-up
+  if (setup_.params.fracture.enabled && setup_.params.fracture.particle_contact) {
     build_particle_contact(el_, nn, setup_.boundaries, contact_);
     contact_.prm.penalty_scale = kContactScale;
   }
@@ -509,7 +522,7 @@ void Simulation::step(double t_stop) {
   // Particles move from t^n to t^(n+1) (particle_phase.h: SPH or ballistic,
   // with the contact forces of t^n); then the elements that meet a conversion
   // criterion at t^(n+1) become particles.
-  sph_dt_ = move_particles(prm.fracture.particle_motion, sph_params_, particles_, sph_work_,
+  sph_dt_ = move_particles(prm.fracture.particle_motion, el_.kind, sph_params_, particles_, sph_work_,
                            contact_.across.empty() ? nullptr : &contact_, dt, dt_avg);
   if (const std::int64_t bad = frag::sph::first_non_finite(particles_); bad >= 0) fail_particle(bad, t_ + dt);
   lap(times_.particles);
@@ -607,7 +620,7 @@ void Simulation::new_particles_limit(std::size_t first) {
   // The accelerations of the present state, the new particles' pair forces
   // included (sph.h accelerations: else their first kick misses them).
   if (setup_.params.fracture.particle_motion == ParticleMotion::sph)
-    sph_dt_ = std::min(sph_dt_, frag::sph::accelerations(sph_params_, particles_, sph_work_));
+    sph_dt_ = std::min(sph_dt_, particle_accelerations(el_.kind, sph_params_, particles_, sph_work_));
 }
 
 void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Criterion c) {
@@ -681,6 +694,12 @@ void Simulation::write_checkpoint(const h5::Group& g) const {
     dev.resize(particles_.n, 0.0);
     g.write_rows<double>("sph_accel", acc, 3, "m/s^2", raw);
     g.write<double>("sph_de_visc", dev, "W/kg", raw);
+    if (el_.kind == ElementKind::quad_axisymmetric) {  // the evolved meridional density (sph_axi.h)
+      std::vector<double> eta(sph_work_.eta);
+      eta.resize(particles_.n, 0.0);
+      g.write<double>("sph_eta", eta, "kg/m^2", raw);
+      g.set_attr("sph_eta_real", static_cast<long long>(std::min(sph_work_.eta_real, particles_.n)));
+    }
     // Particle-mesh contact, the springs' state (particle_phase.h): the
     // penetrations forgiven (NaN: not in contact), last gaps, stiffnesses, radii, sides.
     auto column = [&](const char* name, std::vector<double> v, double pad, const char* unit) {
@@ -764,16 +783,20 @@ void Simulation::read_checkpoint(const h5::Group& g) {
   if (np > 0) {
     auto r = g.read<double>("particles", h5::Expect{std::vector<long long>{np, static_cast<long long>(kParticleColumns)}, "1"});
     particles_ = unpack_particles(r);
-    sph_work_ = frag::sph::Work{};
+    sph_work_ = frag::sph::axi::AxiWork{};
     sph_work_.accel = g.read<double>("sph_accel", h5::Expect{std::vector<long long>{np, 3}, "m/s^2"});
     sph_work_.de_visc = g.read<double>("sph_de_visc", h5::Expect{std::vector<long long>{np}, "W/kg"});
+    if (el_.kind == ElementKind::quad_axisymmetric) {
+      sph_work_.eta = g.read<double>("sph_eta", h5::Expect{std::vector<long long>{np}, "kg/m^2"});
+      sph_work_.eta_real = static_cast<std::size_t>(g.attr_int("sph_eta_real"));
+    }
     contact_.gap_offset = g.read<double>("contact_gap_offset", h5::Expect{std::vector<long long>{np}, "m"});
     contact_.last_gap = g.read<double>("contact_last_gap", h5::Expect{std::vector<long long>{np}, "m"});
     contact_.stiffness = g.read<double>("contact_stiffness", h5::Expect{std::vector<long long>{np}, "N/m"});
     contact_.radius = g.read<double>("contact_radius", h5::Expect{std::vector<long long>{np}, "m"});
     contact_.side = g.read<double>("contact_side", h5::Expect{std::vector<long long>{np}, "1"});
   } else {
-    sph_work_ = frag::sph::Work{};
+    sph_work_ = frag::sph::axi::AxiWork{};
     contact_.gap_offset.clear();
     contact_.last_gap.clear();
     contact_.stiffness.clear();

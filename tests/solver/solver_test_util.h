@@ -154,6 +154,39 @@ inline frag::Mesh make_quad_box(frag::MeshDomain domain, int nx, int ny, double 
   return m;
 }
 
+// The mesh with the nodes of the plane x_axis = cut duplicated for the
+// elements on its low side (centroid below cut): two blocks touching at the
+// plane that share no node (the node sets get the copies too). Any element
+// type (make_box, make_quad_box).
+inline frag::Mesh split_at(frag::Mesh m, int axis, double cut) {
+  const std::size_t nn = m.num_nodes(), npe = static_cast<std::size_t>(m.npe());
+  std::vector<long long> copy(nn, -1);  // node on the plane -> its copy
+  for (std::size_t i = 0; i < nn; ++i)
+    if (std::abs(m.x[3 * i + static_cast<std::size_t>(axis)] - cut) < 1e-12) {
+      copy[i] = static_cast<long long>(m.num_nodes());
+      for (int k = 0; k < 3; ++k) m.x.push_back(m.x[3 * i + static_cast<std::size_t>(k)]);
+      m.node_id.push_back(copy[i]);
+    }
+  for (std::size_t e = 0; e < m.num_elements(); ++e) {
+    double c = 0;
+    for (std::size_t a = 0; a < npe; ++a)
+      c += m.x[3 * static_cast<std::size_t>(m.conn[npe * e + a]) + static_cast<std::size_t>(axis)] / static_cast<double>(npe);
+    if (c > cut) continue;
+    for (std::size_t a = 0; a < npe; ++a) {
+      const auto i = static_cast<std::size_t>(m.conn[npe * e + a]);
+      if (i < nn && copy[i] >= 0) m.conn[npe * e + a] = copy[i];
+    }
+  }
+  for (auto& s : m.nodesets) {
+    const std::size_t n0 = s.nodes.size();
+    for (std::size_t k = 0; k < n0; ++k) {
+      const auto i = static_cast<std::size_t>(s.nodes[k]);
+      if (i < nn && copy[i] >= 0) s.nodes.push_back(copy[i]);
+    }
+  }
+  return m;
+}
+
 // A boundary condition on one of the mesh's node sets.
 inline frag::solver::BoundaryCondition bc(const frag::Mesh& m, const std::string& set,
                                           frag::solver::BcKind kind = frag::solver::BcKind::symmetry,

@@ -17,12 +17,18 @@ struct Block {
   frag::Mesh mesh;
   SolverSetup setup;
   int cycles = 0, restart_after = 0;
+  int convert_after = 0;               // cycle at which `convert` converts (SPH blocks)
+  std::vector<std::int32_t> convert;   // elements converted then (empty: none)
 };
 
 // axi: the same problem in axisymmetry (issue #8): a charge below an iron
 // plug in (r, z), lit on the axis, the axis and z = 0 held, with more
 // elements than kParallelMin so that the loops run on both threads.
-Block make_block(HourglassForm form, bool axi = false) {
+// sph: with fracture on and SPH particles (issues #4, #8): the elements of
+// the plug above the charge within conversion_radius of the axis convert after
+// convert_after cycles (Simulation::convert_now), so that the particles are
+// struck by the products and press on the mesh through the contact.
+Block make_block(HourglassForm form, bool axi = false, bool sph = false) {
   const auto d = solver_test::load_data("determinism.toml");
   const int n = static_cast<int>(num(d, axi ? "cells_2d" : "cells"));
   const double L = num(d, axi ? "size_2d" : "size"), hc = num(d, "charge_height");
@@ -35,15 +41,37 @@ Block make_block(HourglassForm form, bool axi = false) {
   Params prm;
   prm.hourglass_form = form;
   prm.initiation_point = {0, 0, 0};
+  if (sph) {
+    prm.fracture.enabled = true;
+    prm.fracture.convert_on_damage = false;
+    prm.fracture.particle_motion = ParticleMotion::sph;
+  }
   b.setup = solver_test::setup_for(b.mesh, prm);
   b.setup.boundaries = {solver_test::bc(b.mesh, axi ? "axis" : "xmin"), solver_test::bc(b.mesh, "ymin")};
   b.cycles = static_cast<int>(num(d, "cycles"));
   b.restart_after = static_cast<int>(num(d, "restart_after"));
+  if (sph) {
+    b.convert_after = static_cast<int>(num(d, "convert_after"));
+    const double rc = num(d, "conversion_radius"), zc = num(d, "conversion_height");
+    const std::size_t npe = static_cast<std::size_t>(b.mesh.npe());
+    for (std::size_t e = 0; e < b.mesh.num_elements(); ++e) {
+      double c[3] = {0, 0, 0};
+      for (std::size_t k = 0; k < npe; ++k)
+        for (int j = 0; j < 3; ++j) c[j] += b.mesh.x[3 * static_cast<std::size_t>(b.mesh.conn[npe * e + k]) + j] / npe;
+      const double z = axi ? c[1] : c[2], r = axi ? c[0] : std::hypot(c[0], c[1]);
+      if (b.mesh.material[e] == 0 && z < hc + zc && r < rc) b.convert.push_back(static_cast<std::int32_t>(e));
+    }
+  }
   return b;
 }
 
-void run_cycles(Simulation& s, int n) {
-  for (int i = 0; i < n; ++i) s.step(1.0);
+// Cycles n times; with Block::convert, converts those elements once cycle
+// convert_after is reached.
+void run_cycles(Simulation& s, int n, const Block* b = nullptr) {
+  for (int i = 0; i < n; ++i) {
+    if (b && !b->convert.empty() && s.cycle() == b->convert_after) s.convert_now(b->convert, frag::Criterion::skew);
+    s.step(1.0);
+  }
 }
 
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
@@ -65,6 +93,14 @@ void expect_identical(const Simulation& a, const Simulation& b) {
   EXPECT_TRUE(same_bits(sa.hist.eps_p, sb.hist.eps_p)) << "plastic strain differs";
   EXPECT_TRUE(same_bits(sa.hist.temperature, sb.hist.temperature)) << "temperature differs";
   EXPECT_TRUE(same_bits(sa.hist.burn_fraction, sb.hist.burn_fraction)) << "burn fraction differs";
+  const auto &pa = a.particles(), &pb = b.particles();
+  EXPECT_EQ(pa.n, pb.n);
+  EXPECT_TRUE(same_bits(pa.position, pb.position)) << "particle positions differ";
+  EXPECT_TRUE(same_bits(pa.velocity, pb.velocity)) << "particle velocities differ";
+  EXPECT_TRUE(same_bits(pa.density, pb.density)) << "particle densities differ";
+  EXPECT_TRUE(same_bits(pa.internal_energy, pb.internal_energy)) << "particle energies differ";
+  EXPECT_TRUE(same_bits(pa.h, pb.h)) << "particle smoothing lengths differ";
+  EXPECT_TRUE(same_bits(a.contact().node_force, b.contact().node_force)) << "contact reactions differ";
 }
 
 }  // namespace
@@ -73,11 +109,17 @@ static void check_threads(Block b) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(1);
   Simulation s1(b.mesh, b.setup);
-  run_cycles(s1, b.cycles);
+  run_cycles(s1, b.cycles, &b);
   omp_set_num_threads(2);
   Simulation s2(b.mesh, b.setup);
-  run_cycles(s2, b.cycles);
+  run_cycles(s2, b.cycles, &b);
   omp_set_num_threads(saved);
+  if (!b.convert.empty()) {
+    EXPECT_EQ(s1.particles().n, b.convert.size());
+    EXPECT_GT(s1.contact().state.contacts, 0u) << "no particle touches the mesh";
+    std::printf("determinism with %zu SPH particles: %zu in contact at the end\n", s1.particles().n,
+                s1.contact().state.contacts);
+  }
   // The problem did something: the charge burnt and the iron yields.
   EXPECT_GT(s1.energy().released, 0);
   double maxeps = 0;
@@ -93,14 +135,18 @@ TEST(Determinism, AxisymmetricOneAndTwoThreadsGiveIdenticalResults) {
   check_threads(make_block(HourglassForm::viscous, true));
 }
 
+TEST(Determinism, AxisymmetricSphOneAndTwoThreadsGiveIdenticalResults) {
+  check_threads(make_block(HourglassForm::viscous, true, true));
+}
+
 static void check_restart(Block b) {
   Simulation whole(b.mesh, b.setup);
-  run_cycles(whole, b.cycles);
+  run_cycles(whole, b.cycles, &b);
 
   const auto path = std::filesystem::temp_directory_path() / ("solver_restart_test_" + std::to_string(::getpid()) + ".h5");
   {
     Simulation first(b.mesh, b.setup);
-    run_cycles(first, b.restart_after);
+    run_cycles(first, b.restart_after, &b);
     auto f = frag::h5::File::create(path.string());
     first.write_checkpoint(f.create_group("checkpoint"));
   }
@@ -110,11 +156,14 @@ static void check_restart(Block b) {
     resumed.read_checkpoint(f.open_group("checkpoint"));
   }
   std::filesystem::remove(path);
-  run_cycles(resumed, b.cycles - b.restart_after);
+  for (int i = b.restart_after; i < b.cycles; ++i) resumed.step(1.0);  // (converted before the restart)
   expect_identical(whole, resumed);
 }
 
 TEST(Restart, StoppedAndResumedEqualsUninterrupted) { check_restart(make_block(HourglassForm::stiffness)); }
 TEST(Restart, AxisymmetricStoppedAndResumedEqualsUninterrupted) {
   check_restart(make_block(HourglassForm::stiffness, true));
+}
+TEST(Restart, AxisymmetricSphStoppedAndResumedEqualsUninterrupted) {
+  check_restart(make_block(HourglassForm::stiffness, true, true));
 }

@@ -29,38 +29,6 @@ struct OneThread {
   ~OneThread() { omp_set_num_threads(n); }
 };
 
-// The box of make_box with the nodes of the plane x = x_cut duplicated for the
-// elements on its low side: two blocks touching at x_cut that share no node
-// (the node sets of the sides get the copies too).
-frag::Mesh split_at_x(frag::Mesh m, double x_cut) {
-  const std::size_t nn = m.num_nodes();
-  std::map<long long, long long> copy;  // node on the plane -> its copy
-  for (std::size_t i = 0; i < nn; ++i)
-    if (std::abs(m.x[3 * i] - x_cut) < 1e-12) {
-      const long long c = static_cast<long long>(m.num_nodes());
-      copy[static_cast<long long>(i)] = c;
-      for (int k = 0; k < 3; ++k) m.x.push_back(m.x[3 * i + k]);
-      m.node_id.push_back(c);
-    }
-  for (std::size_t e = 0; e < m.num_elements(); ++e) {
-    double cx = 0;
-    for (int a = 0; a < 8; ++a) cx += 0.125 * m.x[3 * static_cast<std::size_t>(m.conn[8 * e + a])];
-    if (cx > x_cut) continue;
-    for (int a = 0; a < 8; ++a) {
-      auto it = copy.find(m.conn[8 * e + a]);
-      if (it != copy.end()) m.conn[8 * e + a] = it->second;
-    }
-  }
-  for (auto& s : m.nodesets) {
-    const std::size_t n0 = s.nodes.size();
-    for (std::size_t k = 0; k < n0; ++k) {
-      auto it = copy.find(s.nodes[k]);
-      if (it != copy.end()) s.nodes.push_back(it->second);
-    }
-  }
-  return m;
-}
-
 double total_momentum_x(const Simulation& sim, double* abs_sum) {
   double px = 0, a = 0;
   const auto& nd = sim.nodes();
@@ -92,7 +60,7 @@ TEST(ParticleMeshContact, PlateImpactAcrossTheContact) {
   // Parts: 0 the striker (becomes particles), 1 the target; the same material.
   frag::Mesh m = solver_test::make_box(2 * nx, nw, nw, 2 * L, W, W, {"armco_iron", "armco_iron"},
                                        [&](double x, double, double) { return x < L ? 0 : 1; });
-  m = split_at_x(m, L);
+  m = solver_test::split_at(m, 0, L);
   m.parts[0].velocity = {v, 0, 0};
   Params prm;
   prm.strength = false;

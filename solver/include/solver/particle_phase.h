@@ -12,6 +12,16 @@
 //              smoothing length at its material's reference density.
 //   ballistic  x += v dt (mirrored at the planes); only the contact acts.
 //
+// The SPH step by element kind (one path, move_particles and
+// particle_accelerations): hex8 the 3D step (sph.h, dim 3); plane strain the
+// same with dim 2 (positions (x, y, 0), masses per metre, h = h_factor
+// sqrt(A) at conversion); axisymmetric the sph_axi.h step (dim 2, ring masses,
+// meridional density, hoop terms). In axisymmetry the planes z = const are
+// ghost planes; the axis and planes r = const (which sph_axi cannot mirror)
+// are walls: a particle that crosses one is mirrored back, without ghosts
+// (at the axis r -> -r, v_r -> -v_r: the same ring). A particle exactly on
+// the axis stops the run with sph_axi's numerical-failure message.
+//
 // Contact ([fracture] particle_contact): each particle, a sphere of radius
 // h / (2 h_factor) (half its spacing), with the penalty stiffness
 // k = kContactScale m* (c/h)^2 (c the particle's longitudinal sound speed: a
@@ -38,12 +48,25 @@
 // load would change its energy with no work done); after conversions the
 // surface may jump under a loaded spring, which is then kept as it was.
 //
+// 2D (quadrilaterals): the contact surface is the boundary curve of the
+// active quads, their edges (k from node k to k + 1, outward normal the
+// tangent turned clockwise) with no active element across them, less those
+// on a symmetry plane, rigid wall or the axis; each particle a disc of radius
+// h / (2 h_factor); the same penalty, springs, forgiveness and reactions
+// (sph_contact.h, nodes_per_face 2). In axisymmetry the particles' masses and
+// nodes.mass are ring masses, so the stiffness, the spring energy (J) and
+// the reactions R (on the rings) are in the ring measure; the nodes move by
+// f / amass with the area-weighted masses (phases.h), so evaluate_contact
+// stores f = R amass / mass: each node's ring momentum changes by R dt,
+// and the axial momentum sum m v_z of particles and nodes is exchanged
+// exactly (to round-off), the work of the pair being -dPhi in joules.
+//
 // Energy: the penalty springs store 1/2 k (g - g0)^2 while in contact, a term of the
 // balance (Energy::contact; without it a run whose particles stay pressed on
 // the mesh shows an apparent loss of 2-15%, see tests/solver/test_particles).
 //
-// Memory: the face adjacency (6 per element) and the list of boundary faces
-// (reserved for 6 per element) are sized at set-up, the nodal reaction array
+// Memory: the face adjacency (6 per hexahedron, 4 per quad) and the list of
+// boundary faces (reserved for all of them) are sized at set-up, the nodal reaction array
 // (3 per node) too; the list is rebuilt in place after cycles that converted
 // elements. Particle-sized scratch grows with the particles only.
 #include <cstdint>
@@ -51,6 +74,7 @@
 #include <vector>
 
 #include "solver/sph.h"
+#include "solver/sph_axi.h"
 #include "solver/sph_contact.h"
 #include "solver/state.h"
 
@@ -63,11 +87,13 @@ inline constexpr double kHMaxRatio = 2.0;
 inline constexpr double kContactScale = 4.0;
 
 struct ParticleContact {
-  // Per element face (6 per element, hex8::kContactFaces order): the element
-  // across it, -1 none (a boundary of the mesh), -2 on a symmetry plane or
-  // rigid wall (never a contact face).
+  // Per element face (faces_per_element per element: the hexahedron's faces,
+  // or the quad's edges): the element across it, -1 none (a boundary of the
+  // mesh), -2 on a symmetry plane or rigid wall (never a contact face).
   std::vector<std::int32_t> across;
-  std::vector<std::int64_t> face_nodes;  // 4 nodes per current boundary face, outward normal [index]
+  int faces_per_element = 6;             // 6 (hex8) or 4 (quad4 edges) [-]
+  int nodes_per_face = 4;                // 4 (hex8 faces) or 2 (quad4 edges) [-]
+  std::vector<std::int64_t> face_nodes;  // nodes_per_face nodes per current boundary face, outward normal [index]
   bool dirty = true;                     // rebuild face_nodes before the next evaluation
   frag::sph::ContactParams prm;
   frag::sph::ContactState state;
@@ -80,13 +106,14 @@ struct ParticleContact {
   std::vector<double> side;              // side of the surface each spring was loaded from, +-1 [-]; state
   bool changed = false;                  // elements converted since the last evaluation (the surface may jump)
   std::vector<double> particle_force;    // 3 per particle [N]
-  std::vector<double> node_force;        // reactions, 3 per node [N]
-  std::size_t faces() const { return face_nodes.size() / 4; }
+  std::vector<double> node_force;        // reactions, 3 per node, in the nodal forces' measure (axisymmetric:
+                                         // area-weighted, see above) [N]
+  std::size_t faces() const { return face_nodes.size() / static_cast<std::size_t>(nodes_per_face); }
 };
 
-// Face adjacency of the hexahedra and the faces that lie on a plane boundary
-// (all four nodes in the node set of one symmetry plane or rigid wall); sizes
-// every array of c (set-up only).
+// Face adjacency of the hexahedra (faces) or quadrilaterals (edges) and the
+// faces that lie on a plane boundary (all their nodes in the node set of one
+// symmetry plane, rigid wall or the axis); sizes every array of c (set-up only).
 void build_particle_contact(const Elements& el, std::size_t num_nodes,
                             const std::vector<BoundaryCondition>& boundaries, ParticleContact& c);
 
@@ -105,9 +132,16 @@ void add_contact_reactions(const ParticleContact& c, Nodes& nodes);
 
 // Moves the particles from t^n to t^(n+1) over dt: accel (a_n, 3 per
 // particle; the SPH accelerations or zero) plus the contact force / m kicks
-// the velocities over dt_kick = (dt_prev + dt)/2, then the motion of `motion`.
-// Returns the particles' next stable step (+inf for ballistic motion).
-double move_particles(ParticleMotion motion, const frag::sph::Params& prm, frag::sph::Particles& p,
-                      frag::sph::Work& w, const ParticleContact* contact, double dt, double dt_kick);
+// the velocities over dt_kick = (dt_prev + dt)/2, then the motion of `motion`
+// with the SPH step of the element kind (see above). Returns the particles'
+// next stable step (+inf for ballistic motion).
+double move_particles(ParticleMotion motion, ElementKind kind, const frag::sph::Params& prm,
+                      frag::sph::Particles& p, frag::sph::axi::AxiWork& w, const ParticleContact* contact, double dt,
+                      double dt_kick);
+
+// The SPH accelerations of the present state (new particles' pair forces
+// included) with the step of the element kind; returns its stable step.
+double particle_accelerations(ElementKind kind, const frag::sph::Params& prm, frag::sph::Particles& p,
+                              frag::sph::axi::AxiWork& w);
 
 }  // namespace frag::solver

@@ -121,7 +121,8 @@ class Simulation {
   int retries_ = 0;
   frag::sph::Particles particles_;          // converted elements
   frag::sph::Params sph_params_;            // SPH parameters: materials, symmetry planes and walls acting on the particles
-  frag::sph::Work sph_work_;                // SPH scratch and the accelerations carried between steps
+  frag::sph::axi::AxiWork sph_work_;        // SPH scratch and the accelerations carried between steps (the
+                                            // axisymmetric step's meridional density too; planar: unused)
   double sph_dt_ = 0;                       // stable step of the particles (cfl applied) [s]; inf without particles
   std::vector<std::int32_t> active_per_node_;  // active elements at each node [count]
   ParticleContact contact_;                 // particle-mesh contact (empty when off)

@@ -1,9 +1,11 @@
-// Penalty contact of particles with quadrilateral faces (see sph_contact.h).
+// Penalty contact of particles with quadrilateral faces or, in 2D, segments (see sph_contact.h).
 #include "solver/sph_contact.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace frag::sph {
 
@@ -98,12 +100,40 @@ FaceHit closest(const double* X[4], const double* x) {
   return h;
 }
 
+// The closest point of the segment (x0, x1) of the (x, y) plane to x (2D
+// meshes: a boundary edge of a quadrilateral, nodes in its counter-clockwise
+// order, so that the outward normal is the tangent turned clockwise,
+// (dy, -dx)); the sign from that normal.
+FaceHit closest_on_segment(const double* X[2], const double* x) {
+  FaceHit h;
+  const double* A = X[0];
+  const double* B = X[1];
+  const double ab[2] = {B[0] - A[0], B[1] - A[1]};
+  const double l2 = ab[0] * ab[0] + ab[1] * ab[1];
+  if (!(l2 > 0)) return h;  // a collapsed edge: no closest point (dist2 stays +inf)
+  const double t = std::clamp(((x[0] - A[0]) * ab[0] + (x[1] - A[1]) * ab[1]) / l2, 0.0, 1.0);
+  const double dx[3] = {x[0] - (A[0] + t * ab[0]), x[1] - (A[1] + t * ab[1]), 0.0};
+  const double len = std::sqrt(l2);
+  const double nt[3] = {ab[1] / len, -ab[0] / len, 0.0};
+  h.dist2 = dot(dx, dx);
+  const double dist = std::sqrt(h.dist2), side = dot(dx, nt);
+  const bool on = !(dist > 1e-9 * len);
+  h.s = side < 0 && !on ? -dist : dist;
+  for (int k = 0; k < 3; ++k) h.n[k] = on ? nt[k] : dx[k] / dist;
+  h.w[0] = 1.0 - t;
+  h.w[1] = t;
+  return h;
+}
+
 }  // namespace
 
 void particle_face_contact(const ContactParams& prm, const ContactParticles& p, const ContactFaces& f, double dt,
                            ContactState& st, std::span<double> particle_force, std::span<double> node_force) {
   const std::int64_t np = static_cast<std::int64_t>(p.mass.size());
-  const std::int64_t nf = static_cast<std::int64_t>(f.face_nodes.size() / 4);
+  const int npf = f.nodes_per_face;
+  if (npf != 2 && npf != 4)
+    throw std::invalid_argument("particle_face_contact: nodes_per_face is " + std::to_string(npf) + ", expected 2 or 4");
+  const std::int64_t nf = static_cast<std::int64_t>(f.face_nodes.size()) / npf;
   st.face.resize(np);
   st.gap.resize(np);
   st.weights.resize(4 * np);
@@ -118,8 +148,8 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     for (int k = 0; k < 3; ++k) {
       blo[k] = std::numeric_limits<double>::infinity();
       bhi[k] = -blo[k];
-      for (int a = 0; a < 4; ++a) {
-        const double x = f.node_position[3 * f.face_nodes[4 * e + a] + k];
+      for (int a = 0; a < npf; ++a) {
+        const double x = f.node_position[3 * f.face_nodes[npf * e + a] + k];
         blo[k] = std::min(blo[k], x);
         bhi[k] = std::max(bhi[k], x);
       }
@@ -176,14 +206,18 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       const std::int64_t e = it->second;
       const double* X[4];
       bool in_box = true;
-      for (int a = 0; a < 4; ++a) X[a] = &f.node_position[3 * f.face_nodes[4 * e + a]];
+      for (int a = 0; a < npf; ++a) X[a] = &f.node_position[3 * f.face_nodes[npf * e + a]];
       for (int k = 0; k < 3 && in_box; ++k) {
-        const double lo_ = std::min({X[0][k], X[1][k], X[2][k], X[3][k]}) - r;
-        const double hi_ = std::max({X[0][k], X[1][k], X[2][k], X[3][k]}) + r;
-        in_box = x[k] >= lo_ && x[k] <= hi_;
+        double lo_ = X[0][k], hi_ = X[0][k];
+        for (int a = 1; a < npf; ++a) {
+          lo_ = std::min(lo_, X[a][k]);
+          hi_ = std::max(hi_, X[a][k]);
+        }
+        in_box = x[k] >= lo_ - r && x[k] <= hi_ + r;
       }
       if (!in_box) continue;
-      const FaceHit h = closest(X, x);
+      const FaceHit h = npf == 4 ? closest(X, x) : closest_on_segment(X, x);
+      if (!(h.dist2 < std::numeric_limits<double>::infinity())) continue;  // a degenerate face
       if (best < 0 || h.dist2 < hb.dist2) {
         best = e;
         hb = h;
@@ -241,8 +275,8 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     ++st.contacts;
     double mf = 0;
     bool fixed = false;
-    for (int a = 0; a < 4; ++a) {
-      const double m = f.node_mass[f.face_nodes[4 * e + a]];
+    for (int a = 0; a < npf; ++a) {
+      const double m = f.node_mass[f.face_nodes[npf * e + a]];
       fixed = fixed || !(m > 0) || std::isinf(m);
       mf += m;
     }
@@ -259,7 +293,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     for (int c = 0; c < 3; ++c) {
       const double F = fmag * st.normal[3 * i + c];
       particle_force[3 * i + c] += F;
-      for (int a = 0; a < 4; ++a) node_force[3 * f.face_nodes[4 * e + a] + c] -= F * st.weights[4 * i + a];
+      for (int a = 0; a < npf; ++a) node_force[3 * f.face_nodes[npf * e + a] + c] -= F * st.weights[4 * i + a];
     }
   }
 }

@@ -92,16 +92,27 @@ double spacing(int dim, double m, double rho) {
   return dim == 1 ? v : dim == 2 ? std::sqrt(v) : std::cbrt(v);
 }
 
-// h = h_factor (m/rho)^(1/dim), within [h_min_ratio, h_max_ratio] h_ref (sph.h).
+// The reference density of particle i's material (0: none).
+double reference_density(const Params& prm, const Particles& p, std::size_t i) {
+  return prm.materials.empty() ? 0.0 : prm.materials[p.material[i]].eos.rho0;
+}
+
 double smoothing_length(const Params& prm, const Particles& p, std::size_t i) {
-  double h = prm.h_factor * spacing(prm.dim, p.mass[i], p.density[i]);
-  const double rho_ref = prm.materials.empty() ? 0.0 : prm.materials[p.material[i]].eos.rho0;
-  if (rho_ref > 0 && (prm.h_min_ratio > 0 || prm.h_max_ratio > 0)) {
-    const double h_ref = prm.h_factor * spacing(prm.dim, p.mass[i], rho_ref);
-    if (prm.h_max_ratio > 0) h = std::min(h, prm.h_max_ratio * h_ref);
-    if (prm.h_min_ratio > 0) h = std::max(h, prm.h_min_ratio * h_ref);
+  return smoothing_length(prm, p.mass[i], p.density[i], reference_density(prm, p, i));
+}
+
+// x back in front of plane pl, v mirrored, when x is behind it.
+void mirror_back(const SymmetryPlane& pl, double* x, double* v) {
+  const double* nn = pl.normal.data();
+  const double r[3] = {x[0] - pl.point[0], x[1] - pl.point[1], x[2] - pl.point[2]};
+  const double d = dot3(r, nn);
+  if (d < 0.0) {
+    const double vn = dot3(v, nn);
+    for (int k = 0; k < 3; ++k) {
+      x[k] -= 2.0 * d * nn[k];
+      v[k] -= 2.0 * vn * nn[k];
+    }
   }
-  return h;
 }
 
 // The energy a JWL particle's pressure sees beyond e: the unreleased part
@@ -117,6 +128,16 @@ void fail_point(double* s, double& pressure) {
 }
 
 }  // namespace
+
+double smoothing_length(const Params& prm, double mass, double density, double density_ref) {
+  double h = prm.h_factor * spacing(prm.dim, mass, density);
+  if (density_ref > 0 && (prm.h_min_ratio > 0 || prm.h_max_ratio > 0)) {
+    const double h_ref = prm.h_factor * spacing(prm.dim, mass, density_ref);
+    if (prm.h_max_ratio > 0) h = std::min(h, prm.h_max_ratio * h_ref);
+    if (prm.h_min_ratio > 0) h = std::max(h, prm.h_min_ratio * h_ref);
+  }
+  return h;
+}
 
 void update_smoothing_length(const Params& prm, Particles& p) {
   const Idx n = static_cast<Idx>(p.n);
@@ -140,18 +161,8 @@ void drift_positions(const Params& prm, Particles& p, double dt) {
     double* x = &p.position[3 * i];
     double* v = &p.velocity[3 * i];
     for (int k = 0; k < 3; ++k) x[k] += v[k] * dt;
-    for (const SymmetryPlane& pl : prm.planes) {
-      const double* nn = pl.normal.data();
-      const double r[3] = {x[0] - pl.point[0], x[1] - pl.point[1], x[2] - pl.point[2]};
-      const double d = dot3(r, nn);
-      if (d < 0.0) {
-        const double vn = dot3(v, nn);
-        for (int k = 0; k < 3; ++k) {
-          x[k] -= 2.0 * d * nn[k];
-          v[k] -= 2.0 * vn * nn[k];
-        }
-      }
-    }
+    for (const SymmetryPlane& pl : prm.planes) mirror_back(pl, x, v);
+    for (const SymmetryPlane& pl : prm.walls) mirror_back(pl, x, v);
   }
 }
 
@@ -537,7 +548,7 @@ void compute_accelerations(const Params& prm, const Particles& p, const Neighbou
       for (int c = 0; c < 3; ++c) a[c] += p.mass[j] * f3[c];
       heat += 0.5 * p.mass[j] * Pi * dot3(vij, g);
     }
-    for (int c = 0; c < 3; ++c) accel[3 * i + c] = p.prescribed[i] ? 0.0 : a[c];
+    for (int c = 0; c < 3; ++c) accel[3 * i + c] = p.prescribed[i] || c >= prm.dim ? 0.0 : a[c];
     de_visc[i] = heat;
     mu_max[i] = mum;
   }

@@ -40,6 +40,14 @@ std::string where(std::size_t i, const Particles& p) {
          std::to_string(p.position[3 * i + 1]) + ") m";
 }
 
+// Every real particle at r > 0, else frag::Error (numerical) at time t.
+void check_radius(const Particles& p, double t) {
+  for (std::size_t i = 0; i < p.n; ++i)
+    if (!(p.position[3 * i] > 0.0))
+      throw frag::numerical_error("axisymmetric SPH: " + where(i, p) + " has reached the axis at t = " +
+                                  std::to_string(t) + " s (the axis is not treated)");
+}
+
 }  // namespace
 
 void check(const Params& prm, const Particles& p) {
@@ -126,8 +134,14 @@ void compute_accelerations(const Params& prm, Particles& p, AxiWork& w) {
 }
 
 void update_smoothing_length(const Params& prm, Particles& p, AxiWork& w) {
-  const LentDensity lend(p, w.eta);
-  frag::sph::update_smoothing_length(prm, p);
+  // the bounds' reference is the meridional density at the material's
+  // reference density, 2 pi r rho_ref (rho_ref itself is not a mass per area)
+  const Idx n = static_cast<Idx>(p.n);
+#pragma omp parallel for schedule(static)
+  for (Idx i = 0; i < n; ++i) {
+    const double rho_ref = prm.materials.empty() ? 0.0 : prm.materials[p.material[i]].eos.rho0;
+    p.h[i] = frag::sph::smoothing_length(prm, p.mass[i], w.eta[i], kTwoPi * p.position[3 * i] * rho_ref);
+  }
 }
 
 double initialise(const Params& prm, Particles& p, AxiWork& w, double time) {
@@ -154,16 +168,24 @@ double initialise(const Params& prm, Particles& p, AxiWork& w, double time) {
   return compute_stable_dt(prm, p, w.mu_max);
 }
 
+double accelerations(const Params& prm, Particles& p, AxiWork& w) {
+  check_radius(p, w.time);
+  size_work(p, w);
+  make_ghosts(prm, p);
+  find_neighbours(prm, p, w.nl);
+  sync_meridional_density(prm, p, w);
+  compute_pair_stresses(prm, p, w);
+  compute_accelerations(prm, p, w);
+  return compute_stable_dt(prm, p, w.mu_max);
+}
+
 double step(const Params& prm, Particles& p, AxiWork& w, double dt) {
   kick_and_drift(prm, p, w, dt);
   return interact(prm, p, w, dt);
 }
 
 double interact(const Params& prm, Particles& p, AxiWork& w, double dt) {
-  for (std::size_t i = 0; i < p.n; ++i)
-    if (!(p.position[3 * i] > 0.0))
-      throw frag::numerical_error("axisymmetric SPH: " + where(i, p) + " has reached the axis at t = " +
-                                  std::to_string(w.time + dt) + " s (the axis is not treated)");
+  check_radius(p, w.time + dt);
   size_work(p, w);
   make_ghosts(prm, p);
   find_neighbours(prm, p, w.nl);

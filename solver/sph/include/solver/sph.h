@@ -132,6 +132,10 @@ struct Params {
   bool failed_no_tension = true;     // a particle with damage >= 1 carries no deviatoric stress and no
                                      // tension (s = 0, p >= 0): failed material flows, in compression only
   std::vector<SymmetryPlane> planes; // symmetry planes (ghost particles)
+  std::vector<SymmetryPlane> walls;  // reflecting planes without ghosts: drift_positions mirrors a particle
+                                     // that crossed one back, nothing else (a free surface to the pair
+                                     // sums); for planes a particle set cannot mirror (axisymmetry: the axis
+                                     // and planes r = const, sph_axi.h)
   std::vector<MaterialLaws> materials;  // indexed by Particles::material
 };
 
@@ -171,11 +175,16 @@ struct Work {
 };
 
 // --- phases ------------------------------------------------------------------
-// h_i = h_factor (m_i / rho_i)^(1/dim) for i in [0, n), within the bounds of prm.
+// h = h_factor (mass / density)^(1/dim), within [h_min_ratio, h_max_ratio] x
+// h_ref, h_ref = h_factor (mass / density_ref)^(1/dim) (density_ref <= 0: no bounds).
+// density is the mass per unit measure of the kernels' space (sph_axi.h: eta).
+double smoothing_length(const Params& prm, double mass, double density, double density_ref);
+// h_i = h_factor (m_i / rho_i)^(1/dim) for i in [0, n), within the bounds of prm
+// (density_ref: the material's EOS reference density).
 void update_smoothing_length(const Params& prm, Particles& p);
 // v += a dt_kick for particles whose velocity is not prescribed.
 void kick_velocities(Particles& p, std::span<const double> accel, double dt_kick);
-// x += v dt; particles behind a symmetry plane are mirrored back.
+// x += v dt; particles behind a symmetry plane or a wall are mirrored back.
 void drift_positions(const Params& prm, Particles& p, double dt);
 // Builds the ghosts of every symmetry plane (drops the old ones first).
 void make_ghosts(const Params& prm, Particles& p);
@@ -198,7 +207,8 @@ void evaluate_state(const Params& prm, Particles& p);
 // Artificial stress tensor R of every entry (real and ghost) into w.art_stress
 // (zero when prm.artificial_stress is off), and sigma/rho^2 into w.sig_rho2.
 void compute_pair_stresses(const Params& prm, const Particles& p, Work& w);
-// dv/dt (3 per real particle; 0 for prescribed ones), viscous heating, largest |mu|.
+// dv/dt (3 per real particle; 0 for prescribed ones and in the components
+// beyond dim), viscous heating, largest |mu|.
 void compute_accelerations(const Params& prm, const Particles& p, const NeighbourList& nl,
                            std::span<const double> sig_rho2, std::span<const double> art_stress,
                            std::span<double> accel, std::span<double> de_visc, std::span<double> mu_max);

@@ -56,7 +56,10 @@
 // Limits. The axis is not treated: every particle keeps r > 0 (check() and
 // interact() throw otherwise), and one within 2h of the axis sees the kernel
 // truncated there (Garcia-Senz et al. 2009 correct that; not done). Symmetry
-// planes are planes z = const only (normal (0, +-1, 0)).
+// planes (ghosts) are planes z = const only (normal (0, +-1, 0)); Params::walls
+// (reflection only, any plane) may hold the axis and planes r = const: a
+// particle that crosses one is mirrored back (at the axis: r -> -r, v_r -> -v_r,
+// the same ring), with no ghosts.
 //
 // Threads and allocation as in sph.h: results are the same on any thread
 // count; the work arrays only grow.
@@ -96,7 +99,9 @@ void update_density(const Params& prm, Particles& p, AxiWork& w, double dt);
 void compute_pair_stresses(const Params& prm, const Particles& p, AxiWork& w);
 // dv/dt into w.accel (pair terms and hoop term), viscous heating, largest |mu|.
 void compute_accelerations(const Params& prm, Particles& p, AxiWork& w);
-// h = h_factor (m / eta)^(1/2).
+// h = h_factor (m / eta)^(1/2), within the bounds of prm, whose reference
+// h_ref = h_factor (m / (2 pi r rho_ref))^(1/2) is the particle's h at its
+// material's reference density.
 void update_smoothing_length(const Params& prm, Particles& p, AxiWork& w);
 
 // --- the integrator (the time levels of sph.h) ---------------------------------
@@ -109,5 +114,8 @@ double step(const Params& prm, Particles& p, AxiWork& w, double dt);
 // Everything of a step after the particles have moved (see sph.h interact).
 // Throws frag::Error (numerical) when a particle has reached the axis.
 double interact(const Params& prm, Particles& p, AxiWork& w, double dt);
+// The accelerations of the present state without advancing it (sph.h
+// accelerations; for particles appended between steps). Throws as interact.
+double accelerations(const Params& prm, Particles& p, AxiWork& w);
 
 }  // namespace frag::sph::axi

@@ -1,7 +1,21 @@
 #pragma once
 // Contact of SPH particles with the quadrilateral faces of the remaining hex
-// mesh: a frictionless penalty contact over plain arrays (the solver passes
-// its boundary faces, nodal positions, velocities and masses).
+// mesh, or in 2D with the boundary edges of the remaining quadrilaterals: a
+// frictionless penalty contact over plain arrays (the solver passes its
+// boundary faces, nodal positions, velocities and masses).
+//
+// 2D (ContactFaces::nodes_per_face = 2; plane strain in (x, y), axisymmetry in
+// (r, z) stored as (x, y), third components 0): each face is a segment
+// (x_0, x_1) in the plane, nodes in the counter-clockwise order of its
+// quadrilateral, so that the outward normal is the tangent turned clockwise,
+// (y_1 - y_0, -(x_1 - x_0)); s is the distance to the closest point of the
+// segment, negative behind it; the weights of the closest point are
+// (1 - t, t). The union of segments is the boundary curve, continuous across
+// its nodes (rounded there), so everything below holds as for the faces.
+// Units are those of the caller: per metre in plane strain (masses kg/m,
+// forces N/m); in axisymmetry the particles' and nodes' masses are ring
+// masses, and the forces those on the rings (the solver turns the nodal
+// reactions into its area-weighted measure, particle_phase.h).
 //
 // Each particle is a sphere of radius r_i (half its spacing: h_i / (2 h_factor)).
 // Its gap g = s - r, s the signed distance of its centre from the surface
@@ -59,11 +73,13 @@ struct ContactParams {
 
 // The faces of the mesh, as the contact sees them.
 struct ContactFaces {
-  std::span<const std::int64_t> face_nodes;  // 4 node indices per face, normal (x2-x0)x(x3-x1) outwards [-]
+  std::span<const std::int64_t> face_nodes;  // nodes_per_face node indices per face: 4, normal (x2-x0)x(x3-x1)
+                                             // outwards; 2 (an edge in the (x, y) plane), normal (dy, -dx) outwards [-]
   std::span<const double> node_position;     // 3 per node [m]
   std::span<const double> node_velocity;     // 3 per node [m/s] (unused by the penalty force; kept for damping)
   std::span<const double> node_mass;         // per node [kg]; 0 = fixed (infinite mass)
   bool changed = false;  // the face list changed since the last evaluation (see particle_face_contact)
+  int nodes_per_face = 4;  // 4: quadrilaterals (3D), 2: segments of the (x, y) plane (2D) [-]
 };
 
 // The particles, as the contact sees them.
@@ -83,7 +99,8 @@ struct ContactParticles {
 struct ContactState {
   std::vector<std::int64_t> face;    // face of the closest point, -1 none within reach [-]
   std::vector<double> gap;           // the gap g = s - r (< 0 in contact) [m]
-  std::vector<double> weights;       // weights of the closest point on the face's nodes, 4 per particle [-]
+  std::vector<double> weights;       // weights of the closest point on the face's nodes, 4 per particle
+                                     // (a segment's in the first 2) [-]
   std::vector<double> normal;        // unit vector from the closest point to the centre, 3 per particle [-]
   std::size_t contacts = 0;          // particles in contact [count]
   double energy = 0;                 // energy stored in the springs, sum 1/2 k (g - g0)^2 over the contacts [J]
