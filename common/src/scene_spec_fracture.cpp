@@ -29,9 +29,11 @@ SectionSpec spec_fracture() {
                "convert when the pressure falls below minus this value, i.e. in tension (0: off)"},
               {"particle_motion", KeyKind::string, Dim::none, "\"ballistic\"",
                "how particles move: \"sph\" (pair forces, artificial viscosity and stress, ghosts at the symmetry "
-               "planes; 3D only) or \"ballistic\" (x += v dt; only the contact acts)"},
+               "planes; 3D, plane strain (2D SPH) and axisymmetric (ring SPH; the axis and planes r = const reflect "
+               "without ghosts)) or \"ballistic\" (x += v dt; only the contact acts)"},
               {"particle_contact", KeyKind::boolean, Dim::none, "true",
-               "particles push on the boundary faces of the remaining elements (penalty contact, equal and opposite; 3D meshes only, 2D particles do not touch the mesh)"},
+               "particles push on the boundary faces of the remaining elements, in 2D on their boundary edges (penalty "
+               "contact, equal and opposite)"},
           }};
 }
 }  // namespace frag::detail

@@ -73,3 +73,18 @@ if(TARGET mesher AND TARGET solver AND TARGET fragfind)
            COMMAND sh -c "mkdir -p ${_r} && $<TARGET_FILE:mesher> ${_s} -o ${_r}/mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_r}/mesh.h5 -o ${_r}/run.h5 --force --quiet && $<TARGET_FILE:fragfind> ${_r}/run.h5 --scene ${_s} -o ${_r}/fragments.h5 --force --quiet && $<TARGET_FILE:check_ring_fragments> ${_r}/run.h5 ${_r}/fragments.h5 ${CMAKE_CURRENT_SOURCE_DIR}/data/ring_fragments.toml")
   set_tests_properties(solver.PlaneStrainRingFragmentsMatchGradyAndMott PROPERTIES LABELS "verification" TIMEOUT 300)
 endif()
+
+# 2D runs with fracture and SPH particles (issue #8; particle_phase.h): the
+# plane-strain ring and Test 5 axisymmetric at 4 mm, [fracture]
+# particle_motion = "sph": they reach their end, mass exact, energy error
+# below 2% (data/sph_ring_check.toml, data/sph_axi_check.toml).
+if(TARGET mesher AND TARGET solver)
+  set(_p ${CMAKE_CURRENT_BINARY_DIR}/sph_2d)
+  set(_d ${CMAKE_CURRENT_SOURCE_DIR}/data)
+  add_test(NAME solver.PlaneStrainRingWithSphParticles
+           COMMAND sh -c "mkdir -p ${_p} && sed 's/^\\[fracture\\]/[fracture]\\nparticle_motion = \"sph\"/' ${CMAKE_SOURCE_DIR}/scenes/plane_strain_ring.toml > ${_p}/ring.toml && $<TARGET_FILE:mesher> ${_p}/ring.toml -o ${_p}/ring_mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_p}/ring_mesh.h5 -o ${_p}/ring_run.h5 --threads 1 --force --quiet && $<TARGET_FILE:check_fracture_run> ${_p}/ring_run.h5 ${_d}/sph_ring_check.toml")
+  set_tests_properties(solver.PlaneStrainRingWithSphParticles PROPERTIES LABELS "verification" TIMEOUT 120)
+  add_test(NAME solver.Test5AxisymmetricWithSphParticles
+           COMMAND sh -c "mkdir -p ${_p} && sed -e 's/^size = \"2 mm\"/size = \"4 mm\"/' -e 's/^wall_elements = 10/wall_elements = 5/' -e 's/^\\[fracture\\]/[fracture]\\nparticle_motion = \"sph\"/' ${CMAKE_SOURCE_DIR}/scenes/mock_holt_test5_axi.toml > ${_p}/t5.toml && $<TARGET_FILE:mesher> ${_p}/t5.toml -o ${_p}/t5_mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_p}/t5_mesh.h5 -o ${_p}/t5_run.h5 --threads 1 --force --quiet && $<TARGET_FILE:check_fracture_run> ${_p}/t5_run.h5 ${_d}/sph_axi_check.toml")
+  set_tests_properties(solver.Test5AxisymmetricWithSphParticles PROPERTIES LABELS "verification" TIMEOUT 120)
+endif()
