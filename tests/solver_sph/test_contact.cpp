@@ -25,13 +25,23 @@ struct Result {
   double vmag = 0;
 };
 
-Result strike(bool fixed) {
+// segment: the 2D form (nodes_per_face 2), an edge of the (x, y) plane from
+// (a, 0) to (-a, 0), outward normal +y (the tangent turned clockwise), struck
+// along -y; the face's figures are then along y (n = 1) instead of z.
+Result strike(bool fixed, bool segment = false) {
   const double a = 1e-3, r = 0.25e-3, m = 1e-3, v = 100.0, vx = 30.0, dt = 2e-8;
-  std::vector<double> X = {-a, -a, 0, a, -a, 0, a, a, 0, -a, a, 0};  // normal +z
-  std::vector<double> V(12, 0.0);
-  const std::vector<std::int64_t> faces = {0, 1, 2, 3};
-  std::vector<double> M(4, fixed ? 0.0 : m);  // 0: fixed
+  const int npf = segment ? 2 : 4, n = segment ? 1 : 2;  // nodes per face; the normal's axis
+  std::vector<double> X = segment ? std::vector<double>{a, 0, 0, -a, 0, 0}
+                                  : std::vector<double>{-a, -a, 0, a, -a, 0, a, a, 0, -a, a, 0};  // normal +z
+  std::vector<double> V(3 * npf, 0.0);
+  const std::vector<std::int64_t> faces = segment ? std::vector<std::int64_t>{0, 1} : std::vector<std::int64_t>{0, 1, 2, 3};
+  // 0: fixed; the free segment's nodes carry the face's 4 m (the same collision)
+  std::vector<double> M(npf, fixed ? 0.0 : 4.0 * m / npf);
   double x[3] = {0.2 * a, -0.1 * a, r + 3 * v * dt}, u[3] = {vx, 0, -v};
+  if (segment) {
+    x[1] = r + 3 * v * dt, x[2] = 0;
+    u[1] = -v, u[2] = 0;
+  }
   double mass = m, rad = r;
   const double P0[3] = {m * u[0], m * u[1], m * u[2]};
   double node_impulse[3] = {0, 0, 0};
@@ -40,24 +50,26 @@ Result strike(bool fixed) {
   Result res;
   bool touched = false;
   for (int s = 0; s < 2000; ++s) {
-    std::vector<double> fp(3, 0.0), fn(12, 0.0);
+    std::vector<double> fp(3, 0.0), fn(3 * npf, 0.0);
     ContactParticles cp{x, {&mass, 1}, {&rad, 1}};
     ContactFaces cf{faces, X, V, M};
+    cf.nodes_per_face = npf;
     particle_face_contact(prm, cp, cf, dt, st, fp, fn);
     touched = touched || st.contacts > 0;
     for (int c = 0; c < 3; ++c) {
       u[c] += fp[c] / m * dt;
-      for (int nd = 0; nd < 4; ++nd) {
+      for (int nd = 0; nd < npf; ++nd) {
         node_impulse[c] += fn[3 * nd + c] * dt;
         if (!fixed) V[3 * nd + c] += fn[3 * nd + c] / M[nd] * dt;
       }
     }
     for (int c = 0; c < 3; ++c) x[c] += u[c] * dt;
     if (!fixed)
-      for (int k = 0; k < 12; ++k) X[k] += V[k] * dt;
-    const double zc = 0.25 * (X[2] + X[5] + X[8] + X[11]);
-    res.min_d = std::min(res.min_d, x[2] - zc);
-    if (touched && st.contacts == 0 && u[2] > 0) break;
+      for (int k = 0; k < 3 * npf; ++k) X[k] += V[k] * dt;
+    double zc = 0;
+    for (int nd = 0; nd < npf; ++nd) zc += X[3 * nd + n] / npf;
+    res.min_d = std::min(res.min_d, x[n] - zc);
+    if (touched && st.contacts == 0 && u[n] > 0) break;
   }
   EXPECT_TRUE(touched);
   double dP = 0;
@@ -66,13 +78,13 @@ Result strike(bool fixed) {
     double e = m * u[c] - P0[c] + node_impulse[c];
     if (!fixed) {  // and the nodes' own momentum equals that impulse
       double pn = 0;
-      for (int nd = 0; nd < 4; ++nd) pn += M[nd] * V[3 * nd + c];
+      for (int nd = 0; nd < npf; ++nd) pn += M[nd] * V[3 * nd + c];
       EXPECT_NEAR(pn, node_impulse[c], 1e-12 * m * v);
     }
     dP = std::max(dP, std::abs(e));
   }
   res.momentum_error = dP / (m * v);
-  res.vz_after = u[2];
+  res.vz_after = u[n];
   res.vx_after = u[0];
   return res;
 }
@@ -96,6 +108,29 @@ TEST(SphContact, ParticleAndFreeFaceConserveMomentum) {
   EXPECT_LT(r.momentum_error, 1e-12);
   // equal masses (particle m, face 4 m): elastic 1D collision gives the particle
   // (m - 4m)/(m + 4m) v = -0.6 v, i.e. it rebounds at 60 m/s
+  EXPECT_NEAR(r.vz_after, 60.0, 2.0);
+}
+
+// The same in 2D, against a segment (sph_contact.h nodes_per_face = 2): the
+// centre stays outside, the rebound is elastic and frictionless, momentum is
+// exchanged to round-off, and a free segment of mass 4m sends the particle
+// back at (m - 4m)/(m + 4m) v.
+TEST(SphContact, ParticleBouncesOffAFixedSegment) {
+  const Result r = strike(true, true);
+  std::printf("fixed segment: min centre distance %.4g m (radius 2.5e-4), vy after %.5g, vx after %.5g, momentum error %.3g\n",
+              r.min_d, r.vz_after, r.vx_after, r.momentum_error);
+  EXPECT_GT(r.min_d, 0.5 * 0.25e-3);
+  EXPECT_NEAR(r.vz_after, 100.0, 2.0);
+  EXPECT_NEAR(r.vx_after, 30.0, 1e-9);
+  EXPECT_LT(r.momentum_error, 1e-12);
+}
+
+TEST(SphContact, ParticleAndFreeSegmentConserveMomentum) {
+  const Result r = strike(false, true);
+  std::printf("free segment: min centre distance %.4g m, vy after %.5g, momentum error %.3g\n", r.min_d, r.vz_after,
+              r.momentum_error);
+  EXPECT_GT(r.min_d, 0.5 * 0.25e-3);
+  EXPECT_LT(r.momentum_error, 1e-12);
   EXPECT_NEAR(r.vz_after, 60.0, 2.0);
 }
 
