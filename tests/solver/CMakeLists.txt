@@ -79,12 +79,15 @@ endif()
 # particle_motion = "sph": they reach their end, mass exact, energy error
 # below 2% (data/sph_ring_check.toml, data/sph_axi_check.toml).
 if(TARGET mesher AND TARGET solver)
-  set(_p ${CMAKE_CURRENT_BINARY_DIR}/sph_2d)
-  set(_d ${CMAKE_CURRENT_SOURCE_DIR}/data)
-  add_test(NAME solver.PlaneStrainRingWithSphParticles
-           COMMAND sh -c "mkdir -p ${_p} && sed 's/^\\[fracture\\]/[fracture]\\nparticle_motion = \"sph\"/' ${CMAKE_SOURCE_DIR}/scenes/plane_strain_ring.toml > ${_p}/ring.toml && $<TARGET_FILE:mesher> ${_p}/ring.toml -o ${_p}/ring_mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_p}/ring_mesh.h5 -o ${_p}/ring_run.h5 --threads 1 --force --quiet && $<TARGET_FILE:check_fracture_run> ${_p}/ring_run.h5 ${_d}/sph_ring_check.toml")
-  set_tests_properties(solver.PlaneStrainRingWithSphParticles PROPERTIES LABELS "verification" TIMEOUT 120)
-  add_test(NAME solver.Test5AxisymmetricWithSphParticles
-           COMMAND sh -c "mkdir -p ${_p} && sed -e 's/^size = \"2 mm\"/size = \"4 mm\"/' -e 's/^wall_elements = 10/wall_elements = 5/' -e 's/^\\[fracture\\]/[fracture]\\nparticle_motion = \"sph\"/' ${CMAKE_SOURCE_DIR}/scenes/mock_holt_test5_axi.toml > ${_p}/t5.toml && $<TARGET_FILE:mesher> ${_p}/t5.toml -o ${_p}/t5_mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_p}/t5_mesh.h5 -o ${_p}/t5_run.h5 --threads 1 --force --quiet && $<TARGET_FILE:check_fracture_run> ${_p}/t5_run.h5 ${_d}/sph_axi_check.toml")
-  set_tests_properties(solver.Test5AxisymmetricWithSphParticles PROPERTIES LABELS "verification" TIMEOUT 120)
+  # solver.NAME: SCENE with the sed edits EDITS and particle_motion = "sph",
+  # mesher -> solver (one thread) -> check_fracture_run against data/CHECK.
+  function(sph_2d_run name scene edits check)
+    set(_p ${CMAKE_CURRENT_BINARY_DIR}/sph_2d)
+    add_test(NAME solver.${name}
+             COMMAND sh -c "mkdir -p ${_p} && sed ${edits} -e 's/^\\[fracture\\]/[fracture]\\nparticle_motion = \"sph\"/' ${scene} > ${_p}/${name}.toml && $<TARGET_FILE:mesher> ${_p}/${name}.toml -o ${_p}/${name}_mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_p}/${name}_mesh.h5 -o ${_p}/${name}_run.h5 --threads 1 --force --quiet && $<TARGET_FILE:check_fracture_run> ${_p}/${name}_run.h5 ${CMAKE_CURRENT_SOURCE_DIR}/data/${check}")
+    set_tests_properties(solver.${name} PROPERTIES LABELS "verification" TIMEOUT 120)
+  endfunction()
+  sph_2d_run(PlaneStrainRingWithSphParticles ${CMAKE_SOURCE_DIR}/scenes/plane_strain_ring.toml "" sph_ring_check.toml)
+  sph_2d_run(Test5AxisymmetricWithSphParticles ${CMAKE_SOURCE_DIR}/scenes/mock_holt_test5_axi.toml
+             "-e 's/^size = \"2 mm\"/size = \"4 mm\"/' -e 's/^wall_elements = 10/wall_elements = 5/'" sph_axi_check.toml)
 endif()
