@@ -73,3 +73,21 @@ if(TARGET mesher AND TARGET solver AND TARGET fragfind)
            COMMAND sh -c "mkdir -p ${_r} && $<TARGET_FILE:mesher> ${_s} -o ${_r}/mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_r}/mesh.h5 -o ${_r}/run.h5 --force --quiet && $<TARGET_FILE:fragfind> ${_r}/run.h5 --scene ${_s} -o ${_r}/fragments.h5 --force --quiet && $<TARGET_FILE:check_ring_fragments> ${_r}/run.h5 ${_r}/fragments.h5 ${CMAKE_CURRENT_SOURCE_DIR}/data/ring_fragments.toml")
   set_tests_properties(solver.PlaneStrainRingFragmentsMatchGradyAndMott PROPERTIES LABELS "verification" TIMEOUT 300)
 endif()
+
+# 2D runs with fracture and SPH particles (issue #8; particle_phase.h): the
+# plane-strain ring and Test 5 axisymmetric at 4 mm, [fracture]
+# particle_motion = "sph": they reach their end, mass exact, energy error
+# below 2% (data/sph_ring_check.toml, data/sph_axi_check.toml).
+if(TARGET mesher AND TARGET solver)
+  # solver.NAME: SCENE with the sed edits EDITS and particle_motion = "sph",
+  # mesher -> solver (one thread) -> check_fracture_run against data/CHECK.
+  function(sph_2d_run name scene edits check)
+    set(_p ${CMAKE_CURRENT_BINARY_DIR}/sph_2d)
+    add_test(NAME solver.${name}
+             COMMAND sh -c "mkdir -p ${_p} && sed ${edits} -e 's/^\\[fracture\\]/[fracture]\\nparticle_motion = \"sph\"/' ${scene} > ${_p}/${name}.toml && $<TARGET_FILE:mesher> ${_p}/${name}.toml -o ${_p}/${name}_mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_p}/${name}_mesh.h5 -o ${_p}/${name}_run.h5 --threads 1 --force --quiet && $<TARGET_FILE:check_fracture_run> ${_p}/${name}_run.h5 ${CMAKE_CURRENT_SOURCE_DIR}/data/${check}")
+    set_tests_properties(solver.${name} PROPERTIES LABELS "verification" TIMEOUT 120)
+  endfunction()
+  sph_2d_run(PlaneStrainRingWithSphParticles ${CMAKE_SOURCE_DIR}/scenes/plane_strain_ring.toml "" sph_ring_check.toml)
+  sph_2d_run(Test5AxisymmetricWithSphParticles ${CMAKE_SOURCE_DIR}/scenes/mock_holt_test5_axi.toml
+             "-e 's/^size = \"2 mm\"/size = \"4 mm\"/' -e 's/^wall_elements = 10/wall_elements = 5/'" sph_axi_check.toml)
+endif()
