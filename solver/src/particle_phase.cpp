@@ -93,7 +93,7 @@ void update_contact_faces(const Elements& el, ParticleContact& c) {
 }
 
 std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, const Nodes& nodes, double dt,
-                             ParticleContact& c) {
+                             double motion_dt, ParticleContact& c) {
   const std::size_t n = p.n;
   c.radius.resize(n);
   c.particle_force.assign(3 * n, 0.0);
@@ -115,9 +115,11 @@ std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, con
   }
   const frag::sph::ContactParticles cp{std::span<const double>(p.position.data(), 3 * n),
                                        std::span<const double>(p.mass.data(), n), c.radius, c.time_scale,
-                                       c.gap_offset, c.last_gap, c.stiffness, c.side};
+                                       std::span<const double>(p.velocity.data(), 3 * n), c.gap_offset,
+                                       c.last_gap, c.stiffness, c.side};
   frag::sph::ContactFaces cf{c.face_nodes, nodes.x, nodes.v, nodes.mass};
   cf.changed = c.changed;
+  cf.motion_dt = motion_dt;
   cf.nodes_per_face = c.nodes_per_face;
   c.changed = false;
   frag::sph::particle_face_contact(c.prm, cp, cf, dt, c.state, c.particle_force, c.node_force);

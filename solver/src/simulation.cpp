@@ -569,8 +569,12 @@ void Simulation::step(double t_stop) {
 void Simulation::contact_forces(double dt) {
   if (contact_.across.empty() || particles_.n == 0) return;
   if (contact_.dirty) update_contact_faces(el_, contact_);
-  evaluate_contact(sph_params_.h_factor, particles_, nodes_, dt, contact_);
+  evaluate_contact(sph_params_.h_factor, particles_, nodes_, dt, dt_prev_, contact_);
   add_contact_reactions(contact_, nodes_);
+  // springs released by the contact (sph_contact.h ContactState::heat) heat their particle
+  const auto& heat = contact_.state.heat;
+  for (std::size_t i = 0; i < std::min(heat.size(), particles_.n); ++i)
+    if (heat[i] != 0.0) particles_.internal_energy[i] += heat[i] / particles_.mass[i];
 }
 
 void Simulation::fail_particle(std::int64_t i, double t) const {

@@ -28,7 +28,11 @@ struct Result {
 // segment: the 2D form (nodes_per_face 2), an edge of the (x, y) plane from
 // (a, 0) to (-a, 0), outward normal +y (the tangent turned clockwise), struck
 // along -y; the face's figures are then along y (n = 1) instead of z.
-Result strike(bool fixed, bool segment = false) {
+// changing: the face list is reported changed at every evaluation (as in a
+// run where elements convert somewhere every step), with the springs' state
+// and the motion since the last evaluation given (sph_contact.h); motion_dt
+// 0 re-bases every loaded spring, as before.
+Result strike(bool fixed, bool segment = false, bool changing = false, bool motion = true) {
   const double a = 1e-3, r = 0.25e-3, m = 1e-3, v = 100.0, vx = 30.0, dt = 2e-8;
   const int npf = segment ? 2 : 4, n = segment ? 1 : 2;  // nodes per face; the normal's axis
   std::vector<double> X = segment ? std::vector<double>{a, 0, 0, -a, 0, 0}
@@ -49,11 +53,21 @@ Result strike(bool fixed, bool segment = false) {
   ContactState st;
   Result res;
   bool touched = false;
+  double g0 = std::nan(""), last_gap = 0, k = 0, side = 1;
   for (int s = 0; s < 2000; ++s) {
     std::vector<double> fp(3, 0.0), fn(3 * npf, 0.0);
     ContactParticles cp{x, {&mass, 1}, {&rad, 1}};
+    if (changing) {
+      cp.velocity = u;
+      cp.gap_offset = {&g0, 1};
+      cp.last_gap = {&last_gap, 1};
+      cp.stiffness = {&k, 1};
+      cp.side = {&side, 1};
+    }
     ContactFaces cf{faces, X, V, M};
     cf.nodes_per_face = npf;
+    cf.changed = changing && s > 0;
+    cf.motion_dt = motion ? dt : 0.0;
     particle_face_contact(prm, cp, cf, dt, st, fp, fn);
     touched = touched || st.contacts > 0;
     for (int c = 0; c < 3; ++c) {
@@ -98,6 +112,22 @@ TEST(SphContact, ParticleBouncesOffAFixedFace) {
   EXPECT_NEAR(r.vz_after, 100.0, 2.0);     // elastic rebound
   EXPECT_NEAR(r.vx_after, 30.0, 1e-9);     // frictionless: the force along the normal, +z to round-off
   EXPECT_LT(r.momentum_error, 1e-12);
+}
+
+// Faces reported changed at every step (conversions elsewhere) while the
+// particle is in contact: the surface under it did not jump, so its spring
+// works on and the rebound stays elastic (normal speed restored within 2%).
+// Re-basing the spring at every change (motion_dt 0) froze its compression
+// at that of the step before: here the spring never loaded and the particle
+// went through the face (measured: vz -100 m/s after); in the default scene's
+// run to 135 us, loaded springs pushed at constant force and pumped in 23% of
+// the released energy.
+TEST(SphContact, SpringWorksOnWhileOtherFacesChange) {
+  const Result r = strike(true, false, true, true);
+  std::printf("faces changing every step: vz after %.5g\n", r.vz_after);
+  EXPECT_GT(r.min_d, 0.5 * 0.25e-3);
+  EXPECT_NEAR(r.vz_after, 100.0, 2.0);
+  EXPECT_NEAR(r.vx_after, 30.0, 1e-9);
 }
 
 TEST(SphContact, ParticleAndFreeFaceConserveMomentum) {

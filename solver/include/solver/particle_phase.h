@@ -123,9 +123,12 @@ void update_contact_faces(const Elements& el, ParticleContact& c);
 // Contact forces at the current positions (particles p, nodes) for a step dt:
 // c.particle_force and c.node_force (zeroed first); returns the particles in
 // contact. Nodes with zero mass are fixed for the contact (they carry no
-// active element, so no boundary face touches them).
+// active element, so no boundary face touches them). motion_dt: the step since
+// the last evaluation (positions moved with the velocities nodes.v and p's),
+// which tells the springs whose surface jumped at a conversion from those
+// whose surface only moved (sph_contact.h).
 std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, const Nodes& nodes, double dt,
-                             ParticleContact& c);
+                             double motion_dt, ParticleContact& c);
 
 // nodes.f += c.node_force.
 void add_contact_reactions(const ParticleContact& c, Nodes& nodes);

@@ -231,11 +231,25 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
   // 2. forces, reactions added in particle order (thread-count independent)
   st.contacts = 0;
   st.energy = 0;
+  st.heat.assign(static_cast<std::size_t>(np), 0.0);
   const bool forgive = !p.gap_offset.empty();
   const bool springs = forgive && !p.stiffness.empty() && !p.side.empty();
+  // Did the surface under particle i jump since the last evaluation (its gap
+  // changed by more than the motion of the particle and of face e's nodes allows)?
+  auto jumped = [&](std::int64_t i, std::int64_t e, double gap) {
+    if (!(f.motion_dt > 0) || p.velocity.empty()) return true;
+    const double* v = &p.velocity[3 * i];
+    double vmax = 0;
+    for (int a = 0; a < npf; ++a) {
+      const double* u = &f.node_velocity[3 * f.face_nodes[npf * e + a]];
+      vmax = std::max(vmax, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+    }
+    const double reach = 1.5 * (std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + vmax) * f.motion_dt;
+    return std::abs(gap - p.last_gap[i]) > reach + 1e-9 * p.radius[i];
+  };
   for (std::int64_t i = 0; i < np; ++i) {
     std::int64_t e = st.face[i];
-    double gap = 0;
+    double gap = 0, side_i = 1.0;
     if (e >= 0) {
       // the side of the surface: that of the closest triangle, or, while the
       // spring is loaded, the side it was loaded from (a centre pushed onto
@@ -243,6 +257,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       const double r = p.radius[i], raw = st.gap[i] + r, dist = std::abs(raw);
       const double side = springs && p.stiffness[i] > 0 ? p.side[i] : raw < 0 ? -1.0 : 1.0;
       gap = side * dist - r;
+      side_i = side;
       st.gap[i] = gap;
       for (int k = 0; k < 3; ++k) st.normal[3 * i + k] *= side;
       if (springs) {
@@ -259,10 +274,23 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       } else {
         if (std::isnan(g0)) {
           g0 = std::min(0.0, gap);  // entering: the penetration it comes with is forgiven
-        } else if (f.changed && !p.last_gap.empty()) {
+        } else if (f.changed && !p.last_gap.empty() && jumped(i, e, gap)) {
           g0 = std::min(0.0, gap - std::min(0.0, p.last_gap[i] - g0));  // new surface: the spring kept
         }
         g0 = std::min(0.0, std::max(g0, gap));
+        // A spring loaded from behind the surface (side -1: g = -dist - r
+        // <= -r) must relax by the time the centre reaches the surface, else
+        // it holds the particle in a double well about the surface whose cusp
+        // (the force turns over as the centre crosses) the leapfrog does not
+        // integrate: such a particle gained kilojoules. A re-based spring
+        // (new surface) can have g0 > -r; it is released to g0 = -r and the
+        // energy it loses becomes the particle's heat (ContactState::heat).
+        if (springs && side_i < 0 && g0 > -p.radius[i]) {
+          const double k_old = p.stiffness[i] > 0 ? p.stiffness[i] : 0.0;
+          const double c_old = std::min(0.0, gap - g0), c_new = std::min(0.0, gap + p.radius[i]);
+          st.heat[static_cast<std::size_t>(i)] = 0.5 * k_old * (c_old * c_old - c_new * c_new);
+          g0 = -p.radius[i];
+        }
       }
       if (!p.last_gap.empty()) p.last_gap[i] = gap;
       gap -= e < 0 ? 0.0 : g0;

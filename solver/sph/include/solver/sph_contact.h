@@ -79,6 +79,8 @@ struct ContactFaces {
   std::span<const double> node_velocity;     // 3 per node [m/s] (unused by the penalty force; kept for damping)
   std::span<const double> node_mass;         // per node [kg]; 0 = fixed (infinite mass)
   bool changed = false;  // the face list changed since the last evaluation (see particle_face_contact)
+  double motion_dt = 0;  // time since the last evaluation, over which positions moved with the velocities
+                         // given [s]; 0: every loaded spring is re-based when the faces changed
   int nodes_per_face = 4;  // 4: quadrilaterals (3D), 2: segments of the (x, y) plane (2D) [-]
 };
 
@@ -88,6 +90,8 @@ struct ContactParticles {
   std::span<const double> mass;      // [kg]
   std::span<const double> radius;    // contact radius [m]
   std::span<const double> time_scale = {};  // tau_i of the stiffness [s]; empty: the step dt
+  std::span<const double> velocity = {};    // 3 per particle [m/s]: with ContactFaces::motion_dt, tells a
+                                            // surface that jumped from one that moved (particle_face_contact)
   // State carried between evaluations (all empty: none; see particle_face_contact):
   std::span<double> gap_offset = {};  // penetration forgiven, g0 <= 0 (NaN: not in contact) [m]
   std::span<double> last_gap = {};    // the gap g of the last evaluation [m]
@@ -104,6 +108,9 @@ struct ContactState {
   std::vector<double> normal;        // unit vector from the closest point to the centre, 3 per particle [-]
   std::size_t contacts = 0;          // particles in contact [count]
   double energy = 0;                 // energy stored in the springs, sum 1/2 k (g - g0)^2 over the contacts [J]
+  std::vector<double> heat;          // spring energy released this evaluation, per particle, to be added to its
+                                     // internal energy by the caller (a re-based spring loaded from behind the
+                                     // surface, particle_face_contact) [J]
   std::vector<std::pair<std::int64_t, std::int64_t>> bins;  // (grid cell, face), sorted: the face grid [-]
 };
 
@@ -118,7 +125,16 @@ struct ContactState {
 // forgiven gap is one step's approach. When the faces changed (ContactFaces::
 // changed: elements converted, faces appeared or went), the surface under a
 // particle in contact may have jumped; the spring is kept: g0 is re-based so
-// that g - g0 is that of the last evaluation (last_gap given).
+// that g - g0 is that of the last evaluation (last_gap given). Only where it
+// jumped: with ContactParticles::velocity and ContactFaces::motion_dt given,
+// a gap that changed by no more than the motion allows (the distance to the
+// faces is 1-Lipschitz in the particle's and the nodes' positions, so
+// |g - g_last| <= (|v_i| + max |v_a|) motion_dt for a surface that only
+// moved; a margin of 1.5) is the same surface, and its spring works on. A
+// re-based spring is frozen for that evaluation: re-basing every spring at
+// every conversion somewhere in the mesh (every step, late in a run) held
+// their forces constant while the particles moved, and pumped energy in
+// (the default scene to 135 us gained 23% of the released energy so).
 //
 // Adds the contact forces to particle_force (3 per particle) and node_force
 // (3 per node), for a step dt [s] (the penalty stiffness depends on it).
