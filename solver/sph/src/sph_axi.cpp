@@ -94,15 +94,18 @@ void compute_velocity_gradient(const Params& prm, Particles& p, AxiWork& w) {
 }
 
 void update_density(const Params& prm, Particles& p, AxiWork& w, double dt) {
+  w.rho_kin.resize(p.n);
   {
     const LentDensity lend(p, w.eta);
-    frag::sph::update_density(prm, p, w.nl, dt);
+    frag::sph::update_density(prm, p, w.nl, dt, 0.0, w.rho_kin);  // rho_kin: eta before the floor
   }
   const Idx n = static_cast<Idx>(p.n);
 #pragma omp parallel for schedule(static)
   for (Idx i = 0; i < n; ++i) {
-    p.density[i] = w.eta[i] / (kTwoPi * p.position[3 * i]);
+    const double ring = kTwoPi * p.position[3 * i];
+    p.density[i] = w.eta[i] / ring;
     p.volume[i] = p.mass[i] / p.density[i];
+    w.rho_kin[i] /= ring;  // the density of the continuity equation (sph.h update_materials)
   }
 }
 
@@ -193,7 +196,7 @@ double interact(const Params& prm, Particles& p, AxiWork& w, double dt) {
   compute_velocity_gradient(prm, p, w);
   std::copy(p.density.begin(), p.density.begin() + static_cast<std::ptrdiff_t>(p.n), w.rho_old.begin());
   update_density(prm, p, w, dt);
-  update_materials(prm, p, dt, w.rho_old, w.vel_grad, w.de_visc);
+  update_materials(prm, p, dt, w.rho_old, w.vel_grad, w.de_visc, w.rho_kin);
   refresh_ghosts(prm, p);
   sync_meridional_density(prm, p, w);
   compute_pair_stresses(prm, p, w);
