@@ -157,14 +157,27 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       bhi[k] += rmax;
     }
   };
+  st.extent.resize(static_cast<std::size_t>(nf));
   for (std::int64_t e = 0; e < nf; ++e) {
     double blo[3], bhi[3];
     face_box(e, blo, bhi);
+    double ext = 0;
     for (int k = 0; k < 3; ++k) {
       lo[k] = e == 0 ? blo[k] : std::min(lo[k], blo[k]);
       hi[k] = e == 0 ? bhi[k] : std::max(hi[k], bhi[k]);
-      edge = std::max(edge, bhi[k] - blo[k]);
+      ext = std::max(ext, bhi[k] - blo[k]);
     }
+    st.extent[static_cast<std::size_t>(e)] = ext;
+  }
+  // Cells of the median grown face box: a face larger than that is binned in
+  // every cell its box overlaps, so each particle still finds every face
+  // within reach in its own cell. (Cells of the largest face, as before, put
+  // hundreds of faces in a cell once a few charge elements had stretched
+  // across the products: Test 2 in a sector spent 0.7 s a cycle here.)
+  if (nf > 0) {
+    const auto mid = st.extent.begin() + nf / 2;
+    std::nth_element(st.extent.begin(), mid, st.extent.end());
+    edge = *mid;
   }
   const double cell = edge > 0 ? edge : 1.0;
   std::int64_t nc[3];

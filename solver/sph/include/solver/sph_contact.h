@@ -52,7 +52,7 @@
 // Threads: each particle finds its face on its own (a parallel loop); the
 // nodal reactions are then added in particle order, so the result is the same
 // on any thread count. Face search: a uniform grid whose cells are as large
-// as the largest face box grown by the largest radius; each face is binned in
+// as the median face box grown by the largest radius; each face is binned in
 // the cells its grown box overlaps, each particle tests the faces of its own
 // cell (a bounding-box test, then the closest point).
 //
@@ -112,6 +112,7 @@ struct ContactState {
                                      // internal energy by the caller (a re-based spring loaded from behind the
                                      // surface, particle_face_contact) [J]
   std::vector<std::pair<std::int64_t, std::int64_t>> bins;  // (grid cell, face), sorted: the face grid [-]
+  std::vector<double> extent;        // scratch: largest side of each face's grown box [m]
 };
 
 // Initial penetration (gap_offset given): a particle that enters the reach of
