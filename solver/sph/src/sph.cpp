@@ -561,16 +561,13 @@ void compute_pair_stresses(const Params& prm, const Particles& p, Work& w) {
     es.computeDirect(S);
     const Eigen::Vector3d lam = es.eigenvalues();
     if (lam.maxCoeff() <= 0.0) continue;
-    Eigen::Vector3d r;
-    for (int a = 0; a < 3; ++a) r[a] = lam[a] > 0.0 ? -eps * lam[a] * ir2 : 0.0;
-    const Eigen::Matrix3d Q = es.eigenvectors();
-    const Eigen::Matrix3d Rm = Q * r.asDiagonal() * Q.transpose();
-    R[0] = Rm(0, 0);
-    R[1] = Rm(1, 1);
-    R[2] = Rm(2, 2);
-    R[3] = Rm(0, 1);
-    R[4] = Rm(1, 2);
-    R[5] = Rm(2, 0);
+    // R = Q diag(r) Q^T, Q the principal directions (tensor6.h transform6)
+    for (int a = 0; a < 3; ++a) R[a] = lam[a] > 0.0 ? -eps * lam[a] * ir2 : 0.0;
+    const Eigen::Matrix3d& V = es.eigenvectors();
+    double Q[3][3];
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) Q[i][j] = V(i, j);
+    frag::mat::transform6(Q, R);
   }
 }
 
