@@ -161,9 +161,7 @@ int bench_models(const std::vector<std::string>& paths, double window) {
     while (sim.time() < end) {
       sim.step(end);
       hist.record(sim);
-      std::size_t active = 0;
-      for (auto st : sim.elements().status) active += st == 0;
-      element_cycles += static_cast<double>(active);
+      element_cycles += static_cast<double>(sim.elements().size() - sim.conversions());  // one particle per conversion
     }
     const double wall = omp_get_wtime() - w0;
     const auto cols = hist.columns();

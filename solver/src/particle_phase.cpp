@@ -97,7 +97,11 @@ std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, con
   const std::size_t n = p.n;
   c.radius.resize(n);
   c.particle_force.assign(3 * n, 0.0);
-  std::fill(c.node_force.begin(), c.node_force.end(), 0.0);
+  {  // node-sized: parallel, as the cycle's other node loops
+    const auto m = static_cast<std::int64_t>(c.node_force.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t k = 0; k < m; ++k) c.node_force[static_cast<std::size_t>(k)] = 0.0;
+  }
   if (n == 0 || c.face_nodes.empty()) {
     c.state.energy = 0;
     return c.state.contacts = 0;
@@ -127,8 +131,10 @@ std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, con
     // Axisymmetric: the reactions on the rings into the area-weighted measure
     // of the nodal forces (a = f / amass): f = R amass / mass, so that the
     // ring momentum mass dv = R dt of each node is the reaction's impulse.
-    const std::size_t nn = nodes.size();
-    for (std::size_t i = 0; i < nn; ++i) {
+    const auto nn = static_cast<std::int64_t>(nodes.size());
+#pragma omp parallel for schedule(static)
+    for (std::int64_t j = 0; j < nn; ++j) {
+      const auto i = static_cast<std::size_t>(j);
       const double s = nodes.mass[i] > 0 ? nodes.amass[i] / nodes.mass[i] : 0.0;
       for (int k = 0; k < 3; ++k) c.node_force[3 * i + k] *= s;
     }
@@ -138,8 +144,9 @@ std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, con
 
 void add_contact_reactions(const ParticleContact& c, Nodes& nodes) {
   if (c.state.contacts == 0) return;
-  const std::size_t m = nodes.f.size();
-  for (std::size_t k = 0; k < m; ++k) nodes.f[k] += c.node_force[k];
+  const auto m = static_cast<std::int64_t>(nodes.f.size());
+#pragma omp parallel for schedule(static)
+  for (std::int64_t k = 0; k < m; ++k) nodes.f[static_cast<std::size_t>(k)] += c.node_force[static_cast<std::size_t>(k)];
 }
 
 double particle_accelerations(ElementKind kind, const frag::sph::Params& prm, frag::sph::Particles& p,

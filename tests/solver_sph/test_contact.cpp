@@ -2,7 +2,10 @@
 // a quadrilateral face obliquely. Facts: the particle never passes through the
 // face (its centre stays on the outer side, penetration of its radius well
 // below the radius); the contact is frictionless and elastic (tangential
-// velocity kept exactly, normal speed restored within 2%); particle and mesh
+// velocity kept exactly, normal speed restored to second order in the step:
+// within 1 m/s of 100 against a fixed face or segment (measured 100.49),
+// 1.5 m/s of the 60 m/s a free face of 4 m sends it back at (58.6, 59.2));
+// particle and mesh
 // exchange equal and opposite impulses (momentum to round-off), for a fixed
 // face and for a free face whose nodes move.
 #include <omp.h>
@@ -109,14 +112,14 @@ TEST(SphContact, ParticleBouncesOffAFixedFace) {
   std::printf("fixed face: min centre distance %.4g m (radius 2.5e-4), vz after %.5g, vx after %.5g, momentum error %.3g\n",
               r.min_d, r.vz_after, r.vx_after, r.momentum_error);
   EXPECT_GT(r.min_d, 0.5 * 0.25e-3);       // less than half the radius pressed in
-  EXPECT_NEAR(r.vz_after, 100.0, 2.0);     // elastic rebound
+  EXPECT_NEAR(r.vz_after, 100.0, 1.0);     // elastic rebound
   EXPECT_NEAR(r.vx_after, 30.0, 1e-9);     // frictionless: the force along the normal, +z to round-off
   EXPECT_LT(r.momentum_error, 1e-12);
 }
 
 // Faces reported changed at every step (conversions elsewhere) while the
 // particle is in contact: the surface under it did not jump, so its spring
-// works on and the rebound stays elastic (normal speed restored within 2%).
+// works on and the rebound stays elastic (normal speed within 1 m/s of 100).
 // Re-basing the spring at every change (motion_dt 0) froze its compression
 // at that of the step before: here the spring never loaded and the particle
 // went through the face (measured: vz -100 m/s after); in the default scene's
@@ -126,7 +129,7 @@ TEST(SphContact, SpringWorksOnWhileOtherFacesChange) {
   const Result r = strike(true, false, true, true);
   std::printf("faces changing every step: vz after %.5g\n", r.vz_after);
   EXPECT_GT(r.min_d, 0.5 * 0.25e-3);
-  EXPECT_NEAR(r.vz_after, 100.0, 2.0);
+  EXPECT_NEAR(r.vz_after, 100.0, 1.0);
   EXPECT_NEAR(r.vx_after, 30.0, 1e-9);
 }
 
@@ -138,7 +141,7 @@ TEST(SphContact, ParticleAndFreeFaceConserveMomentum) {
   EXPECT_LT(r.momentum_error, 1e-12);
   // equal masses (particle m, face 4 m): elastic 1D collision gives the particle
   // (m - 4m)/(m + 4m) v = -0.6 v, i.e. it rebounds at 60 m/s
-  EXPECT_NEAR(r.vz_after, 60.0, 2.0);
+  EXPECT_NEAR(r.vz_after, 60.0, 1.5);
 }
 
 // The same in 2D, against a segment (sph_contact.h nodes_per_face = 2): the
@@ -150,7 +153,7 @@ TEST(SphContact, ParticleBouncesOffAFixedSegment) {
   std::printf("fixed segment: min centre distance %.4g m (radius 2.5e-4), vy after %.5g, vx after %.5g, momentum error %.3g\n",
               r.min_d, r.vz_after, r.vx_after, r.momentum_error);
   EXPECT_GT(r.min_d, 0.5 * 0.25e-3);
-  EXPECT_NEAR(r.vz_after, 100.0, 2.0);
+  EXPECT_NEAR(r.vz_after, 100.0, 1.0);
   EXPECT_NEAR(r.vx_after, 30.0, 1e-9);
   EXPECT_LT(r.momentum_error, 1e-12);
 }
@@ -161,7 +164,7 @@ TEST(SphContact, ParticleAndFreeSegmentConserveMomentum) {
               r.momentum_error);
   EXPECT_GT(r.min_d, 0.5 * 0.25e-3);
   EXPECT_LT(r.momentum_error, 1e-12);
-  EXPECT_NEAR(r.vz_after, 60.0, 2.0);
+  EXPECT_NEAR(r.vz_after, 60.0, 1.5);
 }
 
 // The face grid finds, for every particle, the same face as testing every

@@ -108,7 +108,6 @@ struct ParticleContact {
   std::vector<double> particle_force;    // 3 per particle [N]
   std::vector<double> node_force;        // reactions, 3 per node, in the nodal forces' measure (axisymmetric:
                                          // area-weighted, see above) [N]
-  std::size_t faces() const { return face_nodes.size() / static_cast<std::size_t>(nodes_per_face); }
 };
 
 // Face adjacency of the hexahedra (faces) or quadrilaterals (edges) and the

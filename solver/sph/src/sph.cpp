@@ -10,6 +10,7 @@
 #include <omp.h>
 #endif
 
+#include "frag/error.h"
 #include "solver/sph_kernel.h"
 #include "solver/tensor6.h"
 #include "solver/viscosity.h"
@@ -20,8 +21,9 @@ namespace {
 
 using Idx = std::int64_t;
 
-// Passes of make_ghosts over the planes (a sector of 360/m degrees closes in
-// at most m passes; 8 covers sectors down to 45 degrees with room).
+// Passes of make_ghosts over the planes: a sector of 180/m degrees closes in
+// about m passes (45 degrees: 4); 16 is room to spare, and a set still
+// growing after them is an error (planes whose reflections do not close).
 constexpr int kMaxGhostPasses = 16;
 
 double max_h(const Particles& p, std::size_t count) {
@@ -252,8 +254,11 @@ void make_ghosts(const Params& prm, Particles& p) {
       scanned[k] = tot;
       added = added || p.n_ghost > old;
     }
-    if (!added) break;
+    if (!added) return;
   }
+  throw frag::Error(frag::ExitCode::internal,
+                    "sph: the ghost images of the symmetry planes do not close in " + std::to_string(kMaxGhostPasses) +
+                        " passes (planes at an angle that is not 180/m degrees?)");
 }
 
 void refresh_ghosts(const Params& prm, Particles& p) {
@@ -497,8 +502,7 @@ void update_materials(const Params& prm, Particles& p, double dt, std::span<cons
     // floored pressure as its forces (else the work of the tension it does not
     // exert would be stored as internal energy).
     frag::mat::EosParams eos_failed;
-    const bool failed = failed_before;
-    if (failed) {
+    if (failed_before) {
       eos_failed = M.eos;
       eos_failed.p_min = std::max(eos_failed.p_min, 0.0);
     }
@@ -508,7 +512,7 @@ void update_materials(const Params& prm, Particles& p, double dt, std::span<cons
     // floored: a floored particle whose energy did not fall as it expanded
     // would do work for nothing (the default scene's products gained 4% so).
     const double rho_work = rho_kin.empty() ? rho : rho_kin[i];
-    const auto es = frag::mat::update_energy_point(failed ? eos_failed : M.eos, e_n, p.pressure[i], rho_old[i],
+    const auto es = frag::mat::update_energy_point(failed_before ? eos_failed : M.eos, e_n, p.pressure[i], rho_old[i],
                                                    rho_work, 0.0, dev_work, hist.burn_fraction[i], rho);
     p.internal_energy[i] = es.e - unrel;
     p.pressure[i] = es.p;

@@ -112,7 +112,7 @@ struct ContactState {
                                      // internal energy by the caller (a re-based spring loaded from behind the
                                      // surface, particle_face_contact) [J]
   std::vector<std::pair<std::int64_t, std::int64_t>> bins;  // (grid cell, face), sorted: the face grid [-]
-  std::vector<double> extent;        // scratch: largest side of each face's grown box [m]
+  std::vector<double> extent;        // scratch: the largest sides of the faces' grown boxes, unordered after use [m]
 };
 
 // Initial penetration (gap_offset given): a particle that enters the reach of
