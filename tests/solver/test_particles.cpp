@@ -249,6 +249,7 @@ struct RodRun {
   frag::ExitCode code = frag::ExitCode::ok;
   std::string message;
   double time = 0, energy_error = 0, worst_error = 0;
+  double mass_error = 0;      // |active elements + particles - initial mass| / initial mass
   std::size_t particles = 0;
   bool finite = true;         // every node, element and particle value finite
 };
@@ -281,6 +282,8 @@ RodRun strike_rod(bool conversion) {
   const std::unique_ptr<Simulation> run = rod_simulation(conversion);
   Simulation& sim = *run;
   RodRun r;
+  double m0 = 0;
+  for (double m : sim.elements().mass) m0 += m;
   try {
     while (sim.time() < t_end) {
       sim.step(t_end);
@@ -300,8 +303,11 @@ RodRun strike_rod(bool conversion) {
   for (double x : sim.state().s) r.finite = r.finite && std::isfinite(x);
   for (double x : sim.particles().position) r.finite = r.finite && std::isfinite(x);
   for (double x : sim.particles().pressure) r.finite = r.finite && std::isfinite(x);
-  std::printf("rod, conversion %s: reached %.3f us, %zu particles, energy error %.2e (largest after 0.5 us %.2e)%s%s\n",
-              conversion ? "on " : "off", r.time * 1e6, r.particles, r.energy_error, r.worst_error,
+  double m1 = frag::sph::totals(sim.particles()).mass;
+  for (std::size_t e = 0; e < sim.elements().size(); ++e) m1 += sim.elements().status[e] ? 0.0 : sim.elements().mass[e];
+  r.mass_error = std::abs(m1 - m0) / m0;
+  std::printf("rod, conversion %s: reached %.3f us, %zu particles, mass error %.2e, energy error %.2e (largest after 0.5 us %.2e)%s%s\n",
+              conversion ? "on " : "off", r.time * 1e6, r.particles, r.mass_error, r.energy_error, r.worst_error,
               r.failed ? ", stopped: " : "", r.message.c_str());
   return r;
 }
@@ -321,8 +327,14 @@ TEST(ParticleStability, StruckRodStopsCleanlyWithoutConversion) {
 }
 
 // With conversion the tangling elements become particles and the run reaches
-// its end with a finite state.
-TEST(ParticleStability, StruckRodFinishesWithConversion) {
+// its end with a finite state; mass is conserved exactly (elements and
+// particles, 1e-12) and the energy error stays below the 2%
+// (data/particle_stability.toml). Measured 1.3% at 6 us (1.1% before the contact re-basing fix) (largest after 0.5 us;
+// the mesh alone keeps 0.06% to 1.1 us). It was 4.3% while the SPH particles
+// that had failed took the work of an elastic trial stress each step that
+// their forces never exerted (+9.6 J of 559 J) and the artificial stress's
+// work was not in the particles' energy (solver/sph/README.md).
+TEST(ParticleStability, StruckRodFinishesWithConversionBelowTwoPercent) {
   const OneThread one;
   const auto d = solver_test::load_data("particle_stability.toml");
   const RodRun r = strike_rod(true);
@@ -330,18 +342,7 @@ TEST(ParticleStability, StruckRodFinishesWithConversion) {
   EXPECT_DOUBLE_EQ(r.time, solver_test::num(d, "rod.end_time"));
   EXPECT_GT(r.particles, 0u);
   EXPECT_TRUE(r.finite);
-}
-
-// The bound: with conversion the energy error stays below 2%
-// (data/particle_stability.toml). Measured 1.1% at 6 us (largest after 0.5 us;
-// the mesh alone keeps 0.06% to 1.1 us). It was 4.3% while the SPH particles
-// that had failed took the work of an elastic trial stress each step that
-// their forces never exerted (+9.6 J of 559 J) and the artificial stress's
-// work was not in the particles' energy (solver/sph/README.md).
-TEST(ParticleStability, StruckRodEnergyErrorBelowTwoPercent) {
-  const OneThread one;
-  const auto d = solver_test::load_data("particle_stability.toml");
-  const RodRun r = strike_rod(true);
+  EXPECT_LT(r.mass_error, 1e-12);
   EXPECT_LT(r.worst_error, solver_test::num(d, "rod.max_energy_error"));
 }
 
