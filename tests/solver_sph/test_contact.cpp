@@ -144,6 +144,65 @@ TEST(SphContact, ParticleAndFreeFaceConserveMomentum) {
   EXPECT_NEAR(r.vz_after, 60.0, 1.5);
 }
 
+// A particle driven through the surface from behind (its spring loaded from
+// the inside of a slab between a top face at z = 0 and a tilted bottom face,
+// r = 0.25 mm, 3 km/s inwards): once its centre is more than r behind the
+// surface the search no longer sees every face (here the top face drops out
+// of the box test and the bottom one, 1.4 r to 2 r away, is found instead),
+// so the particle must be out of contact there, its loaded spring released
+// into heat. Before, the distance jumped to the bottom face's with the
+// spring's rest length kept, and the spring took 1.8 times the particle's
+// kinetic energy in one step (Test 2 in a sector: 3 kJ). Facts: KE + spring
+// energy + heat keeps its initial value to 2% over the whole passage, and no
+// force acts once the centre is deeper than r.
+TEST(SphContact, ParticleThroughTheSurfaceLetsGoOfItsSpring) {
+  const double a = 1e-3, r = 0.25e-3, m = 1e-3, v = 3000.0, dt = 5e-9, tau = 10 * dt;  // tau: as h / c in the solver
+  // top face (outward +z) and bottom face z = -4r + x (outward down: reversed order)
+  const std::vector<double> X = {-a, -a, 0, a, -a, 0, a, a, 0, -a, a, 0,
+                                 -a, -a, -4 * r - a, -a, a, -4 * r - a, a, a, -4 * r + a, a, -a, -4 * r + a};
+  const std::vector<double> V(X.size(), 0.0), M(X.size() / 3, 0.0);
+  const std::vector<std::int64_t> faces = {0, 1, 2, 3, 4, 5, 6, 7};
+  double x[3] = {0, 0, -0.5 * r}, u[3] = {0, 0, -v}, mass = m, rad = r, time_scale = tau;
+  double g0 = std::nan(""), last_gap = 0, k = 0, side = 1, heat = 0;
+  ContactParams prm;
+  ContactState st;
+  const double e0 = 0.5 * m * v * v;
+  double worst = 0, released_at = 0;
+  bool loaded = false, released = false;
+  for (int s = 0; s < 400; ++s) {
+    std::vector<double> fp(3, 0.0), fn(X.size(), 0.0);
+    ContactParticles cp{x, {&mass, 1}, {&rad, 1}, {&time_scale, 1}};
+    cp.velocity = u;
+    cp.gap_offset = {&g0, 1};
+    cp.last_gap = {&last_gap, 1};
+    cp.stiffness = {&k, 1};
+    cp.side = {&side, 1};
+    ContactFaces cf{faces, X, V, M};
+    cf.motion_dt = dt;
+    particle_face_contact(prm, cp, cf, dt, st, fp, fn);
+    heat += st.heat[0];
+    loaded = loaded || st.energy > 0;
+    if (loaded && st.contacts == 0 && !released) released = true, released_at = -x[2];
+    if (-x[2] > r * (1 + 1e-9)) {  // deeper than r behind the top face, nearer it than the bottom one
+      EXPECT_EQ(st.contacts, 0u) << "step " << s << ", depth " << -x[2] / r << " r";
+      EXPECT_EQ(fp[2], 0.0);
+    }
+    // energy at t^n: the kinetic energy at the mid-steps around it
+    const double u_prev = u[2];
+    for (int c = 0; c < 3; ++c) u[c] += fp[c] / m * dt;
+    const double ke = 0.25 * m * (u_prev * u_prev + u[2] * u[2]);
+    if (s > 0) worst = std::max(worst, std::abs(ke + st.energy + heat - e0) / e0);
+    for (int c = 0; c < 3; ++c) x[c] += u[c] * dt;
+    if (x[2] < -3 * r) break;
+  }
+  std::printf("through the surface: released at depth %.3g r, heat %.3g of KE0 %.3g J, worst energy change %.3g, vz after %.5g\n",
+              released_at / r, heat, e0, worst, u[2]);
+  EXPECT_TRUE(loaded);
+  EXPECT_TRUE(released);
+  EXPECT_GT(heat, 0.0);
+  EXPECT_LT(worst, 0.02);
+}
+
 // The same in 2D, against a segment (sph_contact.h nodes_per_face = 2): the
 // centre stays outside, the rebound is elastic and frictionless, momentum is
 // exchanged to round-off, and a free segment of mass 4m sends the particle

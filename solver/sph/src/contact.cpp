@@ -263,6 +263,8 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
   for (std::int64_t i = 0; i < np; ++i) {
     std::int64_t e = st.face[i];
     double gap = 0, side_i = 1.0;
+    bool through = false;  // the centre is more than r behind the surface (below)
+    bool lost = e < 0;     // no surface within reach, or through it
     if (e >= 0) {
       // the side of the surface: that of the closest triangle, or, while the
       // spring is loaded, the side it was loaded from (a centre pushed onto
@@ -278,11 +280,29 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
         if (p.side[i] != side) p.gap_offset[i] = std::numeric_limits<double>::quiet_NaN();
         p.side[i] = side;
       }
-      if (!(gap < 0.0)) e = st.face[i] = -1;
+      // Out of contact: in front of the surface, or more than r behind it. The
+      // search finds every face within r of the centre (binned with rmax, box
+      // test with r) but not all the farther ones, so beyond r the closest
+      // face found can change from one step to the next with the distance
+      // jumping by millimetres (Test 2 in a sector: a spring took 3 kJ in one
+      // step so). A centre that deep has passed through the surface.
+      through = gap < 0.0 && dist > r;
+      lost = through;
+      if (!(gap < 0.0) || lost) e = st.face[i] = -1;
     }
     if (forgive) {
       double& g0 = p.gap_offset[i];
       if (e < 0) {
+        // A spring still loaded at the last evaluation whose surface is lost
+        // lets go at once: the energy it holds heats the particle. It is
+        // taken where the centre crossed the depth r (g = -2r) when it passed
+        // through, else (its face gone) at the last evaluation's gap. (One
+        // that leaves in front of the surface has relaxed on the way: g0 >= g.)
+        if (lost && springs && p.stiffness[i] > 0 && !std::isnan(g0) && !p.last_gap.empty()) {
+          const double at = through ? -2.0 * p.radius[i] : p.last_gap[i];
+          const double c = std::min(0.0, at - g0);
+          st.heat[static_cast<std::size_t>(i)] = 0.5 * p.stiffness[i] * c * c;
+        }
         g0 = std::numeric_limits<double>::quiet_NaN();
       } else {
         if (std::isnan(g0)) {
