@@ -26,7 +26,13 @@
 // 5.1.5; ties: the lower face index), negative when the centre is behind
 // that triangle (its normal (x_a - c) x (x_a+1 - c) points out of the mesh:
 // the face's nodes are ordered so that (x2 - x0) x (x3 - x1) does). In
-// contact while g < 0. The energy of the contact,
+// contact while g < 0 and the centre is no more than r behind the surface
+// (s >= -r): the search finds every face within r of the centre, not all the
+// farther ones, so the distance it gives beyond r can jump from one step to
+// the next. A centre deeper than that has passed through; a spring still
+// loaded then lets go, and the energy it held at the depth r (or, when its
+// face went away, at the last evaluation) heats the particle
+// (ContactState::heat). The energy of the contact,
 //   Phi_i = 1/2 k (g - g0)^2  for g < g0 <= 0,
 // is then a continuous function of the particle's and the nodes' positions:
 // the distance to a union of triangles is continuous across their edges
@@ -110,7 +116,7 @@ struct ContactState {
   double energy = 0;                 // energy stored in the springs, sum 1/2 k (g - g0)^2 over the contacts [J]
   std::vector<double> heat;          // spring energy released this evaluation, per particle, to be added to its
                                      // internal energy by the caller (a re-based spring loaded from behind the
-                                     // surface, particle_face_contact) [J]
+                                     // surface, a loaded spring whose surface was lost; particle_face_contact) [J]
   std::vector<std::pair<std::int64_t, std::int64_t>> bins;  // (grid cell, face), sorted: the face grid [-]
   std::vector<double> extent;        // scratch: the largest sides of the faces' grown boxes, unordered after use [m]
 };
