@@ -45,7 +45,7 @@ $(T5C)/scene.toml: ../scenes/mock_holt_test5.toml fracture_scene.py fracture.mk
 # initiation) to T2_END; the same run without the Weibull factors beside it (the paper's
 # Fig. 2), both drawn at T2_EARLY (cracks forming) and at the end. `make -j2` runs the two
 # solver runs side by side.
-T2_END ?= 300
+T2_END ?= 400
 T2_TIMES ?= $(shell seq 40 10 $(T2_END))
 T2_EARLY ?= 60
 T2W := work/test2-weibull$(FRAC_SUFFIX)
