@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <span>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -21,6 +22,19 @@
 using namespace frag::sph;
 
 namespace {
+// One particle's spring state carried between evaluations (sph_contact.h
+// ContactParticles), given to the contact with the particle's velocity u.
+struct Spring {
+  double g0 = std::nan(""), last_gap = 0, k = 0, side = 1;
+  void attach(ContactParticles& cp, std::span<const double> u) {
+    cp.velocity = u;
+    cp.gap_offset = {&g0, 1};
+    cp.last_gap = {&last_gap, 1};
+    cp.stiffness = {&k, 1};
+    cp.side = {&side, 1};
+  }
+};
+
 struct Result {
   double min_d = 1e30;    // smallest signed distance of the centre from the face plane [m]
   double vz_after = 0, vx_after = 0;
@@ -56,17 +70,11 @@ Result strike(bool fixed, bool segment = false, bool changing = false, bool moti
   ContactState st;
   Result res;
   bool touched = false;
-  double g0 = std::nan(""), last_gap = 0, k = 0, side = 1;
+  Spring spring;
   for (int s = 0; s < 2000; ++s) {
     std::vector<double> fp(3, 0.0), fn(3 * npf, 0.0);
     ContactParticles cp{x, {&mass, 1}, {&rad, 1}};
-    if (changing) {
-      cp.velocity = u;
-      cp.gap_offset = {&g0, 1};
-      cp.last_gap = {&last_gap, 1};
-      cp.stiffness = {&k, 1};
-      cp.side = {&side, 1};
-    }
+    if (changing) spring.attach(cp, u);
     ContactFaces cf{faces, X, V, M};
     cf.nodes_per_face = npf;
     cf.changed = changing && s > 0;
@@ -163,7 +171,8 @@ TEST(SphContact, ParticleThroughTheSurfaceLetsGoOfItsSpring) {
   const std::vector<double> V(X.size(), 0.0), M(X.size() / 3, 0.0);
   const std::vector<std::int64_t> faces = {0, 1, 2, 3, 4, 5, 6, 7};
   double x[3] = {0, 0, -0.5 * r}, u[3] = {0, 0, -v}, mass = m, rad = r, time_scale = tau;
-  double g0 = std::nan(""), last_gap = 0, k = 0, side = 1, heat = 0;
+  Spring spring;
+  double heat = 0;
   ContactParams prm;
   ContactState st;
   const double e0 = 0.5 * m * v * v;
@@ -172,11 +181,7 @@ TEST(SphContact, ParticleThroughTheSurfaceLetsGoOfItsSpring) {
   for (int s = 0; s < 400; ++s) {
     std::vector<double> fp(3, 0.0), fn(X.size(), 0.0);
     ContactParticles cp{x, {&mass, 1}, {&rad, 1}, {&time_scale, 1}};
-    cp.velocity = u;
-    cp.gap_offset = {&g0, 1};
-    cp.last_gap = {&last_gap, 1};
-    cp.stiffness = {&k, 1};
-    cp.side = {&side, 1};
+    spring.attach(cp, u);
     ContactFaces cf{faces, X, V, M};
     cf.motion_dt = dt;
     particle_face_contact(prm, cp, cf, dt, st, fp, fn);
