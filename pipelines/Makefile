@@ -218,7 +218,8 @@ $(foreach n,$(T5_SEEDS),$(eval $(call pareto_scene,$(PARETO)/t5-$(T5_SEED_DOMAIN
 # T2_EDITS: more edits of the Test 2 scenes (e.g. 'subgrid.power_law_exponent=1.6' for runs
 # too coarse to fit the children's power law).
 T2_EDITS ?=
-$(foreach s,$(T2_SIZES),$(eval $(call pareto_scene,$(PARETO)/t2-sector90-$(s),../scenes/mock_holt_test2.toml,$(DOMAIN_EDITS_sector90) $(T2_EDITS),$(s))))
+# The speed-accuracy runs of Test 2 stop at 100 us, as recorded (the scene runs on to 400 us).
+$(foreach s,$(T2_SIZES),$(eval $(call pareto_scene,$(PARETO)/t2-sector90-$(s),../scenes/mock_holt_test2.toml,$(DOMAIN_EDITS_sector90) 'solver.end_time="100 us"' $(T2_EDITS),$(s))))
 
 # A Test 5 run the solver stops (numerical failure) is a row of the chart marked failed.
 $(PARETO)/t5-%/run.h5: $(PARETO)/t5-%/scene.toml FORCE

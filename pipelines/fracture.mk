@@ -54,7 +54,7 @@ T2_OUT := $(FRAC_DOC)/test2$(subst -,_,$(FRAC_SUFFIX))
 frac_comma := ,
 frac_empty :=
 frac_space := $(frac_empty) $(frac_empty)
-T2_EDITS = $(FRAC_DOMAIN) $(FRAC_FIELDS) 'solver.end_time="$(T2_END) us"' \
+T2SEP_EDITS = $(FRAC_DOMAIN) $(FRAC_FIELDS) 'solver.end_time="$(T2_END) us"' \
   'solver.output_times=[$(subst _, ,$(subst $(frac_space),$(frac_comma),$(foreach t,$(T2_TIMES),"$(t)_us")))]'
 .PHONY: frac-run-test2-weibull frac-run-test2-noweibull
 frac-run-test2-weibull: $(T2W)/scene.toml
@@ -70,10 +70,10 @@ validate-test2-separation: frac-run-test2-weibull frac-run-test2-noweibull
 	  "no Weibull factors" $(T2N)/run.h5 $(T2N)/fragments_times.h5
 $(T2W)/scene.toml: ../scenes/mock_holt_test2.toml fracture_scene.py fracture.mk
 	mkdir -p $(@D)
-	$(PY) fracture_scene.py $< $(T2_EDITS) > $@.tmp && mv $@.tmp $@
+	$(PY) fracture_scene.py $< $(T2SEP_EDITS) > $@.tmp && mv $@.tmp $@
 $(T2N)/scene.toml: ../scenes/mock_holt_test2.toml fracture_scene.py fracture.mk
 	mkdir -p $(@D)
-	$(PY) fracture_scene.py $< $(T2_EDITS) 'fracture.weibull=false' > $@.tmp && mv $@.tmp $@
+	$(PY) fracture_scene.py $< $(T2SEP_EDITS) 'fracture.weibull=false' > $@.tmp && mv $@.tmp $@
 # fragfind's summary (every time) goes to fragments_times.txt beside.
 work/test2-%/fragments_times.h5: work/test2-%/run.h5 $(FRAGFIND)
 	$(FRAGFIND) $< --no-hulls $(foreach t,$(T2_TIMES),--time "$(t) us") -o $@ --force --quiet \
