@@ -156,13 +156,14 @@ TEST(SphContact, ParticleAndFreeFaceConserveMomentum) {
 // the inside of a slab between a top face at z = 0 and a tilted bottom face,
 // r = 0.25 mm, 3 km/s inwards): once its centre is more than r behind the
 // surface the search no longer sees every face (here the top face drops out
-// of the box test and the bottom one, 1.4 r to 2 r away, is found instead),
+// of the box test and the bottom one, 1.8 r to 2.1 r away, is found instead),
 // so the particle must be out of contact there, its loaded spring released
 // into heat. Before, the distance jumped to the bottom face's with the
-// spring's rest length kept, and the spring took 1.8 times the particle's
-// kinetic energy in one step (Test 2 in a sector: 3 kJ). Facts: KE + spring
-// energy + heat keeps its initial value to 2% over the whole passage, and no
-// force acts once the centre is deeper than r.
+// spring's rest length kept: KE + spring energy rose by 66% and the particle
+// left at 3,763 m/s (Test 2 in a sector: a spring took 3 kJ in one step).
+// Facts: KE + spring energy + heat keeps its initial value to 2% over the
+// whole passage (measured 0.086%), and no force acts once the centre is
+// deeper than r.
 TEST(SphContact, ParticleThroughTheSurfaceLetsGoOfItsSpring) {
   const double a = 1e-3, r = 0.25e-3, m = 1e-3, v = 3000.0, dt = 5e-9, tau = 10 * dt;  // tau: as h / c in the solver
   // top face (outward +z) and bottom face z = -4r + x (outward down: reversed order)

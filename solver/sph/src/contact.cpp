@@ -263,8 +263,8 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
   for (std::int64_t i = 0; i < np; ++i) {
     std::int64_t e = st.face[i];
     double gap = 0, side_i = 1.0;
-    bool through = false;  // the centre is more than r behind the surface (below)
-    bool lost = e < 0;     // no surface within reach, or through it
+    const bool no_face = e < 0;  // no surface within reach
+    bool through = false;        // the centre is more than r behind the surface (below)
     if (e >= 0) {
       // the side of the surface: that of the closest triangle, or, while the
       // spring is loaded, the side it was loaded from (a centre pushed onto
@@ -287,8 +287,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       // jumping by millimetres (Test 2 in a sector: a spring took 3 kJ in one
       // step so). A centre that deep has passed through the surface.
       through = gap < 0.0 && dist > r;
-      lost = through;
-      if (!(gap < 0.0) || lost) e = st.face[i] = -1;
+      if (!(gap < 0.0) || through) e = st.face[i] = -1;
     }
     if (forgive) {
       double& g0 = p.gap_offset[i];
@@ -298,7 +297,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
         // taken where the centre crossed the depth r (g = -2r) when it passed
         // through, else (its face gone) at the last evaluation's gap. (One
         // that leaves in front of the surface has relaxed on the way: g0 >= g.)
-        if (lost && springs && p.stiffness[i] > 0 && !std::isnan(g0) && !p.last_gap.empty()) {
+        if ((no_face || through) && springs && p.stiffness[i] > 0 && !std::isnan(g0) && !p.last_gap.empty()) {
           const double at = through ? -2.0 * p.radius[i] : p.last_gap[i];
           const double c = std::min(0.0, at - g0);
           st.heat[static_cast<std::size_t>(i)] = 0.5 * p.stiffness[i] * c * c;
