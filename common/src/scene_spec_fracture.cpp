@@ -24,6 +24,13 @@ SectionSpec spec_fracture() {
               {"one_face_per_element", KeyKind::boolean, Dim::none, "true",
                "faces mode: each element opens at most one new face per cycle (the one most normal to the largest "
                "principal stress)"},
+              {"require_plastic_flow", KeyKind::boolean, Dim::none, "true",
+               "faces mode: a face opens only while both its elements flow plastically (plastic strain rate > 0 in "
+               "the last step): material that a nearby crack has unloaded stops flowing and does not crack (Mott's "
+               "release shielding; docs/physics.md, \"Cracks along faces\")"},
+              {"damage_per_crack", KeyKind::boolean, Dim::none, "true",
+               "faces mode: an element's damage opens one of its faces; another face of it opens only on damage "
+               "accumulated since (the crack-band reading: an element at damage 1 holds one crack)"},
               {"closing_penalty", KeyKind::number, Dim::none, "0.5",
                "faces mode: penalty stiffness against closing crack faces, k = closing_penalty m* / dt^2 per node "
                "pair (m* the pair's reduced mass, dt the step at opening), capped at 2 m* / dt^2 (stable below 4)",

@@ -75,6 +75,7 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
   const std::size_t nf = c.table.size();
   const int npf = c.table.npf;
   c.broken.assign(nf, 0);
+  c.damage_spent.assign(ne, 0.0);
   c.normal.assign(3 * nf, 0.0);
   c.traction.assign(3 * nf, 0.0);
   c.area0.assign(nf, 0.0);
@@ -120,6 +121,8 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
   }
   c.insertion.min_normal_traction = fp.crack.min_normal_traction;
   c.insertion.one_face_per_element = fp.crack.one_face_per_element;
+  c.insertion.require_plastic_flow = fp.crack.require_plastic_flow;
+  c.insertion.damage_per_crack = fp.crack.damage_per_crack;
   c.penalty_factor = fp.crack.penalty_factor;
   (void)ne;
 }
@@ -203,7 +206,18 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
   const std::size_t nf = c.table.size(), ne = el.size();
   const int npf = c.table.npf;
   const std::size_t npe = static_cast<std::size_t>(el.npe);
-  const double* damage = st.hist.damage.data();
+  // Per element: the damage that may still open a face and whether the
+  // element may crack (crack_insertion.h, crack_eligibility).
+  std::vector<double> dmg(ne);
+  std::vector<std::uint8_t> can(ne);
+  {
+    std::vector<std::uint8_t> material_can(ne);
+    for (std::size_t e = 0; e < ne; ++e)
+      material_can[e] = el.status[e] == 0 && models[static_cast<std::size_t>(el.material[e])].damage.enabled ? 1 : 0;
+    fr::crack_eligibility(c.insertion, std::span<const double>(st.hist.damage.data(), ne), c.damage_spent,
+                          std::span<const double>(st.hist.eps_p_rate.data(), ne), material_can, dmg, can);
+  }
+  const double* damage = dmg.data();
 
   std::vector<fr::BreakingFace> brk;
   if (forced) {
@@ -233,16 +247,11 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     }
     if (!candidate) return 0;
     std::vector<double> stress(6 * ne);
-    std::vector<std::uint8_t> can(ne);
-    for (std::size_t e = 0; e < ne; ++e) {
-      cauchy_stress(st, e, &stress[6 * e]);
-      can[e] = el.status[e] == 0 && models[static_cast<std::size_t>(el.material[e])].damage.enabled ? 1 : 0;
-    }
+    for (std::size_t e = 0; e < ne; ++e) cauchy_stress(st, e, &stress[6 * e]);
     brk = fr::select_faces_to_break(c.insertion, c.table, c.broken, c.normal, c.factor,
                                     std::span<const double>(damage, ne), stress, can);
   }
   if (brk.empty()) return 0;
-
   std::vector<std::int32_t> faces;
   for (const auto& b : brk) {
     const auto f = static_cast<std::size_t>(b.face);
@@ -263,6 +272,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     }
   }
   c.faces_broken += faces.size();
+  fr::spend_damage(c.table, brk, std::span<const double>(st.hist.damage.data(), ne), c.damage_spent);
 
   // Split the nodes; bring every per-node array along.
   const std::size_t nn0 = nodes.size();

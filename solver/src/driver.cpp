@@ -103,6 +103,8 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
       cp.shear_weight = f.number("shear_weight");
       cp.min_normal_traction = f.number("min_normal_traction");
       cp.one_face_per_element = f.boolean("one_face_per_element");
+      cp.require_plastic_flow = f.boolean("require_plastic_flow");
+      cp.damage_per_crack = f.boolean("damage_per_crack");
       cp.penalty_factor = f.number("closing_penalty");
       cp.face_weibull = su.weibull;
       cp.face_weibull_params.weibull = su.weibull_params;

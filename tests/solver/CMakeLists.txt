@@ -91,3 +91,14 @@ if(TARGET mesher AND TARGET solver)
   sph_2d_run(Test5AxisymmetricWithSphParticles ${CMAKE_SOURCE_DIR}/scenes/mock_holt_test5_axi.toml
              "-e 's/^size = \"2 mm\"/size = \"4 mm\"/' -e 's/^wall_elements = 10/wall_elements = 5/'" sph_axi_check.toml)
 endif()
+
+# Expanding rings in the faces fracture mode (issue #14): fragment counts at
+# three rates, three element sizes and five Weibull seeds against Grady's and
+# Mott's estimates, and their convergence with the mesh.
+add_executable(verify_expanding_ring verify_expanding_ring.cpp)
+target_link_libraries(verify_expanding_ring PRIVATE solver_lib GTest::gtest_main tomlplusplus::tomlplusplus)
+target_compile_definitions(verify_expanding_ring PRIVATE SOLVER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(verify_expanding_ring TEST_PREFIX "solver." TEST_FILTER "ExpandingRing.*"
+                     PROPERTIES LABELS "verification" TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+add_test(NAME solver.ExpandingRingStudy COMMAND verify_expanding_ring --gtest_filter=ExpandingRingStudy.*)
+set_tests_properties(solver.ExpandingRingStudy PROPERTIES LABELS "validation" TIMEOUT 7200)

@@ -620,3 +620,55 @@ TEST(CrackFlaws, AreaScalingIsTheWeakestLinkOfASurface) {
   EXPECT_NEAR(ms / mb, std::pow(4.0, 1 / p.weibull.shape), 1e-9);  // same draws, scaled
   EXPECT_GE(*std::min_element(fb.begin(), fb.end()), c);
 }
+
+// crack_eligibility and spend_damage (crack_insertion.h): an element that is
+// not flowing plastically does not crack (release shielding), and once one
+// of its faces has opened, another face of it needs damage accumulated since.
+TEST(CrackInsertion, ShieldedOrSpentElementsDoNotCrackAgain) {
+  Block b(3, 1, 1, 8);
+  const FaceTable t = build_face_table(b.type, b.conn, b.elem_id);
+  ASSERT_EQ(t.size(), 2u);  // faces 0|1 and 1|2
+  std::vector<double> normal(3 * t.size(), 0.0), factor(t.size(), 1.0), stress(6 * b.ne(), 0.0);
+  for (std::size_t i = 0; i < t.size(); ++i) normal[3 * i] = 1.0;  // both faces normal to x
+  for (std::size_t e = 0; e < b.ne(); ++e) stress[6 * e] = 5e8;    // sigma_xx, tension
+  std::vector<double> damage(b.ne(), 1.5), spent(b.ne(), 0.0), rate(b.ne(), 1e4), eff(b.ne());
+  std::vector<std::uint8_t> broken(t.size(), 0), material(b.ne(), 1), can(b.ne());
+  InsertionParams p;
+  p.one_face_per_element = false;
+  auto select = [&] {
+    crack_eligibility(p, damage, spent, rate, material, eff, can);
+    return select_faces_to_break(p, t, broken, normal, factor, eff, stress, can);
+  };
+  // All three flow and are past their factor: both faces break.
+  EXPECT_EQ(select().size(), 2u);
+  // The middle element has stopped flowing (unloaded): neither of its faces breaks.
+  rate[1] = 0.0;
+  EXPECT_TRUE(select().empty());
+  p.require_plastic_flow = false;
+  EXPECT_EQ(select().size(), 2u);
+  p.require_plastic_flow = true;
+  rate[1] = 1e4;
+  // Face 0|1 opens; elements 0 and 1 have spent damage 1.5.
+  auto first = select();
+  ASSERT_EQ(first.size(), 2u);
+  first.resize(1);
+  broken[static_cast<std::size_t>(first[0].face)] = 1;
+  spend_damage(t, first, damage, spent);
+  EXPECT_EQ(spent[0], 1.5);
+  EXPECT_EQ(spent[1], 1.5);
+  EXPECT_EQ(spent[2], 0.0);
+  // Face 1|2: element 1 has nothing left, element 2 has 1.5: mean 0.75 < 1.
+  EXPECT_TRUE(select().empty());
+  // Element 1 accumulates 0.5 more: mean (0.5 + 2.0) / 2 >= 1 with element 2 at 2.0.
+  damage[1] = 2.0;
+  damage[2] = 2.0;
+  auto second = select();
+  ASSERT_EQ(second.size(), 1u);
+  EXPECT_EQ(t.elem[2 * static_cast<std::size_t>(second[0].face) + 1], 2);
+  // Without the rule the face would have broken at once.
+  damage[1] = 1.5;
+  damage[2] = 1.5;
+  EXPECT_TRUE(select().empty());
+  p.damage_per_crack = false;
+  EXPECT_EQ(select().size(), 1u);
+}

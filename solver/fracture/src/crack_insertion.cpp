@@ -79,4 +79,28 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
   return out;
 }
 
+void crack_eligibility(const InsertionParams& p, std::span<const double> damage, std::span<const double> spent,
+                       std::span<const double> plastic_rate, std::span<const std::uint8_t> material_can,
+                       std::span<double> effective_damage, std::span<std::uint8_t> can_crack) {
+  const std::size_t ne = damage.size();
+  if ((p.damage_per_crack && spent.size() != ne) || (p.require_plastic_flow && plastic_rate.size() != ne) ||
+      material_can.size() != ne || effective_damage.size() != ne || can_crack.size() != ne)
+    throw Error(ExitCode::internal, "crack_eligibility: per-element arrays of different sizes");
+  for (std::size_t e = 0; e < ne; ++e) {
+    effective_damage[e] = p.damage_per_crack ? damage[e] - spent[e] : damage[e];
+    can_crack[e] = material_can[e] && (!p.require_plastic_flow || plastic_rate[e] > 0) ? 1 : 0;
+  }
+}
+
+void spend_damage(const FaceTable& t, std::span<const BreakingFace> faces, std::span<const double> damage,
+                  std::span<double> spent) {
+  for (const auto& b : faces) {
+    const auto f = static_cast<std::size_t>(b.face);
+    for (std::size_t side = 0; side < 2; ++side) {
+      const auto e = static_cast<std::size_t>(t.elem[2 * f + side]);
+      spent[e] = damage[e];
+    }
+  }
+}
+
 }  // namespace frag::fracture

@@ -39,11 +39,12 @@ struct CrackPhase {
   frag::MeshDomain domain = frag::MeshDomain::full3d;  // full3d or plane_strain
   frag::fracture::FaceTable table;
   frag::fracture::CohesiveParams cohesive;    // G_c, beta
-  frag::fracture::InsertionParams insertion;  // least normal traction, one face per element
+  frag::fracture::InsertionParams insertion;  // least normal traction, one face per element, flow, damage per crack
   frag::fracture::ElasticConstants elastic;   // of the first cracking material (for the zone length)
   double penalty_factor = 0.5;                // closing penalty k = factor m* / dt^2 [-]
   std::int64_t new_id_base = 0;               // largest global node id of the conforming mesh + 1 [id]
   std::vector<std::uint8_t> broken;           // per face: 1 broken [flag]
+  std::vector<double> damage_spent;           // per element: its damage when one of its faces last opened [-]
   std::vector<double> factor;                 // per face: flaw factor [-]
   std::vector<double> normal;                 // per face: unit normal at x^(n+1), 3 per face (scratch) [-]
   std::vector<double> traction;               // per face: sigma_f n when it broke, 3 per face (global) [Pa]

@@ -19,6 +19,22 @@
 //       principal stress. Each element opens at most one new face per call.
 // The traction sigma_f n on the face is returned for the cohesive law.
 //
+// Before that, the caller's per-element inputs come from crack_eligibility:
+//   - (release shielding, require_plastic_flow) an element may crack only
+//     while it flows plastically (plastic strain rate > 0 in the last step).
+//     A crack's release unloads the material around it, which then stops
+//     flowing: Mott's (1947) shielding, the mechanism that spaces the cracks
+//     of a stretching ring (Grady 2006, ch. 2). Damage grows only with
+//     plastic strain, but an element that reached its factor before the
+//     release arrived would otherwise still open a face after it.
+//   - (damage_per_crack) the damage D in (2) is what the element has
+//     accumulated since one of its faces last opened (spend_damage). In a
+//     crack-band reading (Bazant and Oh 1983) an element at damage 1 holds
+//     one crack; once that crack is on one of its faces, a second crack
+//     through the element needs new damage. Without this rule an element
+//     past its factor opens one face per cycle until it is a free piece of
+//     one element, which is the conversion mode's pile-up again.
+//
 // Order-free: each face's answer depends only on its own and its two
 // elements' data, so the result (increasing face index = increasing face id)
 // is the same on any thread count.
@@ -33,6 +49,8 @@ namespace frag::fracture {
 struct InsertionParams {
   double min_normal_traction = 0;    // (3): least normal traction for a face to break [Pa]
   bool one_face_per_element = true;  // (4) on; off: every face that meets (1)-(3) breaks
+  bool require_plastic_flow = true;  // crack_eligibility: only elements flowing plastically may crack
+  bool damage_per_crack = true;      // crack_eligibility: damage counts from the element's last opened face
 };
 
 struct BreakingFace {
@@ -49,5 +67,18 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
                                                 std::span<const std::uint8_t> broken, std::span<const double> normal,
                                                 std::span<const double> factor, std::span<const double> damage,
                                                 std::span<const double> stress, std::span<const std::uint8_t> can_crack);
+
+// Per element: the damage that may open a face (D - spent with
+// damage_per_crack, else D) and whether the element may crack (`material_can`
+// (material with damage, not converted) and, with require_plastic_flow,
+// plastic strain rate > 0). Outputs sized like `damage`.
+void crack_eligibility(const InsertionParams& p, std::span<const double> damage, std::span<const double> spent,
+                       std::span<const double> plastic_rate, std::span<const std::uint8_t> material_can,
+                       std::span<double> effective_damage, std::span<std::uint8_t> can_crack);
+
+// After faces break: each of their two elements has spent its present damage
+// (spent[e] = damage[e]).
+void spend_damage(const FaceTable& t, std::span<const BreakingFace> faces, std::span<const double> damage,
+                  std::span<double> spent);
 
 }  // namespace frag::fracture
