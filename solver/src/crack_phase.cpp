@@ -251,7 +251,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     for (int q = 0; q < 3; ++q) c.traction[3 * f + q] = b.tn * c.normal[3 * f + q] + b.ts[q];
     for (int k = 0; k < npf; ++k) {
       c.pair_face.push_back(b.face);
-      c.pair_k.push_back(static_cast<std::int8_t>(k));
+      c.pair_k.push_back(static_cast<std::uint8_t>(k));
       c.pair_na.push_back(-1);
       c.pair_nb.push_back(-1);
       c.pair_open.push_back(0);
@@ -277,14 +277,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     for (std::size_t j = 0; j < r.size(); ++j) nodes.id[nn0 + j] = r.id[j];
     if (!nodes.amass.empty()) fr::extend_per_node(r, nodes.amass, 1);
     const std::size_t nn = nodes.size();
-    // Node-to-element map, rebuilt from the connectivity (increasing corner order).
-    std::vector<std::int32_t> count(nn, 0);
-    for (std::size_t k = 0; k < npe * ne; ++k) ++count[static_cast<std::size_t>(el.conn[k])];
-    nodes.elem_offset.assign(nn + 1, 0);
-    for (std::size_t i = 0; i < nn; ++i) nodes.elem_offset[i + 1] = nodes.elem_offset[i] + count[i];
-    std::vector<std::int32_t> pos(nodes.elem_offset.begin(), nodes.elem_offset.end() - 1);
-    for (std::size_t k = 0; k < npe * ne; ++k)
-      nodes.elem_corner[static_cast<std::size_t>(pos[static_cast<std::size_t>(el.conn[k])]++)] = static_cast<std::int32_t>(k);
+    build_node_element_map(nodes, el);  // from the connectivity (increasing corner order)
     // Boundary node sets and the per-node constraints: each copy takes its parent's.
     for (auto& b : boundaries) {
       std::vector<std::int32_t> sorted = b.nodes;

@@ -189,11 +189,6 @@ OutputPlan output_plan(const frag::Scene& scene) {
     for (const char* f : {"criterion", "damage", "fracture_factor"})
       if (std::find(o.fields.begin(), o.fields.end(), f) == o.fields.end()) o.fields.push_back(f);
   o.checkpoint_interval = s.number("checkpoint_interval");
-  if (o.checkpoint_interval > 0 && scene.section("fracture").boolean("enabled") &&
-      scene.section("fracture").string("mode") == "faces")
-    throw input_error(s.where() + ", key checkpoint_interval: checkpoints are not written in [fracture] mode = "
-                      "\"faces\" (the node count changes as cracks split nodes, and the checkpoint does not store "
-                      "the split mesh and the cohesive states yet); set checkpoint_interval = 0");
   o.history_interval = s.integer("history_interval");
   return o;
 }
@@ -348,8 +343,10 @@ namespace {
 
 // The checkpoint file (docs/formats.md, Checkpoint). Version 2: the field
 // tables of fields.h (version 1 packed the particles in one table of doubles).
+// Version 3: the node ids, the connectivity, the constraints, the boundary
+// node sets and the crack state too (faces mode: cracks change them).
 constexpr const char* kCheckpointSchema = "frag.solver_checkpoint";
-constexpr int kCheckpointVersion = 2;
+constexpr int kCheckpointVersion = 3;
 
 std::string snapshot_part(const std::string& work, std::size_t k) {
   char b[32];

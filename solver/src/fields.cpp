@@ -4,6 +4,8 @@
 
 #include <array>
 #include <cstddef>
+#include <cstring>
+#include <type_traits>
 
 #include "frag/error.h"
 
@@ -21,7 +23,7 @@ const char* to_string(Level l) {
 }
 
 const char* storage_name(const FieldRef& r) {
-  static const char* names[] = {"f64", "i32", "i64", "u8"};
+  static const char* names[] = {"f64", "i32", "i64", "u8", "f64"};
   return names[r.index()];
 }
 
@@ -47,7 +49,7 @@ constexpr unsigned HALO = kHalo, MIG = kMigrates, PAIR = kPair;
 constexpr int kPerNode = -1, k3PerNode = -3;
 
 constexpr std::array kNodeFields{
-    F(Nodes, "id", id, 1, "index", CONST, HALO),
+    F(Nodes, "id", id, 1, "index", CUR, HALO),          // faces mode: the copies of split nodes appended
     F(Nodes, "x", x, 3, "m", CUR, HALO),                // x^n (ghost positions)
     F(Nodes, "v", v, 3, "m/s", HALF, HALO),             // v^(n-1/2) (ghost velocities)
     F(Nodes, "f", f, 3, "N", SCR, HALO),                // force sums on shared nodes
@@ -55,15 +57,15 @@ constexpr std::array kNodeFields{
     F(Nodes, "amass", amass, 1, "kg/m", SCR, HALO),     // axisymmetric area masses, gathered with the forces
     F(Nodes, "x_prev", x_prev, 3, "m", SCR, 0),
     F(Nodes, "v_prev", v_prev, 3, "m/s", SCR, 0),
-    F(Nodes, "elem_offset", elem_offset, 1, "index", CONST, 0),
-    F(Nodes, "elem_corner", elem_corner, 1, "index", CONST, 0),
+    F(Nodes, "elem_offset", elem_offset, 1, "index", DER, 0),  // from the connectivity (build_node_element_map)
+    F(Nodes, "elem_corner", elem_corner, 1, "index", DER, 0),
 };
 static_assert(sizeof(Nodes) == kNodeFields.size() * sizeof(std::vector<double>),
               "a member of Nodes is missing from its field table (fields.cpp)");
 
 constexpr std::array kElementFields{
     F(Elements, "id", id, 1, "index", CONST, HALO),
-    F(Elements, "conn", conn, kPerNode, "index", CONST, HALO),
+    F(Elements, "conn", conn, kPerNode, "index", CUR, HALO),  // faces mode: rewritten as cracks split nodes
     F(Elements, "part", part, 1, "index", CONST, HALO),
     F(Elements, "material", material, 1, "index", CONST, HALO),
     F(Elements, "mass", mass, 1, "kg", CONST, HALO),
@@ -168,6 +170,66 @@ static_assert(sizeof(frag::sph::Work) == sizeof(frag::sph::NeighbourList) +
 static_assert(sizeof(AxiWork) == sizeof(frag::sph::Work) + sizeof(std::vector<double>) + sizeof(std::size_t),
               "a member of sph::axi::AxiWork is missing from its field table (fields.cpp) or its scalars");
 
+// Resolved boundary conditions (state.h); cracks append the split nodes' copies.
+constexpr std::array kConstraintFields{
+    F(NodeConstraints, "node", node, 1, "index", CUR, HALO),
+    F(NodeConstraints, "nplanes", nplanes, 1, "count", CUR, HALO),
+    F(NodeConstraints, "dir", dir, 9, "1", CUR, HALO),
+    F(NodeConstraints, "prescribed", prescribed, 1, "flag", CUR, HALO),
+    F(NodeConstraints, "vpres", vpres, 3, "m/s", CUR, HALO),
+};
+static_assert(sizeof(NodeConstraints) == kConstraintFields.size() * sizeof(std::vector<double>),
+              "a member of NodeConstraints is missing from its field table (fields.cpp)");
+
+// The node set of a boundary condition (name, kind, normal, velocity: the scene's).
+constexpr std::array kBoundaryFields{
+    F(BoundaryCondition, "nodes", nodes, 1, "index", CUR, HALO),
+};
+static_assert(sizeof(BoundaryCondition) == offsetof(BoundaryCondition, nodes) + kBoundaryFields.size() *
+                                               sizeof(std::vector<double>) + 2 * sizeof(std::array<double, 3>),
+              "a member of BoundaryCondition is missing from its field table (fields.cpp)");
+
+// Cracks along faces (crack_phase.h). Per face of the table, then per node
+// pair of the broken faces (npf per face, in the order of breaking), then the
+// pairs not yet open.
+using frag::fracture::CohesiveState;
+static_assert(std::is_trivially_copyable_v<CohesiveState> && sizeof(CohesiveState) == 7 * sizeof(double),
+              "CohesiveState is checkpointed as 7 doubles (fields.h): a member added needs its column");
+constexpr std::array kCrackFields{
+    F(CrackPhase, "broken", broken, 1, "flag", CUR, HALO),
+    F(CrackPhase, "factor", factor, 1, "1", CONST, HALO),          // crack_setup: per-face flaws from the seed
+    F(CrackPhase, "normal", normal, 3, "1", SCR, 0),               // written by the screen before it is read
+    F(CrackPhase, "traction", traction, 3, "Pa", CUR, HALO),
+    F(CrackPhase, "area0", area0, 1, "m^2", CONST, HALO),
+    F(CrackPhase, "element_length", element_length, 1, "m", CONST, HALO),
+    F(CrackPhase, "pair_face", pair_face, 1, "index", CUR, HALO),
+    F(CrackPhase, "pair_k", pair_k, 1, "index", CUR, HALO),
+    F(CrackPhase, "pair_na", pair_na, 1, "index", CUR, HALO),
+    F(CrackPhase, "pair_nb", pair_nb, 1, "index", CUR, HALO),
+    F(CrackPhase, "pair_open", pair_open, 1, "flag", CUR, HALO),
+    F(CrackPhase, "pair_area", pair_area, 1, "m^2", CUR, HALO),
+    F(CrackPhase, "pair_t0", pair_t0, 3, "Pa", CUR, HALO),
+    F(CrackPhase, "pair_stiffness", pair_stiffness, 1, "N/m", CUR, HALO),
+    F(CrackPhase, "pair_state", pair_state, 7, "1", CUR, HALO),  // sigma_c Pa, delta_c m, delta_max m, dissipated J/m^2, t0 Pa (3)
+    F(CrackPhase, "waiting", waiting, 1, "index", CUR, HALO),
+};
+
+constexpr std::array kCrackScalars{
+    CrackScalar{"crack_stored", &CrackPhase::stored, "J"},
+    CrackScalar{"crack_dissipated", &CrackPhase::dissipated, "J"},
+    CrackScalar{"crack_penalty", &CrackPhase::penalty, "J"},
+    CrackScalar{"crack_max_penetration", &CrackPhase::max_penetration, "1"},
+    CrackScalar{"crack_max_unloading_ratio", &CrackPhase::max_unloading_ratio, "1"},
+    CrackScalar{"crack_first_sigma_c", &CrackPhase::first_sigma_c, "Pa"},
+    CrackScalar{"crack_faces_broken", &CrackPhase::faces_broken, "count"},
+    CrackScalar{"crack_nodes_added", &CrackPhase::nodes_added, "count"},
+    CrackScalar{"crack_pairs_open", &CrackPhase::pairs_open, "count"},
+};
+// The set-up's members come before `broken`; the table's vectors, then the scalars, after it.
+static_assert(sizeof(CrackPhase) == offsetof(CrackPhase, broken) + kCrackFields.size() * sizeof(std::vector<double>) +
+                                        kCrackScalars.size() * sizeof(double),
+              "a member of CrackPhase is missing from crack_fields or crack_scalars (fields.cpp)");
+
 #undef F
 #undef FS
 
@@ -198,28 +260,68 @@ std::span<const Field<ElementState>> element_state_fields() { return kElementSta
 std::span<const Field<frag::sph::Particles>> particle_fields() { return kParticleFields; }
 std::span<const Field<ContactSprings>> contact_spring_fields() { return kContactSpringFields; }
 std::span<const Field<frag::sph::axi::AxiWork>> sph_work_fields() { return kSphWorkFields; }
+std::span<const Field<NodeConstraints>> constraint_fields() { return kConstraintFields; }
+std::span<const Field<BoundaryCondition>> boundary_fields() { return kBoundaryFields; }
+std::span<const Field<CrackPhase>> crack_fields() { return kCrackFields; }
+std::span<const CrackScalar> crack_scalars() { return kCrackScalars; }
 std::span<const EnergyTerm> energy_terms() { return kEnergyTerms; }
 
 // ---------------------------------------------------------------------------
+namespace {
+
+// Values per row of field f of s: its components, or (< 0) -k per element node.
+template <class S>
+std::size_t columns(const Field<S>& f, const S& s) {
+  if (f.components > 0) return static_cast<std::size_t>(f.components);
+  if constexpr (requires { s.npe; }) {
+    return static_cast<std::size_t>(-f.components * s.npe);
+  } else {
+    throw Error(ExitCode::internal, std::string("checkpoint: field '") + f.name + "' has per-node components");
+  }
+}
+
+// The type a vector's values are stored as, and how many per entry (the
+// cohesive states: 7 doubles).
+template <class T>
+struct Stored {
+  using type = T;
+  static constexpr std::size_t width = 1;
+};
+template <>
+struct Stored<CohesiveState> {
+  using type = double;
+  static constexpr std::size_t width = sizeof(CohesiveState) / sizeof(double);
+};
+
+}  // namespace
+
 template <class S>
 void write_fields(const h5::Group& g, std::span<const Field<S>> table, const S& s, long long rows) {
   const h5::WriteOptions raw{false};
   for (const auto& f : table) {
     if (!checkpointed(f.level)) continue;
-    if (f.components < 1)
-      throw Error(ExitCode::internal, std::string("checkpoint: field '") + f.name + "' has per-node components");
-    const auto cols = static_cast<std::size_t>(f.components);
+    const std::size_t cols = columns(f, s);
     std::visit(
         [&](auto* v) {
           using T = typename std::remove_pointer_t<decltype(v)>::value_type;
-          const std::size_t n = rows < 0 ? v->size() / cols : static_cast<std::size_t>(rows);
-          if (n * cols > v->size())
+          using U = typename Stored<T>::type;
+          const std::size_t values = v->size() * Stored<T>::width;
+          const std::size_t n = rows < 0 ? values / cols : static_cast<std::size_t>(rows);
+          if (n * cols > values)
             throw Error(ExitCode::internal, std::string("checkpoint: field '") + f.name + "' has " +
-                                                std::to_string(v->size()) + " values, fewer than " +
+                                                std::to_string(values) + " values, fewer than " +
                                                 std::to_string(n) + " rows of " + std::to_string(cols));
-          const std::span<const T> data(v->data(), n * cols);
-          if (cols == 1) g.write<T>(f.name, data, {n}, f.unit, raw);
-          else g.write<T>(f.name, data, {n, cols}, f.unit, raw);
+          std::vector<U> packed;
+          std::span<const U> data;
+          if constexpr (std::is_same_v<T, U>) {
+            data = std::span<const U>(v->data(), n * cols);
+          } else {
+            packed.resize(values);
+            if (values > 0) std::memcpy(packed.data(), v->data(), values * sizeof(U));
+            data = std::span<const U>(packed.data(), n * cols);
+          }
+          if (cols == 1) g.write<U>(f.name, data, {n}, f.unit, raw);
+          else g.write<U>(f.name, data, {n, cols}, f.unit, raw);
         },
         f.ref(const_cast<S&>(s)));
   }
@@ -229,17 +331,28 @@ template <class S>
 void read_fields(const h5::Group& g, std::span<const Field<S>> table, S& s, long long rows) {
   for (const auto& f : table) {
     if (!checkpointed(f.level)) continue;
-    const auto cols = static_cast<long long>(f.components);
+    const auto cols = static_cast<long long>(columns(f, s));
     std::visit(
         [&](auto* v) {
           using T = typename std::remove_pointer_t<decltype(v)>::value_type;
-          const long long want = rows >= 0 ? rows : rows == kKeepSize ? static_cast<long long>(v->size()) / cols : -1;
+          using U = typename Stored<T>::type;
+          const auto width = static_cast<long long>(Stored<T>::width);
+          const long long values = static_cast<long long>(v->size()) * width;
+          const long long want = rows >= 0 ? rows : rows == kKeepSize ? values / cols : -1;
           h5::Expect e{cols == 1 ? std::vector<long long>{want} : std::vector<long long>{want, cols}, f.unit};
-          auto data = g.read<T>(f.name, e);
-          if (rows == kKeepSize && data.size() != v->size())
+          auto data = g.read<U>(f.name, e);
+          if (rows == kKeepSize && static_cast<long long>(data.size()) != values)
             throw input_error(g.where(f.name) + ": has " + std::to_string(data.size()) + " values, expected " +
-                              std::to_string(v->size()));
-          *v = std::move(data);
+                              std::to_string(values));
+          if constexpr (std::is_same_v<T, U>) {
+            *v = std::move(data);
+          } else {
+            if (data.size() % Stored<T>::width != 0)
+              throw input_error(g.where(f.name) + ": " + std::to_string(data.size()) + " values are not whole entries of " +
+                                std::to_string(Stored<T>::width));
+            v->resize(data.size() / Stored<T>::width);
+            if (!data.empty()) std::memcpy(static_cast<void*>(v->data()), data.data(), data.size() * sizeof(U));
+          }
         },
         f.ref(s));
   }
@@ -254,6 +367,9 @@ FRAG_FIELD_IO(ElementState)
 FRAG_FIELD_IO(frag::sph::Particles)
 FRAG_FIELD_IO(ContactSprings)
 FRAG_FIELD_IO(frag::sph::axi::AxiWork)
+FRAG_FIELD_IO(NodeConstraints)
+FRAG_FIELD_IO(BoundaryCondition)
+FRAG_FIELD_IO(CrackPhase)
 #undef FRAG_FIELD_IO
 
 }  // namespace frag::solver

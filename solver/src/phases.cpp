@@ -270,6 +270,18 @@ ElementGeometry element_geometry(const Nodes& nodes, const Elements& el, std::si
   return g;
 }
 
+void build_node_element_map(Nodes& nodes, const Elements& el) {
+  const std::size_t nn = nodes.size(), nc = el.conn.size();
+  std::vector<std::int32_t> count(nn, 0);
+  for (std::size_t k = 0; k < nc; ++k) ++count[static_cast<std::size_t>(el.conn[k])];
+  nodes.elem_offset.assign(nn + 1, 0);
+  for (std::size_t i = 0; i < nn; ++i) nodes.elem_offset[i + 1] = nodes.elem_offset[i] + count[i];
+  nodes.elem_corner.resize(nc);
+  std::vector<std::int32_t> pos(nodes.elem_offset.begin(), nodes.elem_offset.end() - 1);
+  for (std::size_t k = 0; k < nc; ++k)
+    nodes.elem_corner[static_cast<std::size_t>(pos[static_cast<std::size_t>(el.conn[k])]++)] = static_cast<std::int32_t>(k);
+}
+
 void compute_gradients(const Nodes& nodes, Elements& el) {
   if (el.kind != ElementKind::hex8) return;  // quad4 recomputes its gradients in the force kernel
   const I64 ne = static_cast<I64>(el.size());

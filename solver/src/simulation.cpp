@@ -152,23 +152,10 @@ void Simulation::build(frag::Mesh& mesh) {
   resize_all<double>(ne, {&el_.hg_power, &el_.release, &el_.qwork});
 
   // Lumped masses (serial: a fixed summation order) and the node-to-element map.
-  std::vector<std::int32_t> count(nn, 0);
   const double share = 1.0 / static_cast<double>(npe);
   for (std::size_t e = 0; e < ne; ++e)
-    for (std::size_t a = 0; a < npe; ++a) {
-      const auto i = static_cast<std::size_t>(el_.conn[npe * e + a]);
-      nodes_.mass[i] += share * el_.mass[e];
-      ++count[i];
-    }
-  nodes_.elem_offset.assign(nn + 1, 0);
-  for (std::size_t i = 0; i < nn; ++i) nodes_.elem_offset[i + 1] = nodes_.elem_offset[i] + count[i];
-  nodes_.elem_corner.resize(npe * ne);
-  std::vector<std::int32_t> pos(nodes_.elem_offset.begin(), nodes_.elem_offset.end() - 1);
-  for (std::size_t e = 0; e < ne; ++e)
-    for (std::size_t a = 0; a < npe; ++a) {
-      const auto i = static_cast<std::size_t>(el_.conn[npe * e + a]);
-      nodes_.elem_corner[static_cast<std::size_t>(pos[i]++)] = static_cast<std::int32_t>(npe * e + a);
-    }
+    for (std::size_t a = 0; a < npe; ++a) nodes_.mass[static_cast<std::size_t>(el_.conn[npe * e + a])] += share * el_.mass[e];
+  build_node_element_map(nodes_, el_);
 
   // Material groups.
   groups_.elems.assign(setup_.models.size(), {});
@@ -621,7 +608,7 @@ void Simulation::run_to(double t_stop) {
 
 // ---------------------------------------------------------------------------
 std::vector<ScalarField> Simulation::scalar_fields() {
-  return {
+  std::vector<ScalarField> out{
       {"time", &t_, "s"},
       {"cycle", &cycle_, "count"},
       {"dt_prev", &dt_prev_, "s"},
@@ -635,6 +622,10 @@ std::vector<ScalarField> Simulation::scalar_fields() {
       {"sph_eta_real", &sph_work_.eta_real, "count"},
       {"contact_changed", &contact_.changed, "flag"},
   };
+  for (const auto& c : crack_scalars())
+    out.push_back({c.name, std::visit([&](auto m) -> decltype(ScalarField::ref) { return &(crack_.*m); }, c.member),
+                   c.unit});
+  return out;
 }
 
 // The checkpoint is the field tables (fields.h): their fields of level
@@ -668,10 +659,25 @@ void Simulation::write_checkpoint(const h5::Group& g) const {
   // evaluation or step: those entries are started there).
   write_fields(g.create_group("contact"), contact_spring_fields(), contact_.springs);
   write_fields(g.create_group("sph"), sph_work_fields(), sph_work_);
+  // The resolved boundary conditions and node sets (cracks append the copies
+  // of split nodes), and the crack state (empty unless faces mode).
+  write_fields(g.create_group("constraints"), constraint_fields(), bc_);
+  {
+    const auto bg = g.create_group("boundaries");
+    bg.set_attr("count", static_cast<long long>(setup_.boundaries.size()));
+    for (std::size_t k = 0; k < setup_.boundaries.size(); ++k) {
+      const auto b = bg.create_group(std::to_string(k));
+      b.set_attr("name", setup_.boundaries[k].name);
+      write_fields(b, boundary_fields(), setup_.boundaries[k]);
+    }
+  }
+  write_fields(g.create_group("crack"), crack_fields(), crack_);
 }
 
 void Simulation::read_checkpoint(const h5::Group& g) {
-  if (g.attr_int("num_nodes") != static_cast<long long>(nodes_.size()) ||
+  // Faces mode: cracks may have added nodes to the mesh's (the copies follow them).
+  const long long nn = g.attr_int("num_nodes"), nn0 = static_cast<long long>(nodes_.size());
+  if ((crack_.on ? nn < nn0 || nn > std::numeric_limits<std::int32_t>::max() / 8 : nn != nn0) ||
       g.attr_int("num_elements") != static_cast<long long>(el_.size()))
     throw input_error(g.where("") + ": checkpoint is for another mesh (node or element count differs)");
   for (const auto& f : scalar_fields())
@@ -689,8 +695,49 @@ void Simulation::read_checkpoint(const h5::Group& g) {
   }
   const long long np = g.attr_int("num_particles");
   if (np < 0) throw input_error(g.where("") + ": num_particles is negative");
-  read_fields(g.open_group("nodes"), node_fields(), nodes_);
+  read_fields(g.open_group("nodes"), node_fields(), nodes_, nn);
   read_fields(g.open_group("elements"), element_fields(), el_);
+  for (auto c : el_.conn)
+    if (c < 0 || c >= nn) throw input_error(g.where("elements/conn") + ": node " + std::to_string(c) + " out of range");
+  {
+    read_fields(g.open_group("constraints"), constraint_fields(), bc_, kAnyRows);
+    const std::size_t m = bc_.node.size();
+    if (bc_.nplanes.size() != m || bc_.dir.size() != 9 * m || bc_.prescribed.size() != m || bc_.vpres.size() != 3 * m)
+      throw input_error(g.where("constraints") + ": its fields have different row counts");
+    for (std::size_t k = 0; k < m; ++k)
+      if (bc_.node[k] < 0 || bc_.node[k] >= nn || bc_.nplanes[k] > 3)
+        throw input_error(g.where("constraints") + ": row " + std::to_string(k) + " is out of range");
+    const auto bg = g.open_group("boundaries");
+    if (bg.attr_int("count") != static_cast<long long>(setup_.boundaries.size()))
+      throw input_error(g.where("boundaries") + ": another number of boundary conditions than the mesh's");
+    for (std::size_t k = 0; k < setup_.boundaries.size(); ++k) {
+      const auto b = bg.open_group(std::to_string(k));
+      BoundaryCondition& bcond = setup_.boundaries[k];
+      if (b.attr_string("name") != bcond.name)
+        throw input_error(b.where("") + ": is boundary '" + b.attr_string("name") + "', expected '" + bcond.name + "'");
+      read_fields(b, boundary_fields(), bcond, kAnyRows);
+      for (auto i : bcond.nodes)
+        if (i < 0 || i >= nn) throw input_error(b.where("nodes") + ": node " + std::to_string(i) + " out of range");
+    }
+  }
+  {
+    // The crack state (the face table and the per-face constants are crack_setup's, from the mesh and the scene).
+    read_fields(g.open_group("crack"), crack_fields(), crack_, kAnyRows);
+    CrackPhase& c = crack_;
+    const std::size_t nf = c.on ? c.table.size() : 0, npf = static_cast<std::size_t>(c.table.npf);
+    const std::size_t P = c.pair_face.size();
+    bool ok = c.broken.size() == nf && c.traction.size() == 3 * nf && P % npf == 0 && c.pair_k.size() == P &&
+              c.pair_na.size() == P && c.pair_nb.size() == P && c.pair_open.size() == P && c.pair_area.size() == P &&
+              c.pair_t0.size() == 3 * P && c.pair_stiffness.size() == P && c.pair_state.size() == P &&
+              c.waiting.size() <= P;
+    for (std::size_t k = 0; ok && k < P; ++k)
+      ok = c.pair_face[k] >= 0 && static_cast<std::size_t>(c.pair_face[k]) < nf &&
+           c.broken[static_cast<std::size_t>(c.pair_face[k])] && c.pair_k[k] < npf && c.pair_na[k] >= 0 &&
+           c.pair_na[k] < nn && c.pair_nb[k] >= 0 && c.pair_nb[k] < nn;
+    for (std::size_t k = 0; ok && k < c.waiting.size(); ++k)
+      ok = c.waiting[k] >= 0 && static_cast<std::size_t>(c.waiting[k]) < P;
+    if (!ok) throw input_error(g.where("crack") + ": the crack state does not fit the mesh's face table or nodes");
+  }
   read_fields(g.open_group("element_state"), element_state_fields(), cur_);
   particles_ = frag::sph::Particles{};
   read_fields(g.open_group("particles"), particle_fields(), particles_, np);
@@ -714,6 +761,16 @@ void Simulation::read_checkpoint(const h5::Group& g) {
   // Derived state (fields.h Level::derived): the other time level, the
   // gradients at x^n, the active elements at each node and the contact's
   // face list (from the element status), the spring energy of the last evaluation.
+  // The node-sized scratch and derived arrays at the checkpoint's node count.
+  {
+    const auto n = static_cast<std::size_t>(nn);
+    nodes_.f.assign(3 * n, 0.0);
+    if (!nodes_.amass.empty()) nodes_.amass.assign(n, 0.0);
+    build_node_element_map(nodes_, el_);
+    if (!contact_.node_force.empty()) contact_.node_force.assign(3 * n, 0.0);
+    partial_.assign(std::max({4 * num_blocks(el_.size()), num_blocks(n), num_blocks(bc_.node.size()), std::size_t{1}}),
+                    0.0);
+  }
   contact_.state.energy = energy_.contact;
   contact_.dirty = true;
   {

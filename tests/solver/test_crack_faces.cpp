@@ -309,23 +309,15 @@ TEST(CrackFaces, PlaneStrainEdgesCrackAndAxisymmetryIsRefused) {
   }
 }
 
-// Scene checks of faces mode: checkpoints are refused (exit 3, naming the
-// key) rather than written without the split mesh; axisymmetric meshes are
+// Scene checks of faces mode: checkpoints are accepted (they carry the split
+// mesh and the crack state: test_restart.cpp); axisymmetric meshes are
 // refused naming [fracture] mode; the scene's keys reach the parameters.
-TEST(CrackFaces, SceneRefusesCheckpointsAndAxisymmetryInFacesMode) {
+TEST(CrackFaces, SceneAcceptsCheckpointsAndRefusesAxisymmetryInFacesMode) {
   const std::string base =
       "[scene]\nname = \"t\"\n[[part]]\nname = \"casing\"\nmaterial = \"armco_iron\"\ninner_radius = \"1 mm\"\n"
       "outer_radius = \"2 mm\"\nz_min = \"0 mm\"\nz_max = \"1 mm\"\n[mesh]\nsize = \"1 mm\"\n[fracture]\nenabled = true\nmode = \"faces\"\n";
-  {
-    const frag::Scene sc = frag::Scene::parse(base + "[solver]\ncheckpoint_interval = \"1 us\"\n", "test");
-    try {
-      output_plan(sc);
-      FAIL() << "no error";
-    } catch (const frag::Error& e) {
-      EXPECT_EQ(e.code(), frag::ExitCode::bad_input);
-      EXPECT_NE(std::string(e.what()).find("checkpoint_interval"), std::string::npos);
-    }
-  }
+  EXPECT_DOUBLE_EQ(
+      output_plan(frag::Scene::parse(base + "[solver]\ncheckpoint_interval = \"1 us\"\n", "test")).checkpoint_interval, 1e-6);
   const frag::Scene sc = frag::Scene::parse(base + "fracture_energy = 1234.0\nshear_weight = 0.5\n", "test");
   EXPECT_NO_THROW(output_plan(sc));
   frag::Mesh hex = bar(4, 1e-3);
@@ -340,6 +332,8 @@ TEST(CrackFaces, SceneRefusesCheckpointsAndAxisymmetryInFacesMode) {
     FAIL() << "no error";
   } catch (const frag::Error& e) {
     EXPECT_EQ(e.code(), frag::ExitCode::bad_input);
-    EXPECT_NE(std::string(e.what()).find("mode"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("[fracture]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("mode"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("axisymmetric"), std::string::npos) << e.what();
   }
 }

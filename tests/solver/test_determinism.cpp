@@ -130,6 +130,60 @@ static void check_threads(Block b) {
   expect_identical(s1, s2);
 }
 
+// Faces mode (issue #14): an iron block (the block's cells, above the serial
+// threshold for elements, faces and nodes) stretched along x from its plane
+// x = 0, with per-face flaws and a damage that fails at 1% plastic strain,
+// so that faces break by the criterion of the cycle and nodes split on both
+// thread counts. Everything the cycle carries must agree bit for bit: the
+// state above and the split mesh (node ids, connectivity, constraints) with
+// the crack state (broken faces, node pairs and their cohesive states).
+Block make_faces_block() {
+  const auto d = solver_test::load_data("determinism.toml");
+  const int n = static_cast<int>(num(d, "cells"));
+  const double L = num(d, "size"), rate = num(d, "faces_stretch_rate");
+  Block b;
+  b.mesh = solver_test::make_box(n, n, n, L, L, L, {"armco_iron"});
+  Params prm;
+  prm.fracture.enabled = true;
+  prm.fracture.mode = FractureMode::faces;
+  prm.fracture.crack.fracture_energy = num(d, "faces_fracture_energy");
+  b.setup = solver_test::setup_for(b.mesh, prm);
+  b.setup.seed = 17;
+  auto& dm = b.setup.models[0].damage;
+  dm.D1 = num(d, "faces_failure_strain");
+  dm.D2 = dm.D3 = dm.D4 = dm.D5 = 0.0;
+  b.setup.boundaries = {solver_test::bc(b.mesh, "xmin")};
+  b.setup.initial_velocity.assign(3 * b.mesh.num_nodes(), 0.0);
+  for (std::size_t i = 0; i < b.mesh.num_nodes(); ++i) b.setup.initial_velocity[3 * i] = rate * b.mesh.x[3 * i];
+  b.cycles = static_cast<int>(num(d, "cycles"));
+  b.restart_after = static_cast<int>(num(d, "restart_after"));
+  return b;
+}
+
+template <class T>
+bool same_bytes(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
+void expect_identical_cracks(const Simulation& a, const Simulation& b) {
+  EXPECT_TRUE(same_bytes(a.nodes().id, b.nodes().id)) << "node ids differ";
+  EXPECT_TRUE(same_bytes(a.nodes().mass, b.nodes().mass)) << "nodal masses differ";
+  EXPECT_TRUE(same_bytes(a.elements().conn, b.elements().conn)) << "connectivity differs";
+  const CrackPhase &ca = a.crack(), &cb = b.crack();
+  EXPECT_TRUE(same_bytes(ca.broken, cb.broken)) << "broken faces differ";
+  EXPECT_TRUE(same_bytes(ca.traction, cb.traction)) << "face tractions differ";
+  EXPECT_TRUE(same_bytes(ca.pair_face, cb.pair_face)) << "pairs differ";
+  EXPECT_TRUE(same_bytes(ca.pair_na, cb.pair_na) && same_bytes(ca.pair_nb, cb.pair_nb)) << "pair nodes differ";
+  EXPECT_TRUE(same_bytes(ca.pair_open, cb.pair_open) && same_bytes(ca.waiting, cb.waiting)) << "open pairs differ";
+  EXPECT_TRUE(same_bytes(ca.pair_area, cb.pair_area) && same_bytes(ca.pair_t0, cb.pair_t0) &&
+              same_bytes(ca.pair_stiffness, cb.pair_stiffness))
+      << "pair areas, tractions or stiffnesses differ";
+  EXPECT_TRUE(same_bytes(ca.pair_state, cb.pair_state)) << "cohesive states differ";
+  EXPECT_EQ(ca.nodes_added, cb.nodes_added);
+  EXPECT_EQ(ca.pairs_open, cb.pairs_open);
+  EXPECT_EQ(std::memcmp(&ca.max_unloading_ratio, &cb.max_unloading_ratio, sizeof(double)), 0);
+}
+
 TEST(Determinism, OneAndTwoThreadsGiveIdenticalResults) { check_threads(make_block(HourglassForm::viscous)); }
 TEST(Determinism, AxisymmetricOneAndTwoThreadsGiveIdenticalResults) {
   check_threads(make_block(HourglassForm::viscous, true));
@@ -166,4 +220,35 @@ TEST(Restart, AxisymmetricStoppedAndResumedEqualsUninterrupted) {
 }
 TEST(Restart, AxisymmetricSphStoppedAndResumedEqualsUninterrupted) {
   check_restart(make_block(HourglassForm::stiffness, true, true));
+}
+
+// Faces mode: a checkpoint taken after nodes have split, read into a
+// simulation built from the conforming mesh, continues bit for bit while
+// more faces break (the in-memory state; test_restart.cpp compares the run files).
+TEST(Restart, FacesModeStoppedAndResumedEqualsUninterrupted) {
+  const Block b = make_faces_block();
+  Simulation whole(b.mesh, b.setup);
+  run_cycles(whole, b.cycles);
+  const auto path = std::filesystem::temp_directory_path() / ("solver_restart_faces_" + std::to_string(::getpid()) + ".h5");
+  std::size_t nodes_at_checkpoint = 0;
+  {
+    Simulation first(b.mesh, b.setup);
+    run_cycles(first, b.restart_after);
+    nodes_at_checkpoint = first.nodes().size();
+    auto f = frag::h5::File::create(path.string());
+    first.write_checkpoint(f.create_group("checkpoint"));
+  }
+  Simulation resumed(b.mesh, b.setup);
+  {
+    auto f = frag::h5::File::open_read(path.string());
+    resumed.read_checkpoint(f.open_group("checkpoint"));
+  }
+  std::filesystem::remove(path);
+  EXPECT_EQ(resumed.nodes().size(), nodes_at_checkpoint);
+  run_cycles(resumed, b.cycles - b.restart_after);
+  // Nodes had split before the checkpoint, and more split after it.
+  EXPECT_GT(nodes_at_checkpoint, b.mesh.num_nodes());
+  EXPECT_GT(whole.nodes().size(), nodes_at_checkpoint);
+  expect_identical(whole, resumed);
+  expect_identical_cracks(whole, resumed);
 }

@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include <filesystem>
+#include <set>
 #include <string>
 
 #include "frag/error.h"
@@ -71,7 +72,12 @@ double spring_energy(const fs::path& work) {
   return 0;
 }
 
-void check_every_checkpoint(const frag::Mesh& mesh, const frag::Scene& scene, const std::string& tag) {
+// faces: a faces-mode run ([fracture] mode = "faces"), whose checkpoints
+// must include some after nodes have split and nodes must split between
+// checkpoints (so that restarts resume both before and after splits);
+// otherwise the run must have particles and loaded contact springs.
+void check_every_checkpoint(const frag::Mesh& mesh, const frag::Scene& scene, const std::string& tag,
+                            bool faces = false) {
   const OneThread one;
   const fs::path dir = fs::temp_directory_path() / ("solver_restart_every_" + tag + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -88,12 +94,16 @@ void check_every_checkpoint(const frag::Mesh& mesh, const frag::Scene& scene, co
   a.keep_checkpoints = (dir / "kept").string();
   run(mesh, scene, rec, a);
 
-  std::size_t n = 0, with_particles = 0, with_springs = 0;
+  std::size_t n = 0, with_particles = 0, with_springs = 0, with_cracks = 0;
+  std::set<long long> node_counts;
   for (; fs::exists(dir / "kept" / std::to_string(n)); ++n) {
     const fs::path kept = dir / "kept" / std::to_string(n);
     {
       auto f = frag::h5::File::open_read((kept / "checkpoint.h5").string());
-      if (f.open_group("checkpoint").attr_int("num_particles") > 0) ++with_particles;
+      const auto g = f.open_group("checkpoint");
+      if (g.attr_int("num_particles") > 0) ++with_particles;
+      if (g.attr_int("crack_nodes_added") > 0 && g.attr_int("crack_pairs_open") > 0) ++with_cracks;
+      node_counts.insert(g.attr_int("num_nodes"));
     }
     if (spring_energy(kept) > 0) ++with_springs;
     RunOptions b = a;
@@ -109,12 +119,18 @@ void check_every_checkpoint(const frag::Mesh& mesh, const frag::Scene& scene, co
                               << " objects differ:" << list;
     fs::remove(b.output);
   }
-  std::printf("%s: %zu checkpoints, %zu with particles, %zu with loaded contact springs\n", tag.c_str(), n,
-              with_particles, with_springs);
+  std::printf("%s: %zu checkpoints, %zu with particles, %zu with loaded contact springs, %zu with open cracks, %zu "
+              "node counts\n",
+              tag.c_str(), n, with_particles, with_springs, with_cracks, node_counts.size());
   // The run is one that exercises what a restart must carry.
   EXPECT_GE(n, 8u);
-  EXPECT_GE(with_particles, n / 2);
-  EXPECT_GE(with_springs, 2u);
+  if (faces) {
+    EXPECT_GE(with_cracks, 2u);
+    EXPECT_GE(node_counts.size(), 3u);  // nodes split between checkpoints, more than once
+  } else {
+    EXPECT_GE(with_particles, n / 2);
+    EXPECT_GE(with_springs, 2u);
+  }
   fs::remove_all(dir);
 }
 
@@ -134,6 +150,19 @@ TEST(Restart, BitExactFromEveryCheckpointWithSphParticles) {
 
 TEST(Restart, AxisymmetricBitExactFromEveryCheckpointWithSphParticles) {
   check_every_checkpoint(restart_box_axi(), restart_scene("0.1 us", "particle_motion = \"sph\"\n"), "axi_sph");
+}
+
+// Faces mode (issue #14): the plate's iron fails at 1% plastic strain, so
+// that cracks open along its faces while the charge converts (its geometric
+// criterion); the node count, node ids, connectivity, constraints and the
+// crack state change from checkpoint to checkpoint. Every dataset of the
+// resumed runs' files (the snapshots' own nodes and connectivity, the open
+// pairs, the histories with the cohesive terms) must equal the run never stopped.
+TEST(Restart, FacesModeBitExactFromEveryCheckpointWithCracks) {
+  const frag::Scene base = restart_scene("0.12 us", "mode = \"faces\"\n");
+  const frag::Scene scene = frag::Scene::parse(
+      base.text() + "\n[materials.armco_iron]\njc_D1 = 0.01\njc_D2 = 0.0\njc_D3 = 0.0\n", base.source());
+  check_every_checkpoint(restart_box(), scene, "faces", true);
 }
 
 // --restart with another scene (issue #16): only the keys of

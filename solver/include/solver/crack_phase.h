@@ -51,7 +51,7 @@ struct CrackPhase {
   std::vector<double> element_length;         // per face: cube root of the smaller element volume (initial) [m]
   // Node pairs of the broken faces: npf per broken face, in the order of breaking.
   std::vector<std::int32_t> pair_face;        // face index [index]
-  std::vector<std::int8_t> pair_k;            // node k of the face (side a's winding) [0, npf)
+  std::vector<std::uint8_t> pair_k;           // node k of the face (side a's winding) [0, npf)
   std::vector<std::int32_t> pair_na, pair_nb;  // current node on side a, side b (refreshed after each split) [index]
   std::vector<std::uint8_t> pair_open;        // 1 once its two nodes are distinct (state started) [flag]
   std::vector<double> pair_area;              // nodal area of the pair, at insertion [m^2]

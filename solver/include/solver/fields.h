@@ -10,8 +10,10 @@
 // fields.cpp compares the table's length with the structure's size: a member
 // added to the structure and not to its table does not compile), with
 //   name        the dataset's name in the checkpoint (and in messages)
-//   ref         the member (a std::vector of double, int32, int64 or uint8)
-//   components  values per entity (3 for a vector, 6 for a symmetric tensor)
+//   ref         the member (a std::vector of double, int32, int64 or uint8, or
+//               of the cohesive states, written as their 7 doubles)
+//   components  values per entity (3 for a vector, 6 for a symmetric tensor;
+//               negative: -k per element node, k npe per element)
 //   unit        SI unit ("1" dimensionless, "index", "flag", "count")
 //   level       the time level of its values, which says what a restart
 //               needs of it (Level below)
@@ -26,6 +28,13 @@
 // one dataset per field of level current or half_step, at its own type,
 // rows x components; the scalars of the cycle (Simulation::scalar_fields) and
 // the energy terms (energy_terms) as attributes.
+//
+// Faces mode ([fracture] mode = "faces", crack_phase.h): cracks split nodes,
+// so the node count, the node ids, the connectivity, the constraints and the
+// boundary node sets change during a run. They are fields of level current
+// (in the conversion mode they keep their set-up values, and the checkpoint
+// stores those), each per-node array at its current size, and the crack
+// state (crack_fields, crack_scalars) is a table like the others.
 #include <cstdint>
 #include <span>
 #include <string>
@@ -34,6 +43,8 @@
 
 #include "frag/h5.h"
 #include "frag/run_file.h"
+#include "solver/cohesive.h"
+#include "solver/crack_phase.h"
 #include "solver/particle_phase.h"
 #include "solver/sph.h"
 #include "solver/sph_axi.h"
@@ -61,10 +72,13 @@ enum FieldFlags : unsigned {
   kPair = 4u,      // a particle field that ghost particles carry too (n + n_ghost rows in a step)
 };
 
+// The cohesive states (cohesive.h CohesiveState, one per node pair of a
+// broken face) are stored as their 7 doubles in the order of the structure:
+// sigma_c, delta_c, delta_max, dissipated, t0 (3).
 using FieldRef = std::variant<std::vector<double>*, std::vector<std::int32_t>*, std::vector<std::int64_t>*,
-                              std::vector<std::uint8_t>*>;
+                              std::vector<std::uint8_t>*, std::vector<frag::fracture::CohesiveState>*>;
 using SnapshotRef = std::variant<std::vector<double>*, std::vector<std::uint8_t>*>;
-const char* storage_name(const FieldRef& r);  // "f64", "i32", "i64", "u8"
+const char* storage_name(const FieldRef& r);  // "f64", "i32", "i64", "u8", "f64" (cohesive states)
 
 template <class S>
 struct Field {
@@ -87,6 +101,15 @@ std::span<const Field<ElementState>> element_state_fields();
 std::span<const Field<frag::sph::Particles>> particle_fields();
 std::span<const Field<ContactSprings>> contact_spring_fields();
 std::span<const Field<frag::sph::axi::AxiWork>> sph_work_fields();
+// Resolved boundary conditions: per constrained node (NodeConstraints) and
+// the node set of each BoundaryCondition (its name, kind, normal and velocity
+// are the scene's). Cracks append the copies of split nodes to both.
+std::span<const Field<NodeConstraints>> constraint_fields();
+std::span<const Field<BoundaryCondition>> boundary_fields();
+// The crack state (crack_phase.h CrackPhase): per face of the table, per
+// node pair of the broken faces, the pairs not yet open. The members before
+// `broken` (face table, parameters) are set up from the mesh and the scene.
+std::span<const Field<CrackPhase>> crack_fields();
 
 // The energy terms (docs/physics.md, Solver): every member of Energy, its unit,
 // and its column of the time history (/history/<history>; nullptr: not a column).
@@ -107,10 +130,20 @@ struct ScalarField {
   const char* unit;
 };
 
+// The scalars of CrackPhase (energies of the last crack_forces, largest
+// ratios, counters), appended to Simulation::scalar_fields.
+struct CrackScalar {
+  const char* name;
+  std::variant<double CrackPhase::*, std::size_t CrackPhase::*> member;
+  const char* unit;
+};
+std::span<const CrackScalar> crack_scalars();
+
 // Every checkpointed field of `table` (Level current or half_step) of s as a
 // dataset of g. rows < 0: the vector as it is (its size / components rows);
 // else the first rows x components values (particles: the ghosts' entries of
-// the pair fields are left out).
+// the pair fields are left out). Components per element node (< 0) need S
+// to be Elements (its npe).
 template <class S>
 void write_fields(const h5::Group& g, std::span<const Field<S>> table, const S& s, long long rows = -1);
 

@@ -63,6 +63,11 @@ struct ElementGeometry {
 };
 ElementGeometry element_geometry(const Nodes& nodes, const Elements& el, std::size_t e);
 
+// The node-to-element map (Nodes::elem_offset, elem_corner: the corners at
+// each node in increasing order) from el.conn, for nodes.size() nodes: at
+// set-up, after cracks split nodes (crack_phase.h) and on restart.
+void build_node_element_map(Nodes& nodes, const Elements& el);
+
 // Stores the uniform-strain gradients b(x) of every element in el.fcorner
 // (what update_kinematics leaves there): before the first cycle and after a
 // restart.
