@@ -184,6 +184,28 @@ void expect_identical_cracks(const Simulation& a, const Simulation& b) {
   EXPECT_EQ(std::memcmp(&ca.max_unloading_ratio, &cb.max_unloading_ratio, sizeof(double)), 0);
 }
 
+TEST(Determinism, FacesModeOneAndTwoThreadsGiveIdenticalResults) {
+  const Block b = make_faces_block();
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(1);
+  Simulation s1(b.mesh, b.setup);
+  run_cycles(s1, b.cycles);
+  omp_set_num_threads(2);
+  Simulation s2(b.mesh, b.setup);
+  run_cycles(s2, b.cycles);
+  omp_set_num_threads(saved);
+  // The run did what the test is about: faces broke and nodes split, on more
+  // entities than the serial threshold.
+  EXPECT_GT(s1.crack().faces_broken, 0u);
+  EXPECT_GT(s1.crack().nodes_added, 0u);
+  EXPECT_GT(static_cast<long long>(s1.crack().table.size()), kParallelMin);
+  EXPECT_EQ(s1.conversions(), 0u);
+  std::printf("faces determinism: t = %.3f us, %zu faces broken, %zu nodes added, %zu pairs open\n", s1.time() * 1e6,
+              s1.crack().faces_broken, s1.crack().nodes_added, s1.crack().pairs_open);
+  expect_identical(s1, s2);
+  expect_identical_cracks(s1, s2);
+}
+
 TEST(Determinism, OneAndTwoThreadsGiveIdenticalResults) { check_threads(make_block(HourglassForm::viscous)); }
 TEST(Determinism, AxisymmetricOneAndTwoThreadsGiveIdenticalResults) {
   check_threads(make_block(HourglassForm::viscous, true));
