@@ -173,8 +173,17 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       }
       double F[3];
       for (int q = 0; q < 3; ++q) F[q] = A * (T[0] * n[q] + T[1] * s1[q] + T[2] * s2[q]);
+      // A pair that has come apart by more than the element size while
+      // opening no longer faces its partner node to node: its closing
+      // penalty is off for good (else a fragment that turns round meets the
+      // penalty on a mid-surface turned inside out, dn < 0 across a gap).
+      // Off while dn >= 0: no penalty energy is lost.
+      {
+        const double L = c.element_length[f];
+        if (c.pair_stiffness[pk] > 0 && open[0] >= 0 && dot3(dx, dx) > L * L) c.pair_stiffness[pk] = 0;
+      }
       // Closing: a penalty on the normal interpenetration, equal and opposite.
-      if (open[0] < 0) {
+      if (open[0] < 0 && c.pair_stiffness[pk] > 0) {
         double k_pen = c.pair_stiffness[pk];
         const double ma = nodes.mass[a], mb = nodes.mass[b];
         const double mstar = ma + mb > 0 ? ma * mb / (ma + mb) : 0.0;
