@@ -56,7 +56,7 @@ struct CrackPhase {
   std::vector<std::uint8_t> pair_open;        // 1 once its two nodes are distinct (state started) [flag]
   std::vector<double> pair_area;              // nodal area of the pair, at insertion [m^2]
   std::vector<double> pair_t0;                // traction at insertion, global, 3 per pair [Pa]
-  std::vector<double> pair_stiffness;         // closing penalty stiffness, fixed at insertion [N/m]
+  std::vector<double> pair_stiffness;         // closing penalty stiffness, fixed at insertion; 0 once the pair has come apart (crack_forces) [N/m]
   std::vector<frag::fracture::CohesiveState> pair_state;
   std::vector<std::int32_t> waiting;          // pairs not yet open [index]
   // Energies at the last crack_forces (x^n) [J].
