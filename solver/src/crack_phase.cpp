@@ -176,8 +176,17 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       }
       double F[3];
       for (int q = 0; q < 3; ++q) F[q] = A * (T[0] * n[q] + T[1] * s1[q] + T[2] * s2[q]);
+      // A pair that has come apart by more than the element size while
+      // opening no longer faces its partner node to node: its closing
+      // penalty is off for good (else a fragment that turns round meets the
+      // penalty on a mid-surface turned inside out, dn < 0 across a gap).
+      // Off while dn >= 0: no penalty energy is lost.
+      {
+        const double L = c.element_length[f];
+        if (c.pair_stiffness[pk] > 0 && open[0] >= 0 && dot3(dx, dx) > L * L) c.pair_stiffness[pk] = 0;
+      }
       // Closing: a penalty on the normal interpenetration, equal and opposite.
-      if (open[0] < 0) {
+      if (open[0] < 0 && c.pair_stiffness[pk] > 0) {
         double k_pen = c.pair_stiffness[pk];
         const double ma = nodes.mass[a], mb = nodes.mass[b];
         const double mstar = ma + mb > 0 ? ma * mb / (ma + mb) : 0.0;
@@ -260,7 +269,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     for (int q = 0; q < 3; ++q) c.traction[3 * f + q] = b.tn * c.normal[3 * f + q] + b.ts[q];
     for (int k = 0; k < npf; ++k) {
       c.pair_face.push_back(b.face);
-      c.pair_k.push_back(static_cast<std::int8_t>(k));
+      c.pair_k.push_back(static_cast<std::uint8_t>(k));
       c.pair_na.push_back(-1);
       c.pair_nb.push_back(-1);
       c.pair_open.push_back(0);
@@ -287,14 +296,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     for (std::size_t j = 0; j < r.size(); ++j) nodes.id[nn0 + j] = r.id[j];
     if (!nodes.amass.empty()) fr::extend_per_node(r, nodes.amass, 1);
     const std::size_t nn = nodes.size();
-    // Node-to-element map, rebuilt from the connectivity (increasing corner order).
-    std::vector<std::int32_t> count(nn, 0);
-    for (std::size_t k = 0; k < npe * ne; ++k) ++count[static_cast<std::size_t>(el.conn[k])];
-    nodes.elem_offset.assign(nn + 1, 0);
-    for (std::size_t i = 0; i < nn; ++i) nodes.elem_offset[i + 1] = nodes.elem_offset[i] + count[i];
-    std::vector<std::int32_t> pos(nodes.elem_offset.begin(), nodes.elem_offset.end() - 1);
-    for (std::size_t k = 0; k < npe * ne; ++k)
-      nodes.elem_corner[static_cast<std::size_t>(pos[static_cast<std::size_t>(el.conn[k])]++)] = static_cast<std::int32_t>(k);
+    build_node_element_map(nodes, el);  // from the connectivity (increasing corner order)
     // Boundary node sets and the per-node constraints: each copy takes its parent's.
     for (auto& b : boundaries) {
       std::vector<std::int32_t> sorted = b.nodes;

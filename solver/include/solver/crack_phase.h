@@ -52,12 +52,12 @@ struct CrackPhase {
   std::vector<double> element_length;         // per face: cube root of the smaller element volume (initial) [m]
   // Node pairs of the broken faces: npf per broken face, in the order of breaking.
   std::vector<std::int32_t> pair_face;        // face index [index]
-  std::vector<std::int8_t> pair_k;            // node k of the face (side a's winding) [0, npf)
+  std::vector<std::uint8_t> pair_k;           // node k of the face (side a's winding) [0, npf)
   std::vector<std::int32_t> pair_na, pair_nb;  // current node on side a, side b (refreshed after each split) [index]
   std::vector<std::uint8_t> pair_open;        // 1 once its two nodes are distinct (state started) [flag]
   std::vector<double> pair_area;              // nodal area of the pair, at insertion [m^2]
   std::vector<double> pair_t0;                // traction at insertion, global, 3 per pair [Pa]
-  std::vector<double> pair_stiffness;         // closing penalty stiffness, fixed at insertion [N/m]
+  std::vector<double> pair_stiffness;         // closing penalty stiffness, fixed at insertion; 0 once the pair has come apart (crack_forces) [N/m]
   std::vector<frag::fracture::CohesiveState> pair_state;
   std::vector<std::int32_t> waiting;          // pairs not yet open [index]
   // Energies at the last crack_forces (x^n) [J].
