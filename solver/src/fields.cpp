@@ -197,6 +197,7 @@ static_assert(std::is_trivially_copyable_v<CohesiveState> && sizeof(CohesiveStat
               "CohesiveState is checkpointed as 7 doubles (fields.h): a member added needs its column");
 constexpr std::array kCrackFields{
     F(CrackPhase, "broken", broken, 1, "flag", CUR, HALO),
+    F(CrackPhase, "damage_spent", damage_spent, 1, "1", CUR, HALO),  // per element
     F(CrackPhase, "factor", factor, 1, "1", CONST, HALO),          // crack_setup: per-face flaws from the seed
     F(CrackPhase, "normal", normal, 3, "1", SCR, 0),               // written by the screen before it is read
     F(CrackPhase, "traction", traction, 3, "Pa", CUR, HALO),

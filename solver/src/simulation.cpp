@@ -726,7 +726,8 @@ void Simulation::read_checkpoint(const h5::Group& g) {
     CrackPhase& c = crack_;
     const std::size_t nf = c.on ? c.table.size() : 0, npf = static_cast<std::size_t>(c.table.npf);
     const std::size_t P = c.pair_face.size();
-    bool ok = c.broken.size() == nf && c.traction.size() == 3 * nf && P % npf == 0 && c.pair_k.size() == P &&
+    bool ok = c.broken.size() == nf && c.damage_spent.size() == (c.on ? el_.size() : 0) &&
+              c.traction.size() == 3 * nf && P % npf == 0 && c.pair_k.size() == P &&
               c.pair_na.size() == P && c.pair_nb.size() == P && c.pair_open.size() == P && c.pair_area.size() == P &&
               c.pair_t0.size() == 3 * P && c.pair_stiffness.size() == P && c.pair_state.size() == P &&
               c.waiting.size() <= P;
