@@ -25,9 +25,13 @@ def front_entry_time(scene, casing="casing"):
     initiation time plus the charge's run from the initiation point at the
     explosive's detonation velocity (data/materials.toml; docs/validation/targets.md:
     11.1 us for the paper's 8.89 cm). scene: a dict (scene_of(run) for a run)."""
-    z_init = _metres(scene["explosive"]["initiation_point"][2])
     part = next(p for p in scene["part"] if p["name"] == casing)
     charge = next(p for p in scene["part"] if p["name"] != casing)
+    # The axial component of the point: (x, y, z) in 3D, (r, z) in axisymmetry
+    # (docs/scene.md, "Vectors"); default on the axis at the charge's z_min.
+    axi = scene.get("domain", {}).get("kind") == "axisymmetric"
+    point = scene.get("explosive", {}).get("initiation_point")
+    z_init = _metres(point[1] if axi else point[2]) if point else _metres(charge["z_min"])
     with open(os.path.join(REPO, "data", "materials.toml"), "rb") as f:
         d = tomllib.load(f)[charge["material"]]["detonation_velocity"]
     t0 = _seconds(scene.get("solver", {}).get("initiation_time", "0 s"))

@@ -101,8 +101,9 @@ Section::Value convert(const toml::node& n, const KeySpec& k, const std::string&
     case KeyKind::number_list: {
       auto* a = n.as_array();
       if (!a) throw input_error(where + ": expected an " + std::string(kind_name(k.kind)));
-      if (k.kind == KeyKind::vector3 && a->size() != 3)
-        throw input_error(where + ": expected 3 numbers, found " + std::to_string(a->size()));
+      // A vector: 3 numbers, or 2 (in a 2D domain: resolve_vectors checks and pads it).
+      if (k.kind == KeyKind::vector3 && a->size() != 3 && a->size() != 2)
+        throw input_error(where + ": expected 3 numbers (2 or 3 in a 2D domain), found " + std::to_string(a->size()));
       v.text = "[";
       for (std::size_t i = 0; i < a->size(); ++i) {
         const std::string wi = where + "[" + std::to_string(i) + "]";
@@ -160,6 +161,40 @@ Section parse_section(const SectionSpec& spec, const toml::table* t, const std::
 }
 
 std::array<double, 3> to3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
+
+// The one convention of every vector key (KeyKind::vector3) by domain
+// (docs/scene.md, "Vectors"): in 3D (x, y, z), 3 numbers; in 2D the mesh's
+// coordinates, (r, z) in axisymmetry and (x, y) in the plane-strain section,
+// 2 numbers or 3 with the third 0. A vector that cannot mean anything in the
+// domain is an input error naming the file and the key: a third component in
+// 2D; a direction (a dimensionless vector: a normal) with no component in the
+// model's plane; in axisymmetry a point (a length vector) at r < 0.
+void resolve_vectors(Section& s, DomainKind domain, const std::string& domain_name, const SectionSpec& spec) {
+  const bool two_d = domain == DomainKind::axisymmetric || domain == DomainKind::plane_strain;
+  const std::string coords = domain == DomainKind::axisymmetric ? "(r, z)" : "(x, y)";
+  for (const auto& ks : spec.keys) {
+    if (ks.kind != KeyKind::vector3) continue;
+    auto it = s.values.find(ks.key);
+    if (it == s.values.end()) continue;
+    auto& v = it->second.list;
+    const std::string w = s.where() + ", key '" + ks.key + "'";
+    const std::string in2d = " in a 2D scene ([domain] kind = \"" + domain_name + "\") a vector is " + coords +
+                             ", the mesh's coordinates, written as 2 numbers or 3 with the third 0";
+    if (!two_d) {
+      if (v.size() != 3) throw input_error(w + ": expected 3 numbers (x, y, z), found " + std::to_string(v.size()));
+      continue;
+    }
+    if (v.size() == 3 && v[2] != 0.0)
+      throw input_error(w + ": third component " + fmt(v[2]) +
+                        (ks.dim == units::Dim::none ? "" : std::string(" ") + units::si_unit(ks.dim)) + " has no meaning:" + in2d);
+    v.resize(3, 0.0);
+    if (ks.dim == units::Dim::none && v[0] == 0.0 && v[1] == 0.0)
+      throw input_error(w + ": no component in the model's plane " + coords + ":" + in2d);
+    if (ks.dim == units::Dim::length && domain == DomainKind::axisymmetric && v[0] < 0)
+      throw input_error(w + ": r = " + fmt(v[0]) + " m is below 0, outside the r-z half-plane:" + in2d);
+    it->second.text = "[" + fmt(v[0]) + ", " + fmt(v[1]) + ", " + fmt(v[2]) + "]";
+  }
+}
 
 }  // namespace
 
@@ -287,7 +322,17 @@ std::string scene_doc() {
        "the key's range, given in SI units in the column *range*; anything else is an error naming\n"
        "the file, the key and the range.\n"
        "Each program reads its own section from the scene given with `--scene`, or, when none is\n"
-       "given, from the copy embedded in its input's run record.\n\n";
+       "given, from the copy embedded in its input's run record.\n\n"
+       "**Vectors** (the keys of type *array of 3 numbers*: a part's `velocity`, the `initiation_point`,\n"
+       "a boundary's `point`, `normal` and `velocity`) all follow one convention, set by `[domain] kind`.\n"
+       "In 3D (`full3d`, `sector`) a vector is (x, y, z), three numbers, z along the axis. In 2D it is\n"
+       "in the mesh's coordinates: (r, z) in `axisymmetric` (r the radius, z the axial position) and\n"
+       "(x, y) in the `plane_strain` section, written as two numbers or three with the third 0; e.g.\n"
+       "an axisymmetric part moving down the axis has `velocity = [0.0, -100.0]`, a wall below it\n"
+       "`normal = [0.0, -1.0]`, and the charge lit on the axis at z = -88.9 mm has\n"
+       "`initiation_point = [\"0 mm\", \"-88.9 mm\"]`. A vector that cannot mean anything in the domain\n"
+       "is an error naming the file and the key: a non-zero third component in 2D (a 3D-style\n"
+       "`[0, 0, -v]`), a normal with no component in the 2D plane, an axisymmetric point at r < 0.\n\n";
   for (auto& s : scene_specs()) {
     d << "## " << (s.is_array ? "[[" : "[") << s.name << (s.is_array ? "]]" : "]") << "\n\n" << s.help << "\n\n";
     d << "| key | type | unit | default | range | meaning |\n|---|---|---|---|---|---|\n";
@@ -382,6 +427,30 @@ Scene Scene::parse(const std::string& text, const std::string& source) {
     if (!t && spec.name == "scene") throw input_error(W + ": missing section [scene]");
     sc.sections_[spec.name] = parse_section(spec, t, W + ", [" + spec.name + "]");
   }
+  // Domain.
+  const Section& d = sc.section("domain");
+  const std::string& kind = d.string("kind");
+  sc.domain_ = kind == "full3d" ? DomainKind::full3d
+               : kind == "sector" ? DomainKind::sector3d
+               : kind == "axisymmetric" ? DomainKind::axisymmetric
+                                        : DomainKind::plane_strain;
+  sc.sector_angle_ = 2 * units::pi;
+  if (sc.domain_ == DomainKind::sector3d || sc.domain_ == DomainKind::plane_strain) {
+    double a = d.number("sector_angle");
+    double k = 2 * units::pi / a;
+    if (!(a > 0) || std::fabs(k - std::round(k)) > 1e-6)
+      throw input_error(d.where() + ", key 'sector_angle': " + fmt(a * 180 / units::pi) +
+                        " deg is not 360/k degrees for an integer k");
+    sc.sector_angle_ = 2 * units::pi / std::round(k);
+  }
+  if (sc.domain_ == DomainKind::plane_strain) {
+    if (!d.has("section_z")) throw input_error(d.where() + ": plane_strain needs 'section_z'");
+    sc.section_z_ = d.number("section_z");
+  }
+
+  // Every vector key by the domain's convention (resolve_vectors).
+  for (auto& spec : scene_specs())
+    if (!spec.is_array) resolve_vectors(sc.sections_[spec.name], sc.domain_, d.string("kind"), spec);
   auto arrays = [&](const std::string& name) {
     std::vector<Section> out;
     const toml::node* n = root.get(name);
@@ -392,6 +461,7 @@ Scene Scene::parse(const std::string& text, const std::string& source) {
       auto* t = a->get(i)->as_table();
       if (!t) throw input_error(W + ": " + name + "[" + std::to_string(i) + "] must be a table");
       out.push_back(parse_section(scene_spec(name), t, W + ", [[" + name + "]] #" + std::to_string(i + 1)));
+      resolve_vectors(out.back(), sc.domain_, sc.section("domain").string("kind"), scene_spec(name));
     }
     sc.array_sections_[name] = out;
     return out;
@@ -484,29 +554,12 @@ Scene Scene::parse(const std::string& text, const std::string& source) {
     const Part* c = nullptr;
     for (auto& p : sc.parts_)
       if (p.name == sc.explosive_part_) c = &p;
-    sc.initiation_point_ = ex.has("initiation_point") ? ex.vector3("initiation_point")
-                                                      : std::array<double, 3>{0, 0, c->z_min};
-  }
-
-  // Domain.
-  const Section& d = sc.section("domain");
-  const std::string& kind = d.string("kind");
-  sc.domain_ = kind == "full3d" ? DomainKind::full3d
-               : kind == "sector" ? DomainKind::sector3d
-               : kind == "axisymmetric" ? DomainKind::axisymmetric
-                                        : DomainKind::plane_strain;
-  sc.sector_angle_ = 2 * units::pi;
-  if (sc.domain_ == DomainKind::sector3d || sc.domain_ == DomainKind::plane_strain) {
-    double a = d.number("sector_angle");
-    double k = 2 * units::pi / a;
-    if (!(a > 0) || std::fabs(k - std::round(k)) > 1e-6)
-      throw input_error(d.where() + ", key 'sector_angle': " + fmt(a * 180 / units::pi) +
-                        " deg is not 360/k degrees for an integer k");
-    sc.sector_angle_ = 2 * units::pi / std::round(k);
-  }
-  if (sc.domain_ == DomainKind::plane_strain) {
-    if (!d.has("section_z")) throw input_error(d.where() + ": plane_strain needs 'section_z'");
-    sc.section_z_ = d.number("section_z");
+    // Default: on the axis at the charge's z_min face, in the domain's coordinates
+    // (2D: (r, z) = (0, z_min) in axisymmetry, (x, y) = (0, 0) in the section).
+    const std::array<double, 3> on_axis = sc.domain_ == DomainKind::axisymmetric ? std::array<double, 3>{0, c->z_min, 0}
+                                          : sc.domain_ == DomainKind::plane_strain ? std::array<double, 3>{0, 0, 0}
+                                                                                   : std::array<double, 3>{0, 0, c->z_min};
+    sc.initiation_point_ = ex.has("initiation_point") ? ex.vector3("initiation_point") : on_axis;
   }
 
   // Boundaries and probes.

@@ -26,7 +26,7 @@ SectionSpec spec_part() {
               {"outer_radius", KeyKind::number, Dim::length, "", "outer radius", Range::positive(100.0)},
               {"z_min", KeyKind::number, Dim::length, "", "axial start", Range::magnitude(100.0)},
               {"z_max", KeyKind::number, Dim::length, "", "axial end", Range::magnitude(100.0)},
-              {"velocity", KeyKind::vector3, Dim::velocity, "[0.0, 0.0, 0.0]", "initial velocity", Range::magnitude(1.0e5)},
+              {"velocity", KeyKind::vector3, Dim::velocity, "[0.0, 0.0, 0.0]", "initial velocity (2D: (v_r, v_z) or (v_x, v_y); see Vectors above)", Range::magnitude(1.0e5)},
               {"debris", KeyKind::boolean, Dim::none, "", "counts as debris for fragfind (default: true, false for explosives)", true},
           }};
 }
@@ -36,7 +36,7 @@ SectionSpec spec_explosive() {
           {
               {"part", KeyKind::string, Dim::none, "", "the part that detonates (default: the part whose material has a JWL equation of state)", true},
               {"initiation_point", KeyKind::vector3, Dim::length, "",
-               "detonation point (default: on the axis at the charge's z_min face)", true, {}, Range::magnitude(100.0)},
+               "detonation point (2D: (r, z) or (x, y); default: on the axis at the charge's z_min face, in plane strain the section's centre (0, 0))", true, {}, Range::magnitude(100.0)},
               {"burn", KeyKind::string, Dim::none, "\"lighting_time\"",
                "programmed-burn form (docs/physics.md, \"Programmed burn\"): lighting_time (F from the lighting time only; "
                "LS-DYNA's BETA = 2), lighting_time_and_compression (the larger of the two; BETA = 0) or compression "

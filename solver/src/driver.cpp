@@ -45,14 +45,7 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
   p.strength = s.boolean("strength");
   p.heating = s.boolean("heating");
   p.rate_floor = s.boolean("rate_floor");
-  p.initiation_point = scene.initiation_point();
-  if (mesh.domain == frag::MeshDomain::axisymmetric) {
-    // The mesh's (x, y) are (r, z): the point's radius and axial position.
-    const auto& ip = p.initiation_point;
-    p.initiation_point = {std::hypot(ip[0], ip[1]), ip[2], 0.0};
-  } else if (mesh.domain == frag::MeshDomain::plane_strain) {
-    p.initiation_point[2] = 0.0;  // the section's plane: lit from the point's (x, y)
-  }
+  p.initiation_point = scene.initiation_point();  // in the mesh's coordinates (2D: (r, z) or (x, y); docs/scene.md)
   p.initiation_time = s.number("initiation_time");
   {
     const frag::Section& ex = scene.section("explosive");

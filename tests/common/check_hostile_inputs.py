@@ -177,6 +177,35 @@ for i, (key, val) in enumerate(PART_CASES):
     expect_refused(f"scene [[part]] {key} = {val}", [TOOL["mesher"], p, "-o", os.path.join(WORK, "x.h5"), "--force"],
                    {3}, [p, f"'{key}'"])
 
+# 2D vectors (issue #15): one convention, the mesh's coordinates ((r, z) or
+# (x, y)); a vector that means nothing in the domain is refused, naming the
+# file and the key: a 3D-style velocity or wall normal, an axial initiation
+# point in plane strain, a normal with no in-plane component, r < 0.
+AXI = BASE.replace('kind = "sector"\nsector_angle = "45 deg"', 'kind = "axisymmetric"')
+PLANE = BASE.replace('kind = "sector"\nsector_angle = "45 deg"',
+                     'kind = "plane_strain"\nsector_angle = "360 deg"\nsection_z = "20 mm"')
+WALL = '\n[[boundary]]\nkind = "rigid_wall"\npoint = [0.0, 0.0]\nnormal = {}\n'
+VECTOR_CASES = [
+    ("axisymmetric velocity [0, 0, -100]", AXI.replace("velocity = [0.0, 0.0, 0.0]", "velocity = [0.0, 0.0, -100.0]"),
+     "velocity"),
+    ("axisymmetric wall normal [0, 0, -1]", AXI + WALL.format("[0.0, 0.0, -1.0]"), "normal"),
+    ("plane-strain wall normal [0, 0, 1]", PLANE + WALL.format("[0.0, 0.0, 1.0]"), "normal"),
+    ("axisymmetric wall normal [0, 0]", AXI + WALL.format("[0.0, 0.0]"), "normal"),
+    ("plane-strain initiation point at z = 20 mm",
+     PLANE.replace("initiation_point = [0.0, 0.0, 0.0]", 'initiation_point = [0.0, 0.0, "20 mm"]'), "initiation_point"),
+    ("axisymmetric initiation point at r < 0",
+     AXI.replace("initiation_point = [0.0, 0.0, 0.0]", 'initiation_point = ["-1 mm", 0.0]'), "initiation_point"),
+    ("3D velocity of 2 numbers", BASE.replace("velocity = [0.0, 0.0, 0.0]", "velocity = [0.0, 100.0]"), "velocity"),
+]
+for i, (what, text, key) in enumerate(VECTOR_CASES):
+    p = write(os.path.join(S, f"vector{i:02d}.toml"), text)
+    expect_refused(f"scene {what}", [TOOL["mesher"], p, "-o", os.path.join(WORK, "x.h5"), "--force"],
+                   {3}, [p, f"'{key}'"])
+p = write(os.path.join(S, "vector_ok.toml"), AXI.replace("velocity = [0.0, 0.0, 0.0]", "velocity = [0.0, -100.0]") +
+          WALL.format("[0.0, -1.0]"))
+expect_ok("scene axisymmetric velocity [0, -100] and wall normal [0, -1] (mesh coordinates)",
+          [TOOL["mesher"], p, "-o", os.path.join(WORK, "vector_ok.h5"), "--force", "--quiet"])
+
 # Material values: the library's checks apply to a scene's overrides.
 for i, (key, val) in enumerate([("jc_A", "nan"), ("density", "-7870"), ("shear_modulus", "inf"), ("jc_D3", "nan")]):
     p = write(os.path.join(S, f"mat{i:02d}.toml"), BASE + f"\n[materials.armco_iron]\n{key} = {val}\n")

@@ -285,6 +285,66 @@ TEST(Scene, BadInputsNameTheFileAndKey) {
   EXPECT_NE(m.find("cannot read"), std::string::npos);
 }
 
+// Issue #15, section 4: every vector key follows one convention, the
+// domain's coordinates ((x, y, z) in 3D, the mesh's (r, z) or (x, y) in 2D);
+// a vector that means nothing in the domain is an input error naming the file
+// and the key, never silently zeroed.
+TEST(Scene, VectorsFollowTheDomainsCoordinates) {
+  auto with = [](const std::string& domain, const std::string& extra) {
+    return std::string(kScene) + "[[part]]\nname = \"charge\"\nmaterial = \"composition_b\"\nouter_radius = \"38.1 mm\"\n"
+                                 "z_min = \"-20 mm\"\nz_max = \"203 mm\"\n" + extra + "[domain]\n" + domain + "\n";
+  };
+  const std::string axi = "kind = \"axisymmetric\"";
+  const std::string plane = "kind = \"plane_strain\"\nsector_angle = \"360 deg\"\nsection_z = \"100 mm\"";
+  // 2D: two numbers, or three with the third 0, in the mesh's coordinates.
+  Scene a = Scene::parse(with(axi, "velocity = [0.0, -100.0]\n[[boundary]]\nkind = \"rigid_wall\"\n"
+                                   "point = [0.0, \"-20 mm\"]\nnormal = [0.0, -1.0, 0.0]\n"),
+                         "a.toml");
+  EXPECT_EQ(a.parts()[1].velocity, (std::array<double, 3>{0.0, -100.0, 0.0}));
+  EXPECT_EQ(a.boundaries()[0].normal, (std::array<double, 3>{0.0, -1.0, 0.0}));
+  EXPECT_EQ(a.boundaries()[0].point, (std::array<double, 3>{0.0, -0.02, 0.0}));
+  // The default initiation point, on the axis at the charge's z_min face: (r, z) = (0, z_min).
+  EXPECT_EQ(a.initiation_point(), (std::array<double, 3>{0.0, -0.02, 0.0}));
+  EXPECT_EQ(Scene::parse(with("kind = \"full3d\"", ""), "b.toml").initiation_point(),
+            (std::array<double, 3>{0.0, 0.0, -0.02}));
+  EXPECT_EQ(Scene::parse(with(plane, ""), "c.toml").initiation_point(), (std::array<double, 3>{0.0, 0.0, 0.0}));
+  Scene given = Scene::parse(with(axi, "[explosive]\ninitiation_point = [\"5 mm\", \"-20 mm\"]\n"), "d.toml");
+  EXPECT_EQ(given.initiation_point(), (std::array<double, 3>{0.005, -0.02, 0.0}));
+  // A vector written as 2 or 3 numbers resolves to the same recorded value.
+  EXPECT_TRUE(scene_differences(Scene::parse(with(axi, "velocity = [0.0, -100.0]\n"), "e.toml"),
+                                Scene::parse(with(axi, "velocity = [0.0, -100.0, 0.0]\n"), "f.toml"))
+                  .empty());
+
+  auto err = [&](const std::string& domain, const std::string& extra) {
+    return message_of([&] { Scene::parse(with(domain, extra), "bad.toml"); });
+  };
+  auto refused = [](const std::string& m, const std::string& key) {
+    return m.find("bad.toml") != std::string::npos && m.find("key '" + key + "'") != std::string::npos;
+  };
+  const std::string wall = "[[boundary]]\nkind = \"rigid_wall\"\npoint = [0.0, 0.0]\nnormal = ";
+  // The issue's cases: a 3D-style velocity [0, 0, -v] on an axisymmetric part, a wall normal [0, 0, -1] in 2D.
+  std::string m = err(axi, "velocity = [0.0, 0.0, -100.0]\n");
+  EXPECT_TRUE(refused(m, "velocity")) << m;
+  EXPECT_NE(m.find("(r, z)"), std::string::npos) << m;
+  for (const auto& d : {axi, plane}) {
+    m = err(d, wall + "[0.0, 0.0, -1.0]\n");
+    EXPECT_TRUE(refused(m, "normal")) << m;
+    m = err(d, wall + "[0.0, 0.0]\n");  // no component in the plane
+    EXPECT_TRUE(refused(m, "normal")) << m;
+    m = err(d, wall + "[0.0, 1.0]\nvelocity = [0.0, 0.0, 5.0]\n");
+    EXPECT_TRUE(refused(m, "velocity")) << m;
+  }
+  m = err(plane, "[explosive]\ninitiation_point = [0.0, 0.0, \"100 mm\"]\n");  // the old 3D-style point
+  EXPECT_TRUE(refused(m, "initiation_point")) << m;
+  m = err(axi, "[explosive]\ninitiation_point = [\"-1 mm\", 0.0]\n");  // r < 0
+  EXPECT_TRUE(refused(m, "initiation_point")) << m;
+  // 3D: three numbers.
+  m = err("kind = \"full3d\"", "velocity = [0.0, -100.0]\n");
+  EXPECT_TRUE(refused(m, "velocity")) << m;
+  m = err("kind = \"full3d\"", "velocity = [0.0, -100.0, 0.0, 1.0]\n");
+  EXPECT_TRUE(refused(m, "velocity")) << m;
+}
+
 TEST(Scene, DocumentationMatchesTheDeclarations) {
   std::ifstream f(std::string(FRAG_DOCS_DIR) + "/scene.md");
   ASSERT_TRUE(f) << "docs/scene.md is missing: run 'mesher --scene-doc > docs/scene.md'";
