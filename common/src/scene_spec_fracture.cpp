@@ -5,10 +5,21 @@ namespace frag::detail {
 SectionSpec spec_fracture() {
   return {"fracture",
           "Johnson-Cook damage (4)-(5), Weibull variability of the fracture strain (6), and the criteria that "
-          "convert an element to an SPH particle (any enabled one suffices; 0 disables a criterion).",
+          "convert an element to an SPH particle (any enabled one suffices; 0 disables a criterion). Three "
+          "switches, each on its own: `enabled` is damage (D, its Weibull factors, conversion or cracks where D "
+          "reaches 1, failure_pressure); the distortion criteria (max_volume_ratio, min_volume_ratio, "
+          "max_aspect_ratio, min_scaled_jacobian, min_time_step) convert the solid parts' elements when "
+          "convert_distorted is on and the explosive's (products') elements when convert_products is on, "
+          "with damage on or off.",
           false,
           {
-              {"enabled", KeyKind::boolean, Dim::none, "false", "accumulate Johnson-Cook damage and convert failed elements"},
+              {"enabled", KeyKind::boolean, Dim::none, "false",
+               "damage: accumulate Johnson-Cook damage and convert (or, faces mode, crack) where it fails; "
+               "failure_pressure; not the distortion criteria (convert_distorted, convert_products)"},
+              {"convert_distorted", KeyKind::boolean, Dim::none, "true",
+               "the distortion criteria convert elements of the solid (non-explosive) parts, damage on or off"},
+              {"convert_products", KeyKind::boolean, Dim::none, "true",
+               "the distortion criteria convert elements of the explosive (detonation products), damage on or off"},
               {"mode", KeyKind::string, Dim::none, "\"conversion\"",
                "how failed material comes apart: \"conversion\" (a failed element becomes a particle) or \"faces\" "
                "(cracks open along element faces with a cohesive law and no mass leaves the fragments; hexahedra "
@@ -49,7 +60,7 @@ SectionSpec spec_fracture() {
                "skew: convert when the smallest scaled corner Jacobian falls below this (0: off)", Range::half_open(0.0, 1.0)},
               {"min_time_step", KeyKind::number, Dim::time, "0.0", "convert when the element's stable time step falls below this (0: off)", Range::non_negative(1.0)},
               {"failure_pressure", KeyKind::number, Dim::pressure, "0.0",
-               "convert when the pressure falls below minus this value, i.e. in tension (0: off)", Range::non_negative(1.0e15)},
+               "convert when the pressure falls below minus this value, i.e. in tension (0: off; with enabled)", Range::non_negative(1.0e15)},
               {"particle_motion", KeyKind::string, Dim::none, "\"ballistic\"",
                "how particles move: \"sph\" (pair forces, artificial viscosity and stress, ghosts at the symmetry "
                "planes; 3D, plane strain (2D SPH) and axisymmetric (ring SPH; the axis and planes r = const reflect "

@@ -59,37 +59,44 @@ frag::Criterion element_criterion(const Params& prm, const MaterialModel& mm, co
                                   const Elements& el, const ElementState& st, std::size_t e) {
   using frag::Criterion;
   const FractureParams& f = prm.fracture;
-  if (!f.enabled || el.status[e]) return Criterion::none;
-  if (f.convert_on_damage && f.mode == FractureMode::conversion && mm.damage.enabled && st.hist.damage[e] >= 1.0) return Criterion::damage;
-  const double r = st.vol[e] / el.vol0[e];
-  if ((f.max_volume_ratio > 0 && r > f.max_volume_ratio) || (f.min_volume_ratio > 0 && r < f.min_volume_ratio))
-    return Criterion::volume_ratio;
-  if (f.max_aspect_ratio > 0 || f.min_scaled_jacobian > 0) {
-    double x[8], y[8], z[8];
-    gather_x(nodes, el, e, x, y, z);
-    const bool hex = el.kind == ElementKind::hex8;
-    if (f.max_aspect_ratio > 0 &&
-        !((hex ? hex8::edge_aspect_ratio(x, y, z) : quad4::edge_aspect_ratio(x, y)) <= f.max_aspect_ratio))
-      return Criterion::aspect_ratio;
-    if (f.min_scaled_jacobian > 0 &&
-        !((hex ? hex8::min_scaled_jacobian(x, y, z) : quad4::min_scaled_jacobian(x, y)) >= f.min_scaled_jacobian))
-      return Criterion::skew;
+  if (el.status[e]) return Criterion::none;
+  if (f.enabled && f.convert_on_damage && f.mode == FractureMode::conversion && mm.damage.enabled &&
+      st.hist.damage[e] >= 1.0)
+    return Criterion::damage;
+  // The distortion criteria, by material: the solid parts (convert_distorted)
+  // and the explosive's products (convert_products), damage on or off.
+  if (f.converts_distorted(mm.explosive)) {
+    const double r = st.vol[e] / el.vol0[e];
+    if ((f.max_volume_ratio > 0 && r > f.max_volume_ratio) || (f.min_volume_ratio > 0 && r < f.min_volume_ratio))
+      return Criterion::volume_ratio;
+    if (f.max_aspect_ratio > 0 || f.min_scaled_jacobian > 0) {
+      double x[8], y[8], z[8];
+      gather_x(nodes, el, e, x, y, z);
+      const bool hex = el.kind == ElementKind::hex8;
+      if (f.max_aspect_ratio > 0 &&
+          !((hex ? hex8::edge_aspect_ratio(x, y, z) : quad4::edge_aspect_ratio(x, y)) <= f.max_aspect_ratio))
+        return Criterion::aspect_ratio;
+      if (f.min_scaled_jacobian > 0 &&
+          !((hex ? hex8::min_scaled_jacobian(x, y, z) : quad4::min_scaled_jacobian(x, y)) >= f.min_scaled_jacobian))
+        return Criterion::skew;
+    }
+    if (f.min_time_step > 0) {
+      const frag::mat::ViscosityParams vp{prm.q_linear, prm.q_quadratic};
+      const double* d = &st.d[6 * e];
+      const double l = st.len[e];
+      const double dte = l / frag::mat::effective_wave_speed(vp, st.c[e], l, d[0] + d[1] + d[2]);
+      if (!(dte >= f.min_time_step)) return Criterion::time_step;
+    }
   }
-  if (f.min_time_step > 0) {
-    const frag::mat::ViscosityParams vp{prm.q_linear, prm.q_quadratic};
-    const double* d = &st.d[6 * e];
-    const double l = st.len[e];
-    const double dte = l / frag::mat::effective_wave_speed(vp, st.c[e], l, d[0] + d[1] + d[2]);
-    if (!(dte >= f.min_time_step)) return Criterion::time_step;
-  }
-  if (f.failure_pressure > 0 && st.p[e] < -f.failure_pressure) return Criterion::failure_pressure;
+  // Spall in tension is fracture: with damage on.
+  if (f.enabled && f.failure_pressure > 0 && st.p[e] < -f.failure_pressure) return Criterion::failure_pressure;
   return Criterion::none;
 }
 
 ConversionList find_failed_elements(const Params& prm, const std::vector<MaterialModel>& models,
                                     const Nodes& nodes, const Elements& el, const ElementState& st) {
   ConversionList out;
-  if (!prm.fracture.enabled) return out;
+  if (!prm.fracture.converts()) return out;
   const std::int64_t ne = static_cast<std::int64_t>(el.size());
   std::vector<std::uint8_t> crit(el.size(), 0);
 #pragma omp parallel for schedule(static) if (ne > kParallelMin)

@@ -66,6 +66,8 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
     fp.min_time_step = f.number("min_time_step");
     fp.failure_pressure = f.number("failure_pressure");
     fp.particle_contact = f.boolean("particle_contact");
+    fp.convert_distorted = f.boolean("convert_distorted");
+    fp.convert_products = f.boolean("convert_products");
     auto badf = [&](const std::string& key, const std::string& what) {
       return input_error(f.where() + ", key " + key + ": " + what);
     };
@@ -267,6 +269,7 @@ frag::Snapshot make_snapshot(const Simulation& sim, const std::vector<std::strin
     const std::string n(name);
     if (n == "status") return true;
     if (sim.params().fracture.enabled && (n == "criterion" || n == "damage" || n == "fracture_factor")) return true;
+    if (sim.params().fracture.converts() && n == "criterion") return true;
     return std::find(fields.begin(), fields.end(), n) != fields.end();
   };
   auto copy = [&](const auto& table, const auto& from) {

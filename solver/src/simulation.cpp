@@ -269,7 +269,7 @@ void Simulation::build(frag::Mesh& mesh) {
   sph_params_.h_min_ratio = kHMinRatio;
   sph_params_.h_max_ratio = kHMaxRatio;
   if (axi) frag::sph::axi::check(sph_params_, frag::sph::Particles{});  // the planes of the set-up
-  if (setup_.params.fracture.enabled && setup_.params.fracture.particle_contact) {
+  if (setup_.params.fracture.converts() && setup_.params.fracture.particle_contact) {
     build_particle_contact(el_, nn, setup_.boundaries, contact_);
     contact_.prm.penalty_scale = kContactScale;
   }
@@ -388,6 +388,17 @@ void Simulation::fail(const FailureInfo& f, double t) const {
     m << " (step " << dt_prev_ << " s)";
   else if (f.reason != Failure::dt_floor)
     m << "; the cycle was repeated " << setup_.params.max_retries << " times with a halved time step";
+  // A tangle that no distortion criterion catches: say what to change (issue #15).
+  if ((f.reason == Failure::jacobian || f.reason == Failure::step_collapse) && e < el_.size()) {
+    const bool explosive = setup_.models[static_cast<std::size_t>(el_.material[e])].explosive;
+    const FractureParams& fp = setup_.params.fracture;
+    if (!fp.catches_tangled(explosive)) {
+      m << ". To run on, let the distortion criteria convert such elements into particles: [fracture] "
+           "min_scaled_jacobian = 0.05";
+      if (!fp.converts_distorted(explosive)) m << (explosive ? " with convert_products = true" : " with convert_distorted = true");
+      m << " (damage may stay off, enabled = false; the default scenes use 0.05)";
+    }
+  }
   throw numerical_error(m.str());
 }
 
@@ -430,7 +441,11 @@ void Simulation::step(double t_stop) {
       // at the start-of-cycle state, and the cycle is repeated with the same
       // step (not counted as a retry): a tangle stops the run only where no
       // criterion catches it.
-      const std::vector<std::int32_t> tangled = tangled_elements(nodes_, el_, dt);
+      // Only those of a material whose distortion criteria are on (convert_distorted, convert_products).
+      std::vector<std::int32_t> tangled = tangled_elements(nodes_, el_, dt);
+      std::erase_if(tangled, [&](std::int32_t e) {
+        return !prm.fracture.catches_tangled(setup_.models[static_cast<std::size_t>(el_.material[e])].explosive);
+      });
       if (!tangled.empty()) {
         std::swap(nodes_.x, nodes_.x_prev);  // back to x^n, v^(n-1/2)
         std::swap(nodes_.v, nodes_.v_prev);
@@ -478,7 +493,7 @@ void Simulation::step(double t_stop) {
   if (crack_.on)
     crack_insert(crack_, setup_.models, nodes_, el_, next_, bc_, setup_.boundaries, active_per_node_, contact_,
                  partial_, dt);
-  if (prm.fracture.enabled) {
+  if (prm.fracture.converts()) {
     const ConversionList cl = find_failed_elements(prm, setup_.models, nodes_, el_, next_);
     if (cl.size() > 0) {
       const std::size_t first = particles_.n;

@@ -36,6 +36,21 @@ if(TARGET mesher AND TARGET solver)
   set_tests_properties(solver.DefaultSectorTanglesWithoutConversion PROPERTIES LABELS "unit" TIMEOUT 120)
 endif()
 
+# Expansion without fracture (issue #15, section 2): the copper tube filled
+# with Composition B, lit at one end, axisymmetric at 0.5 mm, damage off
+# (data/tube_expansion.toml). With the distortion criterion it runs past the
+# corner's tangle to the end; without it the run stops there with an error
+# that names the key to set.
+if(TARGET mesher AND TARGET solver)
+  set(_t ${CMAKE_CURRENT_BINARY_DIR}/tube_expansion)
+  add_test(NAME solver.TubeExpansionWithoutDamageRuns
+           COMMAND sh -c "mkdir -p ${_t} && $<TARGET_FILE:mesher> ${_d}/tube_expansion.toml -o ${_t}/mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_t}/mesh.h5 -o ${_t}/run.h5 --threads 1 --force --quiet && $<TARGET_FILE:check_fracture_run> ${_t}/run.h5 ${_d}/tube_expansion_check.toml")
+  set_tests_properties(solver.TubeExpansionWithoutDamageRuns PROPERTIES LABELS "unit" TIMEOUT 60)
+  add_test(NAME solver.TubeExpansionTangleSaysWhatToChange
+           COMMAND sh -c "mkdir -p ${_t} && $<TARGET_FILE:mesher> ${_d}/tube_expansion.toml -o ${_t}/mesh0.h5 --force --quiet && sed 's/^min_scaled_jacobian = .*/min_scaled_jacobian = 0/' ${_d}/tube_expansion.toml > ${_t}/nocrit.toml && $<TARGET_FILE:solver> ${_t}/mesh0.h5 -o ${_t}/run0.h5 --scene ${_t}/nocrit.toml --threads 1 --force --quiet 2> ${_t}/nocrit.err; rc=$?; cat ${_t}/nocrit.err; test $rc -eq 4 && grep -q 'numerical failure' ${_t}/nocrit.err && grep -q 'min_scaled_jacobian' ${_t}/nocrit.err")
+  set_tests_properties(solver.TubeExpansionTangleSaysWhatToChange PROPERTIES LABELS "unit" TIMEOUT 60)
+endif()
+
 # Axisymmetric against 3D sector (issue #8): Test 5 coarsened (6 mm, to 60 us)
 # in both models from one scene; terminal wall velocity at z = 178 mm within
 # 2% (data/test5_axi_sector.toml).

@@ -68,8 +68,13 @@ struct CrackParams {
 
 // Fracture and element-to-particle conversion (scene [fracture]; docs/physics.md,
 // "Damage, variability, conversion"). A criterion with value 0 is off.
+// Three switches, each on its own (issue #15): `enabled` is damage (JC damage,
+// its Weibull factors, conversion or cracks where D reaches 1, the failure
+// pressure); `convert_distorted` and `convert_products` let the distortion
+// criteria (volume ratio, aspect ratio, skew, time step; each 0 = off) convert
+// elements of the solid parts and of the explosive, whether damage is on or not.
 struct FractureParams {
-  bool enabled = false;             // accumulate JC damage and convert failed elements
+  bool enabled = false;             // damage: accumulate JC damage and convert (or crack) where it fails
   FractureMode mode = FractureMode::conversion;  // conversion of failed elements or cracks along faces
   CrackParams crack;                // faces mode
   bool convert_on_damage = true;    // convert when D >= 1
@@ -85,9 +90,23 @@ struct FractureParams {
   // 60 us (SPH: 0.22%, within the 2% of issue #4; solver/README.md).
   ParticleMotion particle_motion = ParticleMotion::ballistic;
   bool particle_contact = true;     // particles against the boundary faces of the active elements
-  // A tangled element (non-positive Jacobian) is caught by the geometric
-  // criteria when min_scaled_jacobian or min_volume_ratio is on.
-  bool catches_tangled() const { return enabled && (min_scaled_jacobian > 0 || min_volume_ratio > 0); }
+  bool convert_distorted = true;    // the distortion criteria convert the solid parts' elements
+  bool convert_products = true;     // the distortion criteria convert the explosive's (products') elements
+  // Any distortion criterion set (each 0 = off).
+  bool distortion_criteria() const {
+    return max_volume_ratio > 0 || min_volume_ratio > 0 || max_aspect_ratio > 0 || min_scaled_jacobian > 0 ||
+           min_time_step > 0;
+  }
+  // Whether the distortion criteria convert an element of this kind of material.
+  bool converts_distorted(bool explosive) const { return explosive ? convert_products : convert_distorted; }
+  // Whether any element can become a particle: by damage, or by distortion.
+  bool converts() const { return enabled || ((convert_distorted || convert_products) && distortion_criteria()); }
+  // A tangled element (non-positive Jacobian) of a material the distortion
+  // criteria convert is caught when min_scaled_jacobian or min_volume_ratio is on.
+  bool catches_tangled(bool explosive) const {
+    return converts_distorted(explosive) && (min_scaled_jacobian > 0 || min_volume_ratio > 0);
+  }
+  bool catches_tangled() const { return catches_tangled(false) || catches_tangled(true); }
 };
 
 // Numerical parameters (scene [solver] section), all SI.
