@@ -569,6 +569,9 @@ Scene Scene::parse(const std::string& text, const std::string& source) {
     b.point = bs.vector3("point");
     b.normal = bs.vector3("normal");
     b.velocity = bs.vector3("velocity");
+    b.friction = bs.number("friction");
+    if (b.friction > 0 && b.kind != "rigid_wall")
+      throw input_error(bs.where() + ", key 'friction': only a rigid_wall has friction (this boundary is " + b.kind + ")");
     double n = std::sqrt(b.normal[0] * b.normal[0] + b.normal[1] * b.normal[1] + b.normal[2] * b.normal[2]);
     if (!(n > 0)) throw input_error(bs.where() + ", key 'normal': must not be zero");
     for (auto& c : b.normal) c /= n;

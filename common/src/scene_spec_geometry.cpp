@@ -75,11 +75,18 @@ SectionSpec spec_domain() {
 SectionSpec spec_boundary() {
   return {"boundary", "A boundary plane on the nodes that lie in it (sector symmetry planes are added by themselves).", true,
           {
-              {"kind", KeyKind::string, Dim::none, "", "symmetry, rigid_wall (a symmetry plane) or velocity (prescribed)",
+              {"kind", KeyKind::string, Dim::none, "",
+               "symmetry (a bilateral plane: its nodes never leave it), rigid_wall (unilateral contact on every node: "
+               "a node is held only while the wall pushes it and leaves when it moves away; Coulomb friction) or "
+               "velocity (prescribed)",
                false, {"symmetry", "rigid_wall", "velocity"}},
-              {"point", KeyKind::vector3, Dim::length, "[0.0, 0.0, 0.0]", "a point of the plane", Range::magnitude(100.0)},
-              {"normal", KeyKind::vector3, Dim::none, "", "outward normal of the plane", Range::magnitude(1.0e6)},
-              {"velocity", KeyKind::vector3, Dim::velocity, "[0.0, 0.0, 0.0]", "prescribed velocity (kind = velocity)", Range::magnitude(1.0e5)},
+              {"point", KeyKind::vector3, Dim::length, "[0.0, 0.0, 0.0]", "a point of the plane (in 2D of the line: (r, z) or (x, y))", Range::magnitude(100.0)},
+              {"normal", KeyKind::vector3, Dim::none, "", "outward normal of the plane (2D: in the model's plane, (n_r, n_z) or (n_x, n_y))", Range::magnitude(1.0e6)},
+              {"velocity", KeyKind::vector3, Dim::velocity, "[0.0, 0.0, 0.0]", "prescribed velocity (kind = velocity; 2D: in the model's plane)", Range::magnitude(1.0e5)},
+              {"friction", KeyKind::number, Dim::none, "0.0",
+               "rigid_wall: Coulomb friction coefficient mu (a node in contact slides with its tangential velocity "
+               "cut by mu times the normal one the wall removes, or sticks; the work is the energy balance's "
+               "friction_work)", Range::non_negative(100.0)},
           }};
 }
 

@@ -120,6 +120,16 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
     su.models.push_back(make_material_model(scene.materials().get(name), p));
   }
 
+  // boundary_<i>: the scene's i-th [[boundary]], which holds a wall's friction and a prescribed velocity.
+  auto scene_boundary = [&](const frag::NodeSet& ns) -> const frag::Boundary& {
+    const auto& list = scene.boundaries();
+    std::size_t i = list.size();
+    if (ns.name.rfind("boundary_", 0) == 0) i = static_cast<std::size_t>(std::atoll(ns.name.c_str() + 9));
+    if (i >= list.size() || list[i].kind != ns.kind)
+      throw input_error("mesh node set '" + ns.name + "' (kind " + ns.kind + ") matches no [[boundary]] of kind " +
+                        ns.kind + " in " + scene.source());
+    return list[i];
+  };
   for (const auto& ns : mesh.nodesets) {
     BoundaryCondition b;
     b.name = ns.name;
@@ -129,16 +139,10 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
       const double n2 = b.normal[0] * b.normal[0] + b.normal[1] * b.normal[1] + b.normal[2] * b.normal[2];
       if (!(n2 > 0.5 && n2 < 1.5))
         throw input_error("mesh node set '" + ns.name + "' (kind " + ns.kind + ") has no unit normal");
+      if (b.kind == BcKind::rigid_wall) b.friction = scene_boundary(ns).friction;
     } else if (ns.kind == "velocity") {
       b.kind = BcKind::velocity;
-      // boundary_<i>: the scene's i-th [[boundary]] holds the velocity.
-      const auto& list = scene.boundaries();
-      std::size_t i = list.size();
-      if (ns.name.rfind("boundary_", 0) == 0) i = static_cast<std::size_t>(std::atoll(ns.name.c_str() + 9));
-      if (i >= list.size() || list[i].kind != "velocity")
-        throw input_error("mesh node set '" + ns.name + "' (kind velocity) matches no [[boundary]] of kind velocity in " +
-                          scene.source());
-      b.velocity = list[i].velocity;
+      b.velocity = scene_boundary(ns).velocity;
     } else if (ns.kind == "axis" && mesh.domain == frag::MeshDomain::axisymmetric) {
       b.kind = BcKind::symmetry;  // nodes on the axis: radial velocity 0 (and particles mirrored there)
       b.normal = {-1, 0, 0};

@@ -178,6 +178,7 @@ constexpr std::array kEnergyTerms{
     EnergyTerm{"viscous_work", &Energy::viscous_work, "J", "viscous_work", true},
     EnergyTerm{"released", &Energy::released, "J", "released", true},
     EnergyTerm{"boundary_work", &Energy::boundary_work, "J", "boundary_work", true},
+    EnergyTerm{"friction_work", &Energy::friction_work, "J", "friction_work", true},
     EnergyTerm{"particle_kinetic", &Energy::particle_kinetic, "J", "particle_kinetic", false},
     EnergyTerm{"particle_internal", &Energy::particle_internal, "J", "particle_internal", false},
     EnergyTerm{"contact", &Energy::contact, "J", "contact_energy", false},

@@ -487,6 +487,75 @@ double apply_axis_contact(Nodes& nodes, double dt, std::vector<double>& partial)
   return total;
 }
 
+namespace {
+// One node against one wall: the normal velocity change dvn (> 0, into the
+// body) and Coulomb friction with it; v is updated, the works are added.
+inline void wall_contact_node(double* v, const double* vp, double m, const RigidWall& w, double dvn, double& wn,
+                              double& wf) {
+  const double* n = w.normal.data();
+  double va[3];
+  for (int k = 0; k < 3; ++k) va[k] = v[k] - dvn * n[k];
+  double vt[3];
+  const double van = va[0] * n[0] + va[1] * n[1] + va[2] * n[2];
+  for (int k = 0; k < 3; ++k) vt[k] = va[k] - van * n[k];
+  const double st = std::sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2]);
+  const double limit = w.friction * dvn;
+  const double cut = st <= limit ? 1.0 : (st > 0 ? limit / st : 0.0);  // 1: sticks
+  double vf[3];
+  for (int k = 0; k < 3; ++k) vf[k] = va[k] - cut * vt[k];
+  // Works over the step with the final velocity (their sum is the whole
+  // reaction's m (v_final - v_free) . (v_final + v_prev) / 2).
+  for (int k = 0; k < 3; ++k) {
+    wn += m * (va[k] - v[k]) * 0.5 * (vf[k] + vp[k]);
+    wf += m * (vf[k] - va[k]) * 0.5 * (vf[k] + vp[k]);
+  }
+  for (int k = 0; k < 3; ++k) v[k] = vf[k];
+}
+}  // namespace
+
+WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, double dt, std::vector<double>& partial) {
+  WallWork total;
+  if (walls.empty()) return total;
+  if (dt == 0) {
+    // Set-up: the wall's nodes that move into it.
+    for (const auto& w : walls)
+      for (auto i : w.nodes) {
+        double* v = &nodes.v[3 * static_cast<std::size_t>(i)];
+        const double vn = v[0] * w.normal[0] + v[1] * w.normal[1] + v[2] * w.normal[2];
+        if (vn > 0)
+          wall_contact_node(v, &nodes.v_prev[3 * static_cast<std::size_t>(i)], nodes.mass[static_cast<std::size_t>(i)],
+                            w, vn, total.normal, total.friction);
+      }
+    return total;
+  }
+  const std::size_t n = nodes.size();
+  const I64 nb = static_cast<I64>(num_blocks(n));
+  if (partial.size() < 2 * static_cast<std::size_t>(nb)) partial.resize(2 * static_cast<std::size_t>(nb));
+#pragma omp parallel for schedule(static) if (n > kParallelMin)
+  for (I64 b = 0; b < nb; ++b) {
+    double wn = 0, wf = 0;
+    const std::size_t hi = std::min(n, static_cast<std::size_t>(b + 1) * kBlock);
+    for (std::size_t i = static_cast<std::size_t>(b) * kBlock; i < hi; ++i) {
+      if (!(nodes.mass[i] > 0)) continue;  // a node with no element left
+      double* v = &nodes.v[3 * i];
+      const double* x = &nodes.x_prev[3 * i];
+      for (const auto& w : walls) {
+        const double* nrm = w.normal.data();
+        double g = 0;
+        for (int k = 0; k < 3; ++k) g += (x[k] + dt * v[k] - w.point[static_cast<std::size_t>(k)]) * nrm[k];
+        if (g > 0) wall_contact_node(v, &nodes.v_prev[3 * i], nodes.mass[i], w, g / dt, wn, wf);
+      }
+    }
+    partial[2 * static_cast<std::size_t>(b)] = wn;
+    partial[2 * static_cast<std::size_t>(b) + 1] = wf;
+  }
+  for (I64 b = 0; b < nb; ++b) {
+    total.normal += partial[2 * static_cast<std::size_t>(b)];
+    total.friction += partial[2 * static_cast<std::size_t>(b) + 1];
+  }
+  return total;
+}
+
 void update_positions(Nodes& nodes, double dt) {
   const I64 n3 = static_cast<I64>(3 * nodes.size());
 #pragma omp parallel for schedule(static) if (n3 > 3 * kParallelMin)

@@ -182,13 +182,36 @@ void Simulation::build(frag::Mesh& mesh) {
 
   // Boundary conditions per node: prescribed velocity wins; planes are
   // orthonormalised (a node on two symmetry planes moves along their line).
+  // Rigid walls are not among them: they are unilateral contacts on every
+  // node (apply_wall_contact), the normal turned out of the body.
   std::map<std::int32_t, std::vector<const BoundaryCondition*>> by_node;
-  for (const auto& b : setup_.boundaries)
-    for (auto i : b.nodes) {
+  double centre[3] = {0, 0, 0};
+  for (std::size_t i = 0; i < nn; ++i)
+    for (int c = 0; c < 3; ++c) centre[c] += nodes_.x[3 * i + c] / static_cast<double>(nn);
+  for (const auto& b : setup_.boundaries) {
+    for (auto i : b.nodes)
       if (i < 0 || static_cast<std::size_t>(i) >= nn)
         throw input_error("solver: boundary '" + b.name + "' refers to node " + std::to_string(i));
-      by_node[i].push_back(&b);
+    if (b.kind != BcKind::rigid_wall) {
+      for (auto i : b.nodes) by_node[i].push_back(&b);
+      continue;
     }
+    if (b.nodes.empty()) continue;
+    RigidWall w;
+    const double len = std::sqrt(b.normal[0] * b.normal[0] + b.normal[1] * b.normal[1] + b.normal[2] * b.normal[2]);
+    const double* x0 = &nodes_.x[3 * static_cast<std::size_t>(b.nodes.front())];
+    double side = 0;
+    for (std::size_t c = 0; c < 3; ++c) {
+      w.point[c] = x0[c];
+      w.normal[c] = b.normal[c] / len;
+      side += (centre[c] - x0[c]) * w.normal[c];
+    }
+    if (side > 0)
+      for (auto& c : w.normal) c = -c;
+    w.friction = b.friction;
+    w.nodes = b.nodes;
+    walls_.push_back(std::move(w));
+  }
   for (const auto& [i, list] : by_node) {
     bc_.node.push_back(i);
     const BoundaryCondition* vel = nullptr;
@@ -346,7 +369,8 @@ void Simulation::initialize_state() {
   nodes_.v_prev = nodes_.v;
   // The constraints remove the initial velocity they forbid (a body that
   // starts on a rigid wall): that kinetic energy is boundary work, not lost.
-  const double wb0 = apply_boundary_conditions(nodes_, bc_, partial_);
+  const WallWork ww0 = apply_wall_contact(nodes_, walls_, 0.0, wall_partial_);
+  const double wb0 = apply_boundary_conditions(nodes_, bc_, partial_) + ww0.normal;
   nodes_.v_prev = nodes_.v;
 
   // First step and the initial energies.
@@ -359,10 +383,11 @@ void Simulation::initialize_state() {
   energy_.kinetic = s.kinetic;
   energy_.internal = s.internal;
   energy_.boundary_work = wb0;
-  energy_.initial_total = energy_.total() - wb0;  // E(0) before the constraints acted
+  energy_.friction_work = ww0.friction;
+  energy_.initial_total = energy_.total() - energy_.external_work();  // E(0) before the constraints acted
   // The run's energy budget: the initial kinetic energy and the chemical
   // energy of its explosive, E0 V0; a millionth of it floors the error's scale.
-  double budget = s.kinetic - wb0;
+  double budget = s.kinetic - energy_.external_work();
   for (std::size_t e = 0; e < ne; ++e) {
     const MaterialModel& mm = setup_.models[static_cast<std::size_t>(el_.material[e])];
     if (mm.explosive) budget += mm.eos.E0 * el_.vol0[e];
@@ -425,12 +450,15 @@ void Simulation::step(double t_stop) {
   lap(times_.particles);
   std::swap(nodes_.x, nodes_.x_prev);  // x_prev = x^n
   std::swap(nodes_.v, nodes_.v_prev);  // v_prev = v^(n-1/2)
-  double dt_avg = 0, wb = 0;
+  double dt_avg = 0, wb = 0, wf = 0;
   FailureInfo retried;  // the first failure of this cycle that a halved step got past
   for (int attempt = 0;; ++attempt) {
     dt_avg = 0.5 * (dt_prev_ + dt);
     update_velocities(nodes_, dt_avg);
     wb = apply_boundary_conditions(nodes_, bc_, partial_);
+    const WallWork ww = apply_wall_contact(nodes_, walls_, dt, wall_partial_);
+    wb += ww.normal;
+    wf = ww.friction;
     update_positions(nodes_, dt);
     if (el_.kind == ElementKind::quad_axisymmetric) wb += apply_axis_contact(nodes_, dt, partial_);
     lap(times_.nodes);
@@ -522,7 +550,7 @@ void Simulation::step(double t_stop) {
   if (retried.failed() && (dt < 1e-3 * prm.dt_factor * sd.dt || (prm.dt_floor > 0 && dt < prm.dt_floor)))
     fail({Failure::step_collapse, retried.element}, t_);
 
-  refresh_energy(dt_avg, wb, true);
+  refresh_energy(dt_avg, wb, wf, true);
   lap(times_.energy);
   if (prm.max_energy_error > 0 && energy_.error > prm.max_energy_error) {
     // a run whose energy balance has gone (a growing instability) stops
@@ -562,7 +590,7 @@ void Simulation::fail_particle(std::int64_t i, double t) const {
   throw numerical_error(m.str());
 }
 
-void Simulation::refresh_energy(double dt_avg, double wb, bool accumulate) {
+void Simulation::refresh_energy(double dt_avg, double wb, double wf, bool accumulate) {
   const CycleSums s = sum_energies(nodes_, el_, cur_, dt_avg, partial_);
   energy_.kinetic = s.kinetic;
   energy_.internal = s.internal;
@@ -571,6 +599,7 @@ void Simulation::refresh_energy(double dt_avg, double wb, bool accumulate) {
     energy_.viscous_work += s.viscous;
     energy_.released += s.released;
     energy_.boundary_work += wb;
+    energy_.friction_work += wf;
   }
   const frag::sph::Totals pt = frag::sph::totals(particles_);
   energy_.particle_kinetic = pt.kinetic;
@@ -585,7 +614,7 @@ void Simulation::refresh_energy(double dt_avg, double wb, bool accumulate) {
   // first cycles, before anything has burnt, is not an error of order one).
   energy_.scale = std::max(energy_.scale, std::max(energy_.released, energy_.kinetic));
   const double den = std::max(energy_.scale, energy_floor_);
-  const double num = std::fabs(energy_.total() - energy_.initial_total - energy_.boundary_work - energy_.released);
+  const double num = std::fabs(energy_.total() - energy_.initial_total - energy_.external_work() - energy_.released);
   energy_.error = den > 0 ? num / den : 0.0;
 }
 
@@ -621,13 +650,13 @@ void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Cr
   new_particles_limit(first);
   contact_.dirty = contact_.changed = true;
   dt_next_ = std::min(dt_next_, sph_dt_);
-  refresh_energy(0.0, 0.0, false);
+  refresh_energy(0.0, 0.0, 0.0, false);
 }
 
 void Simulation::crack_now(const std::vector<std::int32_t>& faces) {
   crack_insert(crack_, setup_.models, nodes_, el_, cur_, bc_, setup_.boundaries, active_per_node_, contact_, partial_,
                dt_prev_ > 0 ? dt_prev_ : dt_next_, &faces);
-  refresh_energy(0.0, 0.0, false);
+  refresh_energy(0.0, 0.0, 0.0, false);
 }
 
 void Simulation::run_to(double t_stop) {

@@ -129,7 +129,8 @@ struct Probe {
 };
 
 struct Boundary {
-  std::string kind;              // "symmetry" | "rigid_wall" | "velocity"
+  std::string kind;              // "symmetry" (bilateral) | "rigid_wall" (unilateral, friction) | "velocity"
+  double friction = 0;           // rigid_wall: Coulomb coefficient
   std::array<double, 3> point{0, 0, 0};
   std::array<double, 3> normal{0, 0, 1};
   std::array<double, 3> velocity{0, 0, 0};  // for "velocity": prescribed on the nodes of the plane

@@ -107,6 +107,26 @@ double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, std::v
 // (num_blocks(nodes) entries).
 double apply_axis_contact(Nodes& nodes, double dt, std::vector<double>& partial);
 
+// Rigid walls, after apply_boundary_conditions and before update_positions:
+// unilateral contact with Coulomb friction, on every node (not only the
+// wall's node set at set-up: a node that leaves can come back, and a side
+// that folds onto the wall meets it). With g = (x_prev + dt v - p) . n the
+// gap the step would end at (n out of the body), a node with g > 0 has its
+// normal velocity reduced by dv_n = g / dt, so that it ends on the plane:
+// the wall holds a node only while it pushes it, and a node whose velocity
+// points away from the wall (the force pulls it off) leaves it. Friction
+// then takes min(|v_t|, mu dv_n) off the tangential velocity v_t (|v_t| <=
+// mu dv_n: the node sticks), the impulse the normal one allows. dt = 0 (set-up):
+// the wall's nodes moving into it (v . n > 0) lose v . n (a body that starts
+// on a wall), with the same friction. Returns the work of the normal and of
+// the friction reactions over the step, each sum m dv . (v + v_prev)/2 [J]
+// (axisymmetric: ring masses, as apply_boundary_conditions). `partial` is
+// scratch (2 num_blocks(nodes) entries).
+struct WallWork {
+  double normal = 0, friction = 0;
+};
+WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, double dt, std::vector<double>& partial);
+
 // x = x_prev + dt v.
 void update_positions(Nodes& nodes, double dt);
 

@@ -108,7 +108,7 @@ class Simulation {
   void build(frag::Mesh& mesh);  // takes the mesh's arrays over
   void initialize_state();
   [[noreturn]] void fail(const FailureInfo& f, double t) const;
-  void refresh_energy(double dt_avg, double wb, bool accumulate);
+  void refresh_energy(double dt_avg, double wb, double wf, bool accumulate);
   void new_particles_limit(std::size_t first);
   void contact_forces(double dt);  // particle-mesh contact at x^n into nodes_.f and contact_ (particle_phase.h)
   [[noreturn]] void fail_particle(std::int64_t i, double t) const;
@@ -120,7 +120,9 @@ class Simulation {
   Nodes nodes_;
   Elements el_;
   ElementState cur_, next_;
-  NodeConstraints bc_;
+  NodeConstraints bc_;           // symmetry planes and prescribed velocities, per node
+  std::vector<RigidWall> walls_;  // rigid walls: unilateral contact with friction on every node
+  std::vector<double> wall_partial_;  // block partial sums of the walls' works (scratch)
   MaterialGroups groups_;
   std::vector<std::string> part_names_;
   std::vector<std::array<double, 3>> part_velocity_;  // initial velocity of each part [m/s]

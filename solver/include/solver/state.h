@@ -212,12 +212,25 @@ struct Elements {
 // Kinds of boundary condition on a node set (docs/formats.md node sets).
 enum class BcKind { symmetry, rigid_wall, velocity };
 
+// symmetry: a bilateral plane (the normal velocity of its nodes is always 0);
+// rigid_wall: unilateral contact with Coulomb friction, acting on every node
+// (RigidWall, apply_wall_contact); velocity: prescribed.
 struct BoundaryCondition {
   std::string name;                 // node set name (messages)
   BcKind kind = BcKind::symmetry;
   std::vector<std::int32_t> nodes;  // node indices
   std::array<double, 3> normal{0, 0, 1};    // plane normal (symmetry, rigid wall) [-]
   std::array<double, 3> velocity{0, 0, 0};  // prescribed velocity (velocity kind) [m/s]
+  double friction = 0;              // rigid wall: Coulomb coefficient mu [-]
+};
+
+// A rigid wall as the solver uses it: the plane through `point` with the unit
+// normal pointing out of the body (into the wall), and the friction coefficient.
+struct RigidWall {
+  std::array<double, 3> point{0, 0, 0};   // a point of the plane [m]
+  std::array<double, 3> normal{0, 0, 1};  // unit normal, out of the body [-]
+  double friction = 0;                    // Coulomb coefficient mu [-]
+  std::vector<std::int32_t> nodes;        // the nodes on the plane at set-up (t = 0 contact) [index]
 };
 
 // Boundary conditions resolved per node: for each constrained node, either a
@@ -237,7 +250,8 @@ struct Energy {
   double hourglass = 0;             // accumulated work against hourglass forces [J]
   double viscous_work = 0;          // accumulated work of the artificial viscosity (part of internal) [J]
   double released = 0;              // accumulated chemical energy released by burn (part of internal) [J]
-  double boundary_work = 0;         // accumulated work of boundary reaction forces [J]
+  double boundary_work = 0;         // accumulated work of boundary reaction forces (walls: the normal part) [J]
+  double friction_work = 0;         // accumulated work of the rigid walls' friction forces (<= 0) [J]
   double particle_kinetic = 0;      // kinetic energy carried by particles (fracture issue) [J]
   double particle_internal = 0;     // internal energy carried by particles (fracture issue) [J]
   double contact = 0;               // energy in the particle-mesh contact springs, 1/2 k g^2 at t^n [J]
@@ -249,6 +263,7 @@ struct Energy {
   double total() const {
     return kinetic + internal + hourglass + particle_kinetic + particle_internal + contact + cohesive;
   }
+  double external_work() const { return boundary_work + friction_work; }  // all work done on the body [J]
 };
 
 }  // namespace frag::solver
