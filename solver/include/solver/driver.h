@@ -28,8 +28,9 @@ namespace frag::solver {
 
 // Numerical parameters, materials and boundary conditions from the scene's
 // [solver] section, its materials (with overrides) and the mesh's node sets:
-// kinds symmetry and rigid_wall are symmetry planes; velocity node sets
-// (boundary_<i>) take the velocity of the scene's i-th [[boundary]].
+// kind symmetry is a bilateral plane, rigid_wall a unilateral contact with the
+// friction of the scene's i-th [[boundary]] (node set boundary_<i>), and
+// velocity node sets take that boundary's velocity.
 SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh);
 
 // The scene keys that may change on --restart (scene_differences names):
