@@ -208,6 +208,22 @@ void Simulation::build(frag::Mesh& mesh) {
     }
     if (side > 0)
       for (auto& c : w.normal) c = -c;
+    // The body lies on one side: a wall through it would throw the nodes
+    // beyond it onto the plane in the first step.
+    double extent = 0, beyond = 0;
+    for (std::size_t k = 0; k < 3 * nn; ++k) extent = std::max(extent, std::fabs(nodes_.x[k] - centre[k % 3]));
+    std::size_t n_beyond = 0;
+    for (std::size_t i = 0; i < nn; ++i) {
+      double g = 0;
+      for (std::size_t c = 0; c < 3; ++c) g += (nodes_.x[3 * i + c] - w.point[c]) * w.normal[c];
+      beyond = std::max(beyond, g);
+      if (g > 1e-6 * extent) ++n_beyond;
+    }
+    if (n_beyond > 0)
+      throw input_error("solver: boundary '" + b.name + "' (rigid_wall): " + std::to_string(n_beyond) +
+                        " nodes lie beyond the wall, up to " + std::to_string(beyond) +
+                        " m; a rigid wall bounds the body, which must lie on one side of it (a plane through it is a "
+                        "symmetry plane, kind = \"symmetry\")");
     w.friction = b.friction;
     w.nodes = b.nodes;
     walls_.push_back(std::move(w));

@@ -271,3 +271,26 @@ TEST(RigidWall, FrictionlessWallKeepsTheTangentialMomentum) {
   EXPECT_EQ(s.friction_work, 0.0);
   EXPECT_LT(std::abs(s.dp_t), 1e-12 * s.dp_n);
 }
+
+// A rigid wall bounds the body: a plane through it is refused at set-up (it
+// would throw the nodes beyond it onto the plane in the first step).
+TEST(RigidWall, WallThroughTheBodyIsAnInputError) {
+  frag::Mesh m = solver_test::make_box(1, 1, 4, 1e-3, 1e-3, 4e-3, {"armco_iron"});
+  Params prm;
+  SolverSetup su = solver_test::setup_for(m, prm);
+  BoundaryCondition wall = solver_test::bc(m, "zmin", BcKind::rigid_wall);
+  wall.nodes.clear();
+  for (std::size_t i = 0; i < m.num_nodes(); ++i)
+    if (std::abs(m.x[3 * i + 2] - 2e-3) < 1e-12) wall.nodes.push_back(static_cast<std::int32_t>(i));  // z = 2 mm
+  su.boundaries.push_back(wall);
+  try {
+    Simulation sim(m, su);
+    ADD_FAILURE() << "a wall through the body was accepted";
+  } catch (const frag::Error& e) {
+    EXPECT_EQ(e.code(), frag::ExitCode::bad_input);
+    EXPECT_NE(std::string(e.what()).find("beyond the wall"), std::string::npos) << e.what();
+  }
+  // The same plane as a symmetry plane is accepted.
+  su.boundaries.back().kind = BcKind::symmetry;
+  EXPECT_NO_THROW({ Simulation s(m, su); });
+}
