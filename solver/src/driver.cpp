@@ -45,14 +45,7 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
   p.strength = s.boolean("strength");
   p.heating = s.boolean("heating");
   p.rate_floor = s.boolean("rate_floor");
-  p.initiation_point = scene.initiation_point();
-  if (mesh.domain == frag::MeshDomain::axisymmetric) {
-    // The mesh's (x, y) are (r, z): the point's radius and axial position.
-    const auto& ip = p.initiation_point;
-    p.initiation_point = {std::hypot(ip[0], ip[1]), ip[2], 0.0};
-  } else if (mesh.domain == frag::MeshDomain::plane_strain) {
-    p.initiation_point[2] = 0.0;  // the section's plane: lit from the point's (x, y)
-  }
+  p.initiation_point = scene.initiation_point();  // in the mesh's coordinates (2D: (r, z) or (x, y); docs/scene.md)
   p.initiation_time = s.number("initiation_time");
   {
     const frag::Section& ex = scene.section("explosive");
@@ -73,6 +66,8 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
     fp.min_time_step = f.number("min_time_step");
     fp.failure_pressure = f.number("failure_pressure");
     fp.particle_contact = f.boolean("particle_contact");
+    fp.convert_distorted = f.boolean("convert_distorted");
+    fp.convert_products = f.boolean("convert_products");
     auto badf = [&](const std::string& key, const std::string& what) {
       return input_error(f.where() + ", key " + key + ": " + what);
     };
@@ -127,6 +122,16 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
     su.models.push_back(make_material_model(scene.materials().get(name), p));
   }
 
+  // boundary_<i>: the scene's i-th [[boundary]], which holds a wall's friction and a prescribed velocity.
+  auto scene_boundary = [&](const frag::NodeSet& ns) -> const frag::Boundary& {
+    const auto& list = scene.boundaries();
+    std::size_t i = list.size();
+    if (ns.name.rfind("boundary_", 0) == 0) i = static_cast<std::size_t>(std::atoll(ns.name.c_str() + 9));
+    if (i >= list.size() || list[i].kind != ns.kind)
+      throw input_error("mesh node set '" + ns.name + "' (kind " + ns.kind + ") matches no [[boundary]] of kind " +
+                        ns.kind + " in " + scene.source());
+    return list[i];
+  };
   for (const auto& ns : mesh.nodesets) {
     BoundaryCondition b;
     b.name = ns.name;
@@ -136,16 +141,10 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
       const double n2 = b.normal[0] * b.normal[0] + b.normal[1] * b.normal[1] + b.normal[2] * b.normal[2];
       if (!(n2 > 0.5 && n2 < 1.5))
         throw input_error("mesh node set '" + ns.name + "' (kind " + ns.kind + ") has no unit normal");
+      if (b.kind == BcKind::rigid_wall) b.friction = scene_boundary(ns).friction;
     } else if (ns.kind == "velocity") {
       b.kind = BcKind::velocity;
-      // boundary_<i>: the scene's i-th [[boundary]] holds the velocity.
-      const auto& list = scene.boundaries();
-      std::size_t i = list.size();
-      if (ns.name.rfind("boundary_", 0) == 0) i = static_cast<std::size_t>(std::atoll(ns.name.c_str() + 9));
-      if (i >= list.size() || list[i].kind != "velocity")
-        throw input_error("mesh node set '" + ns.name + "' (kind velocity) matches no [[boundary]] of kind velocity in " +
-                          scene.source());
-      b.velocity = list[i].velocity;
+      b.velocity = scene_boundary(ns).velocity;
     } else if (ns.kind == "axis" && mesh.domain == frag::MeshDomain::axisymmetric) {
       b.kind = BcKind::symmetry;  // nodes on the axis: radial velocity 0 (and particles mirrored there)
       b.normal = {-1, 0, 0};
@@ -271,6 +270,7 @@ frag::Snapshot make_snapshot(const Simulation& sim, const std::vector<std::strin
     const std::string n(name);
     if (n == "status") return true;
     if (sim.params().fracture.enabled && (n == "criterion" || n == "damage" || n == "fracture_factor")) return true;
+    if (sim.params().fracture.converts() && n == "criterion") return true;
     return std::find(fields.begin(), fields.end(), n) != fields.end();
   };
   auto copy = [&](const auto& table, const auto& from) {

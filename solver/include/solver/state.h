@@ -70,8 +70,13 @@ struct CrackParams {
 
 // Fracture and element-to-particle conversion (scene [fracture]; docs/physics.md,
 // "Damage, variability, conversion"). A criterion with value 0 is off.
+// Three switches, each on its own (issue #15): `enabled` is damage (JC damage,
+// its Weibull factors, conversion or cracks where D reaches 1, the failure
+// pressure); `convert_distorted` and `convert_products` let the distortion
+// criteria (volume ratio, aspect ratio, skew, time step; each 0 = off) convert
+// elements of the solid parts and of the explosive, whether damage is on or not.
 struct FractureParams {
-  bool enabled = false;             // accumulate JC damage and convert failed elements
+  bool enabled = false;             // damage: accumulate JC damage and convert (or crack) where it fails
   FractureMode mode = FractureMode::conversion;  // conversion of failed elements or cracks along faces
   CrackParams crack;                // faces mode
   bool convert_on_damage = true;    // convert when D >= 1
@@ -87,9 +92,23 @@ struct FractureParams {
   // 60 us (SPH: 0.22%, within the 2% of issue #4; solver/README.md).
   ParticleMotion particle_motion = ParticleMotion::ballistic;
   bool particle_contact = true;     // particles against the boundary faces of the active elements
-  // A tangled element (non-positive Jacobian) is caught by the geometric
-  // criteria when min_scaled_jacobian or min_volume_ratio is on.
-  bool catches_tangled() const { return enabled && (min_scaled_jacobian > 0 || min_volume_ratio > 0); }
+  bool convert_distorted = true;    // the distortion criteria convert the solid parts' elements
+  bool convert_products = true;     // the distortion criteria convert the explosive's (products') elements
+  // Any distortion criterion set (each 0 = off).
+  bool distortion_criteria() const {
+    return max_volume_ratio > 0 || min_volume_ratio > 0 || max_aspect_ratio > 0 || min_scaled_jacobian > 0 ||
+           min_time_step > 0;
+  }
+  // Whether the distortion criteria convert an element of this kind of material.
+  bool converts_distorted(bool explosive) const { return explosive ? convert_products : convert_distorted; }
+  // Whether any element can become a particle: by damage, or by distortion.
+  bool converts() const { return enabled || ((convert_distorted || convert_products) && distortion_criteria()); }
+  // A tangled element (non-positive Jacobian) of a material the distortion
+  // criteria convert is caught when min_scaled_jacobian or min_volume_ratio is on.
+  bool catches_tangled(bool explosive) const {
+    return converts_distorted(explosive) && (min_scaled_jacobian > 0 || min_volume_ratio > 0);
+  }
+  bool catches_tangled() const { return catches_tangled(false) || catches_tangled(true); }
 };
 
 // Numerical parameters (scene [solver] section), all SI.
@@ -195,12 +214,25 @@ struct Elements {
 // Kinds of boundary condition on a node set (docs/formats.md node sets).
 enum class BcKind { symmetry, rigid_wall, velocity };
 
+// symmetry: a bilateral plane (the normal velocity of its nodes is always 0);
+// rigid_wall: unilateral contact with Coulomb friction, acting on every node
+// (RigidWall, apply_wall_contact); velocity: prescribed.
 struct BoundaryCondition {
   std::string name;                 // node set name (messages)
   BcKind kind = BcKind::symmetry;
   std::vector<std::int32_t> nodes;  // node indices
   std::array<double, 3> normal{0, 0, 1};    // plane normal (symmetry, rigid wall) [-]
   std::array<double, 3> velocity{0, 0, 0};  // prescribed velocity (velocity kind) [m/s]
+  double friction = 0;              // rigid wall: Coulomb coefficient mu [-]
+};
+
+// A rigid wall as the solver uses it: the plane through `point` with the unit
+// normal pointing out of the body (into the wall), and the friction coefficient.
+struct RigidWall {
+  std::array<double, 3> point{0, 0, 0};   // a point of the plane [m]
+  std::array<double, 3> normal{0, 0, 1};  // unit normal, out of the body [-]
+  double friction = 0;                    // Coulomb coefficient mu [-]
+  std::vector<std::int32_t> nodes;        // the nodes on the plane at set-up (t = 0 contact) [index]
 };
 
 // Boundary conditions resolved per node: for each constrained node, either a
@@ -220,7 +252,8 @@ struct Energy {
   double hourglass = 0;             // accumulated work against hourglass forces [J]
   double viscous_work = 0;          // accumulated work of the artificial viscosity (part of internal) [J]
   double released = 0;              // accumulated chemical energy released by burn (part of internal) [J]
-  double boundary_work = 0;         // accumulated work of boundary reaction forces [J]
+  double boundary_work = 0;         // accumulated work of boundary reaction forces (walls: the normal part) [J]
+  double friction_work = 0;         // accumulated work of the rigid walls' friction forces (<= 0) [J]
   double particle_kinetic = 0;      // kinetic energy carried by particles (fracture issue) [J]
   double particle_internal = 0;     // internal energy carried by particles (fracture issue) [J]
   double contact = 0;               // energy in the particle-mesh contact springs, 1/2 k g^2 at t^n [J]
@@ -232,6 +265,7 @@ struct Energy {
   double total() const {
     return kinetic + internal + hourglass + particle_kinetic + particle_internal + contact + cohesive;
   }
+  double external_work() const { return boundary_work + friction_work; }  // all work done on the body [J]
 };
 
 }  // namespace frag::solver
