@@ -7,6 +7,7 @@
 // Exit codes: docs (frag/error.h): 0 ok, 2 usage, 3 bad input (including too
 // few fragments to fit when a particle needs splitting), 5 output.
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 
@@ -14,6 +15,7 @@
 #include "frag/debris_file.h"
 #include "frag/error.h"
 #include "frag/fragments_file.h"
+#include "frag/mesh.h"
 #include "frag/output.h"
 #include "frag/progress.h"
 #include "frag/record.h"
@@ -102,6 +104,8 @@ int main(int argc, char** argv) {
 
     // 3. Input.
     frag::AtomicOutput out(common.output, common.force, {input});
+    const std::string xdmf = frag::side_file_path(common.output, "", ".xdmf");
+    frag::check_side_file(xdmf, common.output, common.force, {input});
     rec.add_input(input);
     const frag::FragmentSet set = frag::read_fragments(frag::h5::File::open_read(input));
     frag::info("subgrid: " + std::to_string(set.fragments.size()) + " fragments, " +
@@ -117,6 +121,19 @@ int main(int argc, char** argv) {
       rec.write(f);
     }
     out.commit();
+    // The XDMF beside it (ParaView): every piece as a point at its centre of mass.
+    {
+      frag::XdmfGrid g;
+      g.name = "debris";
+      g.points = true;
+      g.geometry_path = "/debris/position";
+      g.num_nodes = g.num_elements = d.debris.mass.size();
+      g.fields = {{"mass", "/debris/mass", true, 1, "Float", 8},
+                  {"velocity", "/debris/velocity", true, 3, "Float", 8},
+                  {"kind", "/debris/kind", true, 1, "UChar", 1},
+                  {"material", "/debris/material", true, 1, "Int", 4}};
+      frag::write_text_atomic(xdmf, frag::xdmf_text(std::filesystem::path(common.output).filename().string(), {g}));
+    }
 
     // 6. Summary.
     print_summary(d, common.output);
