@@ -18,3 +18,13 @@ if(NOT TARGET gmsh::gmsh)
     IMPORTED_LOCATION "${GMSH_LIBRARY}"
     INTERFACE_INCLUDE_DIRECTORIES "${GMSH_INCLUDE_DIR}")
 endif()
+
+# Exodus II (libexodusii-dev): fragfind reads other codes' results and exports runs.
+find_path(EXODUS_INCLUDE_DIR exodusII.h REQUIRED)
+find_library(EXODUS_LIBRARY NAMES exoIIv2c exodus REQUIRED)
+if(NOT TARGET exodus::exodus)
+  add_library(exodus::exodus UNKNOWN IMPORTED)
+  set_target_properties(exodus::exodus PROPERTIES
+    IMPORTED_LOCATION "${EXODUS_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${EXODUS_INCLUDE_DIR}")
+endif()

@@ -9,9 +9,10 @@ target_include_directories(fragfind_cgal PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_compile_definitions(fragfind_cgal PRIVATE CGAL_EIGEN3_ENABLED CGAL_HAS_THREADS)
 target_link_libraries(fragfind_cgal PRIVATE CGAL::CGAL Eigen3::Eigen OpenMP::OpenMP_CXX common)
 
-add_library(fragfind_lib STATIC src/components.cpp src/properties.cpp src/fragfind.cpp src/driver.cpp)
+add_library(fragfind_lib STATIC src/components.cpp src/properties.cpp src/fragfind.cpp src/driver.cpp src/exodus.cpp)
 target_include_directories(fragfind_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fragfind_lib PUBLIC common Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE fragfind_cgal)
+# Exodus II (src/exodus.cpp): other codes' results in, a run's snapshot out.
+target_link_libraries(fragfind_lib PUBLIC common Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE fragfind_cgal exodus::exodus)
 
 add_executable(fragfind src/main.cpp)
 target_link_libraries(fragfind PRIVATE fragfind_lib CLI11::CLI11)

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "frag/error.h"
@@ -57,13 +58,36 @@ int run_fragfind(const Options& o, RunRecord rec) {
   auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
   const auto t_start = Clock::now();
   double t_read = 0, t_find = 0;
-  auto f = h5::File::open_read(o.input);
-  check_run_schema(f);
-  if (!f.has("mesh")) throw input_error(f.where("mesh") + ": missing (the run's mesh group)");
-  const Mesh mesh = read_mesh(f.open_group("mesh"));
-  const auto list = list_snapshots(f);
+  //    An Exodus II input (named .exo, .e, .ex2, .exoII): its blocks and variables (exodus.h).
+  const bool exo = is_exodus_path(o.input);
+  std::optional<h5::File> f;
+  std::unique_ptr<ExodusReader> ex;
+  Mesh run_mesh;
+  std::vector<SnapshotInfo> list;
+  if (exo) {
+    if (!o.export_exodus.empty()) throw usage_error("--export-exodus: the input '" + o.input + "' is Exodus II already");
+    ex = std::make_unique<ExodusReader>(o.input, o.exodus);
+    list = ex->steps();
+  } else {
+    if (!o.steps.empty())
+      throw usage_error("--step: for an Exodus II input only (named .exo, .e, .ex2 or .exoII); use --time for '" +
+                        o.input + "'");
+    f.emplace(h5::File::open_read(o.input));
+    check_run_schema(*f);
+    if (!f->has("mesh")) throw input_error(f->where("mesh") + ": missing (the run's mesh group)");
+    run_mesh = read_mesh(f->open_group("mesh"));
+    list = list_snapshots(*f);
+  }
+  const Mesh& mesh = exo ? ex->mesh() : run_mesh;
   if (list.empty()) throw input_error("file '" + o.input + "': /snapshots holds no output time");
   std::vector<std::size_t> ks;
+  if (!o.steps.empty() && !o.times.empty()) throw usage_error("--step and --time: give one of them");
+  for (auto st : o.steps) {
+    if (st < 1 || st > static_cast<long long>(list.size()))
+      throw input_error("Exodus II file '" + o.input + "': no time step " + std::to_string(st) + " (--step); it has " +
+                        std::to_string(list.size()) + ", numbered from 1");
+    ks.push_back(static_cast<std::size_t>(st - 1));
+  }
   for (const auto& t : o.times)
     ks.push_back(find_snapshot(list, option_number(t, units::Dim::time, Range::non_negative(), "--time"), o.input));
   if (ks.empty()) ks.push_back(list.size() - 1);
@@ -73,8 +97,8 @@ int run_fragfind(const Options& o, RunRecord rec) {
   std::optional<Scene> scene;
   if (!o.scene.empty()) {
     scene = Scene::load(o.scene);
-  } else if (f.has("provenance")) {
-    auto pg = f.open_group("provenance");
+  } else if (f && f->has("provenance")) {
+    auto pg = f->open_group("provenance");
     if (pg.has_attr("scene_text") && !pg.attr_string("scene_text").empty())
       scene = Scene::parse(pg.attr_string("scene_text"), "embedded:" + o.input);
   }
@@ -92,10 +116,36 @@ int run_fragfind(const Options& o, RunRecord rec) {
     rec.scene_text = scene->text();
     rec.scene_source = scene->source();
   }
+  auto num = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+
+  // Export: the snapshot, whole, as an Exodus II file; no fragments.
+  if (!o.export_exodus.empty()) {
+    if (ks.size() != 1) throw usage_error("--export-exodus: one output time per export (one --time)");
+    rec.add_option("input", o.input);
+    rec.add_option("time", num(list[ks[0]].time));
+    rec.add_option("export_exodus", o.export_exodus);
+    rec.add_input(o.input);
+    AtomicOutput out(o.export_exodus, o.force, {o.input});
+    SnapshotRequest all;
+    all.required = {"nodes/position", "nodes/velocity", "elements/status"};
+    const Snapshot snap = read_snapshot(*f, ks[0], mesh, all);
+    write_exodus(out.temp_path(), mesh, snap, rec);
+    out.commit();
+    std::cout << "fragfind: wrote " << o.export_exodus << ": t = " << snap.time << " s (cycle " << snap.cycle << "), "
+              << (snap.conn.empty() ? mesh.num_nodes() : snap.node_id.size()) << " nodes, " << mesh.num_elements()
+              << " elements\n";
+    return 0;
+  }
+
   // A run with cracks along faces ([fracture] mode = "faces"): failed
   // elements stay in their fragments (the cracks are the split nodes), so
   // damage breaks nothing unless --damage-threshold asks for it.
-  if (scene && scene->section("fracture").boolean("enabled") && scene->section("fracture").string("mode") == "faces")
+  if (!exo && scene && scene->section("fracture").boolean("enabled") &&
+      scene->section("fracture").string("mode") == "faces")
     threshold = std::numeric_limits<double>::infinity();
   if (!o.connectivity.empty()) connectivity = o.connectivity;
   if (o.damage_threshold) threshold = *o.damage_threshold;
@@ -112,8 +162,20 @@ int run_fragfind(const Options& o, RunRecord rec) {
   p.obb_min_elements = parse_obb(obb, "--obb");
   p.hulls = !o.no_hulls;
   const Selection sel = select_debris(mesh, p, o.input);
-  const MaterialTable mats =
-      material_table(mesh, scene ? scene->materials() : MaterialLibrary::builtin());
+  MaterialTable mats = material_table(mesh, scene ? scene->materials() : MaterialLibrary::builtin());
+  if (exo) {
+    // A block (material) not in the library: its density is its mass over its volume; no sound speed.
+    std::vector<double> m(mats.name.size(), 0.0), v(mats.name.size(), 0.0);
+    for (std::size_t e = 0; e < mesh.num_elements(); ++e) {
+      m[static_cast<std::size_t>(mesh.material[e])] += mesh.mass[e];
+      v[static_cast<std::size_t>(mesh.material[e])] += mesh.volume[e];
+    }
+    for (std::size_t i = 0; i < mats.name.size(); ++i)
+      if (!(mats.density[i] > 0) && v[i] > 0) mats.density[i] = m[i] / v[i];
+    if (o.damage_threshold && !ex->has_damage())
+      throw input_error("Exodus II file '" + o.input + "': --damage-threshold given but the failure variable '" +
+                        o.exodus.damage + "' (--exodus-damage) is not in the file");
+  }
   for (std::size_t i = 0; i < mats.name.size(); ++i)
     if (sel.material[i] && !(mats.density[i] > 0))
       warn("material '" + mats.name[i] + "' is not in the materials library: its density and sound speed are NaN");
@@ -134,11 +196,6 @@ int run_fragfind(const Options& o, RunRecord rec) {
     rec.add_option("times", ts);
   }
   rec.add_option("connectivity", connectivity);
-  auto num = [](double v) {
-    char b[32];
-    std::snprintf(b, sizeof b, "%.17g", v);
-    return std::string(b);
-  };
   rec.add_option("damage_threshold", num(threshold));
   rec.add_option("damage_required", p.damage_required ? "true" : "false");
   rec.add_option("lump_below", num(lump));
@@ -147,6 +204,8 @@ int run_fragfind(const Options& o, RunRecord rec) {
   rec.add_option("parts", join(p.parts));
   rec.add_option("materials", join(p.materials));
   rec.add_option("csv", o.csv);
+  if (exo)
+    for (const auto& [k, v] : ex->used()) rec.add_option(k, v);
   rec.add_input(o.input);
   info("fragfind options:\n" + rec.options_text());
 
@@ -169,7 +228,7 @@ int run_fragfind(const Options& o, RunRecord rec) {
   Snapshot last;
   for (std::size_t i = 0; i < ks.size(); ++i) {
     auto t0 = Clock::now();
-    Snapshot snap = read_snapshot(f, ks[i], mesh, req);
+    Snapshot snap = exo ? ex->read_step(ks[i]) : read_snapshot(*f, ks[i], mesh, req);
     t_read += since(t0);
     t0 = Clock::now();
     FragmentSet s = find_fragments(mesh, snap, sel, p, mats, o.input);

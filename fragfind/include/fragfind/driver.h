@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "frag/record.h"
+#include "fragfind/exodus.h"
 
 namespace frag::fragfind {
 
@@ -23,6 +24,12 @@ struct Options {
   std::string csv;                         // CSV export of the fragment table; empty: none
   bool no_hulls = false;                   // skip the convex hulls
   bool force = false;                      // overwrite the output
+  // Exodus II input (`input` named .exo, .e, .ex2 or .exoII): the variables read.
+  ExodusNames exodus;
+  std::vector<long long> steps;            // Exodus time steps, 1-based (instead of times); empty: as `times`
+  // Export instead of finding fragments: the snapshot (one --time, default the
+  // last) of the run written to this Exodus II file; `output` unused.
+  std::string export_exodus;
 };
 
 // Runs fragfind: reads the run, finds the fragments at each time, writes the
@@ -30,6 +37,8 @@ struct Options {
 // (<output minus .h5>.xdmf, and <...>_particles.xdmf) and the CSV if asked;
 // prints the summary on stdout. Returns the exit code (0); errors are thrown
 // as frag::Error. `rec` comes filled with program, command line and threads.
+// With an Exodus II input, the same from the file's blocks and variables
+// (exodus.h); with export_exodus, writes that file instead (no fragments).
 int run_fragfind(const Options& o, RunRecord rec);
 
 }  // namespace frag::fragfind
