@@ -23,6 +23,8 @@ SOLVER   := $(BUILD)/solver/solver
 FRAGFIND := $(BUILD)/fragfind/fragfind
 SUBGRID  := $(BUILD)/subgrid/subgrid
 STATS    := $(BUILD)/stats/stats
+# The picture of the fragments (ParaView on a virtual X server; scripts/setup installs both).
+PVPYTHON := $(shell command -v pvpython 2>/dev/null)
 
 # The stages that exist, in order.
 STAGES := $(WORK)/mesh.h5
@@ -30,6 +32,9 @@ ifneq ($(wildcard $(SOLVER)),)
 STAGES += $(WORK)/run.h5
 ifneq ($(wildcard $(FRAGFIND)),)
 STAGES += $(WORK)/fragments.h5
+ifneq ($(PVPYTHON),)
+STAGES += $(WORK)/fragments.png
+endif
 ifneq ($(wildcard $(SUBGRID)),)
 STAGES += $(WORK)/debris.h5
 ifneq ($(wildcard $(STATS)),)
@@ -49,6 +54,7 @@ run: $(STAGES)
 	@echo "pipeline $(NAME): results in $(WORK)/"
 	@for f in $(STAGES); do echo "  $$f"; done
 	@test -n "$(wildcard $(SOLVER))" || echo "  (solver not built yet: the pipeline stops after the mesh)"
+	@test -n "$(PVPYTHON)" || echo "  (pvpython not found: no fragments.png; scripts/setup installs it)"
 
 $(WORK):
 	mkdir -p $@
@@ -83,6 +89,10 @@ $(WORK)/run.h5: $(WORK)/mesh.h5 $(WORK)/solver.stamp $(SOLVER)
 RUN_INPUT ?= $(WORK)/run.h5
 $(WORK)/fragments.h5: $(RUN_INPUT) $(WORK)/fragfind.stamp $(FRAGFIND)
 	$(call TIMED,fragfind) $(FRAGFIND) $(RUN_INPUT) --scene $(SCENE) -o $@ --force --quiet --threads $(THREADS)
+
+# The fragments coloured by id on the deformed casing (like the paper's Fig. 8).
+$(WORK)/fragments.png: $(WORK)/fragments.h5 render_fragments.py
+	$(PVPYTHON) render_fragments.py $(WORK)/fragments.xdmf $@ > /dev/null
 
 $(WORK)/debris.h5: $(WORK)/fragments.h5 $(WORK)/subgrid.stamp $(SUBGRID)
 	$(call TIMED,subgrid) $(SUBGRID) $(WORK)/fragments.h5 --scene $(SCENE) -o $@ --force --quiet --threads $(THREADS)

@@ -12,3 +12,13 @@ add_test(NAME pipelines.pareto_chart
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_pareto.py
           ${CMAKE_SOURCE_DIR}/pipelines ${CMAKE_BINARY_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pareto)
 set_tests_properties(pipelines.stability_sweep pipelines.pareto_chart PROPERTIES LABELS "unit" TIMEOUT 600 RUN_SERIAL TRUE)
+# Every XDMF file the tools write, opened by ParaView's own reader (pvpython, from
+# Debian's python3-paraview, which scripts/setup installs): not skipped without it.
+find_program(PVPYTHON pvpython)
+if(NOT PVPYTHON)
+  set(PVPYTHON pvpython)  # the test fails naming it (scripts/setup installs it)
+endif()
+add_test(NAME pipelines.xdmf_read_by_paraview
+  COMMAND ${PVPYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_paraview.py ${CMAKE_BINARY_DIR}
+          ${CMAKE_SOURCE_DIR}/scenes/tiny.toml ${CMAKE_CURRENT_BINARY_DIR}/paraview)
+set_tests_properties(pipelines.xdmf_read_by_paraview PROPERTIES LABELS "unit" TIMEOUT 300)

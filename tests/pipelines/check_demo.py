@@ -21,6 +21,11 @@ for name, schema in expect.items():
     with h5py.File(path, "r") as f:
         assert f.attrs["schema"] == schema, (name, f.attrs["schema"])
         assert "provenance" in f and f["provenance"].attrs["scene_text"], f"{name}: no run record"
+# The picture of the fragments (ParaView), with what it was made from in its text chunks.
+with open(os.path.join(work, "fragments.png"), "rb") as f:
+    png = f.read()
+assert png[:8] == b"\x89PNG\r\n\x1a\n", "fragments.png is not a PNG"
+assert b"tEXtSource" in png and b"fragments.h5" in png, "fragments.png does not say what it was made from"
 for plot in ("summary.txt",):
     assert os.path.exists(os.path.join(work, "stats", plot)), plot
 pngs = [p for p in os.listdir(os.path.join(work, "stats")) if p.endswith(".png")]
@@ -44,6 +49,7 @@ assert abs(m_debris / m_mesh - 1) < 1e-12, (m_debris, m_mesh)
 
 # Nothing reruns when nothing changed.
 second = subprocess.run(make, check=True, capture_output=True, text=True).stdout
+assert "render_fragments.py" not in second, f"the picture was made again on an unchanged scene:\n{second}"
 for tool in ("mesher", "solver", "fragfind", "subgrid", "stats"):
     assert f"/{tool}/{tool} " not in second, f"{tool} ran again on an unchanged scene:\n{second}"
 # Editing [subgrid] reruns subgrid and stats, nothing else.
