@@ -10,7 +10,9 @@ end. It does not use xvfb-run: that script's wait for the server to be ready
 failed now and then (about one start in six, "bad X server connection"); here
 Xvfb's -displayfd says when the server is ready, and -noreset keeps it from
 resetting between ParaView's connections. Elements that are in no
-fragment (converted, broken, not debris: fragment < 0) are left out. The
+fragment (converted, broken, not debris: fragment < 0) are left out; the
+debris particles (FRAGMENTS_particles.xdmf beside, when there are any) are
+drawn as small grey points. The
 picture is written under a temporary name and renamed; its PNG text chunks
 record what it was made from (program, input and its SHA-256, date)."""
 import atexit
@@ -81,6 +83,14 @@ bar.Title, bar.ComponentTitle = "fragment id", ""
 bar.TitleColor = bar.LabelColor = [0, 0, 0]
 shown.EdgeColor = [0.2, 0.2, 0.2]
 shown.SetRepresentationType("Surface With Edges")
+# The debris particles beside (fragfind's NAME_particles.xdmf), as small grey points: the rest of the casing.
+particles = xdmf[: -len(".xdmf")] + "_particles.xdmf" if xdmf.endswith(".xdmf") else ""
+if particles and os.path.exists(particles):
+    dots = Show(XDMFReader(FileNames=[particles]), view)
+    ColorBy(dots, None)
+    dots.SetRepresentationType("Points")
+    dots.AmbientColor = dots.DiffuseColor = [0.55, 0.55, 0.55]
+    dots.PointSize = 3
 # Seen from outside the casing, obliquely, the cylinder's axis (z) upright: from the
 # direction of the middle of the modelled sector (the mean of the nodes' azimuths).
 pieces.UpdatePipeline()
