@@ -172,9 +172,10 @@ int run_fragfind(const Options& o, RunRecord rec) {
     }
     for (std::size_t i = 0; i < mats.name.size(); ++i)
       if (!(mats.density[i] > 0) && v[i] > 0) mats.density[i] = m[i] / v[i];
-    if (o.damage_threshold && !ex->has_damage())
-      throw input_error("Exodus II file '" + o.input + "': --damage-threshold given but the failure variable '" +
-                        o.exodus.damage + "' (--exodus-damage) is not in the file");
+    if (p.damage_required && !ex->has_damage())
+      throw input_error("Exodus II file '" + o.input + "': a damage threshold is asked for (--damage-threshold or "
+                        "the scene's below 1) but the failure variable '" + o.exodus.damage +
+                        "' (--exodus-damage) is not in the file");
   }
   for (std::size_t i = 0; i < mats.name.size(); ++i)
     if (sel.material[i] && !(mats.density[i] > 0))

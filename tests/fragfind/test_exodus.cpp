@@ -207,3 +207,49 @@ TEST(Exodus, OptionsThatDoNotFitTheInputAreRefused) {
   }
   EXPECT_FALSE(fs::exists(d / "g.h5"));
 }
+
+TEST(Exodus, QuadMeshRoundTrip) {
+  // 2D: a 4 x 2 plate of quadrilaterals (QUAD4 blocks, two coordinates), the
+  // column i = 1 converted: two pieces of 2 and 4 elements, through the export.
+  TempDir d;
+  Mesh m;
+  m.type = ElementType::quad4;
+  m.domain = MeshDomain::axisymmetric;  // ring masses: the export's MASS keeps them
+  const int nx = 4, ny = 2;
+  const double h = 1e-3;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      m.x.insert(m.x.end(), {0.05 + i * h, j * h, 0.0});
+      m.node_id.push_back(static_cast<std::int64_t>(m.node_id.size()));
+    }
+  auto node = [&](int i, int j) { return static_cast<std::int64_t>(i + (nx + 1) * j); };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      m.conn.insert(m.conn.end(), {node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)});
+      m.elem_id.push_back(static_cast<std::int64_t>(m.elem_id.size()));
+      m.part.push_back(0);
+      m.material.push_back(0);
+      const double* c = &m.x[3 * static_cast<std::size_t>(node(i, j))];
+      m.volume.push_back(2 * 3.14159265358979323846 * (c[0] + h / 2) * h * h);
+      m.mass.push_back(fragtest::kRho * m.volume.back());
+      m.min_scaled_jacobian.push_back(1);
+      m.aspect_ratio.push_back(1);
+    }
+  m.materials = {"steel_4340"};
+  m.parts = {PartInfo{"ring", "steel_4340", {0, 0, 0}, true, 0, 0, 0, 0}};
+  auto s = fragtest::rest_snapshot(m, 5e-6, 10);
+  for (std::size_t n = 0; n < m.num_nodes(); ++n) s.v[3 * n] = 200 + 1e5 * m.x[3 * n + 1];
+  for (int j = 0; j < ny; ++j) s.status[static_cast<std::size_t>(1 + nx * j)] = 1;
+  const std::string run = d / "run.h5";
+  fragtest::write_run(run, m, {s});
+  const auto direct = fragments_of(d, run, "direct.h5");
+  ASSERT_EQ(direct.fragments.size(), 2u);
+  EXPECT_EQ(direct.fragments.n_elements[0], 4);
+  const auto exo = export_exodus(d, run);
+  {
+    fragfind::ExodusReader r(exo, {});
+    EXPECT_EQ(r.mesh().type, ElementType::quad4);
+    EXPECT_EQ(r.mesh().num_nodes(), m.num_nodes());
+  }
+  expect_same(direct, fragments_of(d, exo, "from_exodus.h5"));
+}
