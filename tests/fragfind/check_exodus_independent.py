@@ -150,7 +150,17 @@ assert r.returncode == 0, r.stderr
 assert os.path.exists(os.path.join(work, "stats", "summary.txt"))
 
 # Bad input: exit 3, the message names the file and the variable; no output left.
-for args, words in [((exo, "--exodus-damage", "EQPS"), ["blocks.exo", "EQPS"]),
+partial = os.path.join(work, "partial.exo")  # DAMAGE not defined on block 20 (the truth table says so)
+shutil.copy(exo, partial)
+with netCDF4.Dataset(partial, "a") as nc:
+    nc.variables["elem_var_tab"][1, 0] = 0
+other = os.path.join(work, "other_type.exo")  # block 20 declared of another element type
+shutil.copy(exo, other)
+with netCDF4.Dataset(other, "a") as nc:
+    nc.variables["connect2"].elem_type = "SPHERE"
+for args, words in [((partial,), ["partial.exo", "DAMAGE", "block 20"]),
+                    ((other,), ["other_type.exo", "block 20", "SPHERE"]),
+                    ((exo, "--exodus-damage", "EQPS"), ["blocks.exo", "EQPS"]),
                     ((exo, "--exodus-velocity", "VX,VY,VZ"), ["blocks.exo", "VX"]),
                     ((exo, "--exodus-mass", "ELMASS"), ["blocks.exo", "ELMASS"]),
                     ((exo, "--step", "2"), ["blocks.exo", "time step 2"]),
