@@ -8,8 +8,8 @@ It runs the tiny scene through mesher, solver (with a snapshot in the middle,
 so the run is a time series, and particles), fragfind and subgrid, then reads
 mesh.xdmf, run.xmf, fragments.xdmf, fragments_particles.xdmf and debris.xdmf.
 
-The reader is "XDMFReader", ParaView's Xdmf2 reader (the default for .xdmf
-and .xmf). The files say Version="3.0"; the Xdmf3 readers (Xdmf3ReaderS/T)
+The reader is "XDMFReader", ParaView's Xdmf2 reader ("XDMF Reader" where
+ParaView asks which reader to open a file with). The files say Version="3.0"; the Xdmf3 readers (Xdmf3ReaderS/T)
 read them too, with the same counts and times, but give the Polyvertex grids
 (particles, debris) points without cells, so ParaView draws nothing for them
 in its default representation: the Xdmf2 reader gives one vertex cell per
