@@ -72,6 +72,7 @@ int main(int argc, char** argv) {
       f.set_schema("frag.mesh", 1);
       frag::write_mesh(f, mesh);
       rec.write(f);
+      f.close();  // checked: a write that failed in the flush is an output error
     }
     std::string name = std::filesystem::path(common.output).filename().string();
     frag::XdmfGrid g;
@@ -86,8 +87,11 @@ int main(int argc, char** argv) {
                 {"volume", "/elements/volume", false, 1, "Float", 8},
                 {"min_scaled_jacobian", "/elements/quality/min_scaled_jacobian", false, 1, "Float", 8},
                 {"aspect_ratio", "/elements/quality/aspect_ratio", false, 1, "Float", 8}};
+    // The XDMF written before either is renamed: a failed write leaves neither.
+    frag::AtomicOutput side(xdmf, common.force, {scene_path}, frag::AtomicOutput::Lock::no);
+    frag::write_file(side.temp_path(), frag::xdmf_text(name, {g}), xdmf);
     out.commit();
-    frag::write_text_atomic(xdmf, frag::xdmf_text(name, {g}));
+    side.commit();
 
     // 5. Summary.
     struct rusage ru;

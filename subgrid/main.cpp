@@ -115,6 +115,7 @@ int main(int argc, char** argv) {
       auto f = frag::h5::File::create(out.temp_path());
       frag::write_debris(f, d);
       rec.write(f);
+      f.close();  // checked: a write that failed in the flush is an output error
     }
     out.commit();
 

@@ -5,11 +5,16 @@
 
 #include <omp.h>
 
+#include <cerrno>
+#include <csignal>
 #include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 
 #include "frag/error.h"
+#include "frag/h5.h"
 #include "frag/progress.h"
 #include "frag/scene.h"
 
@@ -123,24 +128,46 @@ void parse_command_line(CLI::App& app, int argc, char** argv) {
   }
 }
 
+namespace {
+// What a tool printed (its summary) must have reached stdout: a stdout that
+// cannot be written (a full disk, /dev/full) is an output error.
+int check_stdout(const char* program, int code) {
+  errno = 0;
+  std::cout.flush();
+  const bool bad = !std::cout.good() | (std::fflush(stdout) != 0) | (std::ferror(stdout) != 0);
+  if (!bad) return code;
+  const int err = errno;
+  std::cerr << program << ": error: cannot write the summary to standard output"
+            << (err ? std::string(": ") + std::strerror(err) : std::string()) << '\n';
+  return code == 0 ? static_cast<int>(ExitCode::output) : code;
+}
+}  // namespace
+
 int run_tool(const char* program, const std::function<int()>& body) {
+  // A file-size limit (ulimit -f) must end in a write error, not a kill.
+  std::signal(SIGXFSZ, SIG_IGN);
+  int code = 0;
   try {
-    return body();
+    code = body();
   } catch (const EarlyExit& e) {
-    return e.code;
+    code = e.code;
   } catch (const CLI::ParseError& e) {
     std::cerr << program << ": error: " << e.what() << "\n(run '" << program << " --help' for the options)\n";
-    return static_cast<int>(ExitCode::usage);
+    code = static_cast<int>(ExitCode::usage);
   } catch (const Error& e) {
     std::cerr << program << ": error: " << e.what() << '\n';
-    return static_cast<int>(e.code());
+    code = static_cast<int>(e.code());
   } catch (const std::bad_alloc&) {
     std::cerr << program << ": error: out of memory\n";
-    return static_cast<int>(ExitCode::numerical);
+    code = static_cast<int>(ExitCode::numerical);
   } catch (const std::exception& e) {
     std::cerr << program << ": internal error: " << e.what() << '\n';
-    return static_cast<int>(ExitCode::internal);
+    code = static_cast<int>(ExitCode::internal);
   }
+  // Every HDF5 object closed, then the library, here and in this order (it has
+  // no exit handler of its own); neither after a file's close failed.
+  if (h5::close_everything()) H5close();
+  return check_stdout(program, code);
 }
 
 }  // namespace frag

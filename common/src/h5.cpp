@@ -2,8 +2,11 @@
 #include "frag/h5.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cstring>
 #include <filesystem>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include "frag/error.h"
@@ -12,9 +15,49 @@ namespace frag::h5 {
 namespace {
 
 // HDF5 prints its own error stacks unless told not to; we report our own.
+// And the library registers no exit handler of its own: after a close that
+// failed (a full disk) the 1.10 library keeps a half-closed file that its
+// handler would close again, and crash; run_tool closes the library itself,
+// in order, when nothing failed (frag/cli.h).
 struct SilenceHdf5 {
-  SilenceHdf5() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+  SilenceHdf5() {
+    H5dont_atexit();
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  }
 } silence_hdf5;
+
+// Set when an H5Fclose failed: the library's state of that file must not be
+// touched again (not even listed), so nothing more is closed.
+std::atomic<bool> close_failed{false};
+
+// The system's reason for the last failed HDF5 call ("File too large", "No
+// space left on device"), from the library's error stack; clears the stack.
+herr_t take_reason(unsigned n, const H5E_error2_t* e, void* data) {
+  auto* out = static_cast<std::string*>(data);
+  if (!e->desc) return 0;
+  const std::string d = e->desc;
+  const auto at = d.find("error message = '");
+  if (at != std::string::npos) {
+    const auto from = at + 17, to = d.find('\'', from);
+    *out = d.substr(from, to == std::string::npos ? std::string::npos : to - from);
+    return 1;  // the system's reason: enough
+  }
+  if (out->empty()) *out = d;
+  return 0;
+}
+
+std::string last_reason() {
+  std::string r;
+  H5Ewalk2(H5E_DEFAULT, H5E_WALK_UPWARD, take_reason, &r);
+  H5Eclear2(H5E_DEFAULT);
+  return r.empty() ? std::string("the HDF5 library reports a write error") : r;
+}
+
+std::mutex failures_mutex;
+std::map<std::string, std::string>& write_failures() {
+  static std::map<std::string, std::string> m;
+  return m;
+}
 
 template <class T>
 hid_t mem_type();
@@ -185,7 +228,7 @@ Group Group::create_group(const std::string& name) const {
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
   H5Pset_create_intermediate_group(lcpl.get(), 1);
   Handle g(H5Gcreate2(id(), name.c_str(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT));
-  if (!g.valid()) throw output_error(where(name) + ": cannot create group");
+  if (!g.valid()) throw output_error(where(name) + ": cannot create group: " + last_reason());
   return Group(std::move(g), file_, join_path(path_, name));
 }
 
@@ -219,9 +262,9 @@ void Group::write(const std::string& name, std::span<const T> data, const std::v
   H5Pset_create_intermediate_group(lcpl.get(), 1);
   if (has(name)) H5Ldelete(id(), name.c_str(), H5P_DEFAULT);
   Handle ds(H5Dcreate2(id(), name.c_str(), mem_type<T>(), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
-  if (!ds.valid()) throw output_error(where(name) + ": cannot create dataset");
+  if (!ds.valid()) throw output_error(where(name) + ": cannot create dataset: " + last_reason());
   if (total > 0 && H5Dwrite(ds.get(), mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()) < 0)
-    throw output_error(where(name) + ": cannot write dataset");
+    throw output_error(where(name) + ": cannot write dataset: " + last_reason());
   write_string_attr(ds.get(), "units", units.empty() ? "1" : units, where(name));
 }
 
@@ -233,7 +276,7 @@ void Group::write_strings(const std::string& name, const std::vector<std::string
   H5Pset_create_intermediate_group(lcpl.get(), 1);
   if (has(name)) H5Ldelete(id(), name.c_str(), H5P_DEFAULT);
   Handle ds(H5Dcreate2(id(), name.c_str(), type.get(), space.get(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT));
-  if (!ds.valid()) throw output_error(where(name) + ": cannot create dataset");
+  if (!ds.valid()) throw output_error(where(name) + ": cannot create dataset: " + last_reason());
   std::vector<const char*> p;
   for (auto& v : values) p.push_back(v.c_str());
   if (n > 0 && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
@@ -391,12 +434,100 @@ std::vector<double> Group::attr_doubles(const std::string& name) const {
   return read_num_attr<double>(id(), name, H5T_NATIVE_DOUBLE, where(""));
 }
 
+namespace {
+// For the files we write: closing the file closes whatever is still open in it
+// (so that the close, and its flush, happen there and are checked).
+Handle write_access() {
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
+  H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+  return fapl;
+}
+}  // namespace
+
+File& File::operator=(File&& o) noexcept {
+  if (this != &o) {
+    finish();
+    Group::operator=(std::move(o));
+    file_handle_ = std::move(o.file_handle_);
+    writing_ = o.writing_;
+  }
+  return *this;
+}
+
+void File::finish() noexcept {
+  if (!file_handle_.valid()) return;
+  h_.close();
+  const hid_t id = file_handle_.release();
+  if (H5Fclose(id) < 0) {
+    close_failed = true;
+    if (!writing_) return;
+    const std::string why = last_reason();
+    std::lock_guard<std::mutex> g(failures_mutex);
+    write_failures()[file_] = why;
+  }
+}
+
+void File::close() {
+  if (!file_handle_.valid()) return;
+  h_.close();
+  const hid_t id = file_handle_.release();
+  if (H5Fclose(id) < 0) {
+    close_failed = true;
+    if (writing_) throw output_error("file '" + file_ + "': cannot write: " + last_reason());
+  }
+}
+
+std::string take_write_failure(const std::string& path) {
+  std::lock_guard<std::mutex> g(failures_mutex);
+  auto it = write_failures().find(path);
+  if (it == write_failures().end()) return {};
+  std::string why = it->second;
+  write_failures().erase(it);
+  return why;
+}
+
+bool is_open(const std::string& path) {
+  if (close_failed) return false;  // the failure itself is reported (take_write_failure)
+  const ssize_t n = H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE);
+  if (n <= 0) return false;
+  std::vector<hid_t> ids(static_cast<std::size_t>(n));
+  const ssize_t m = H5Fget_obj_ids(H5F_OBJ_ALL, H5F_OBJ_FILE, ids.size(), ids.data());
+  for (ssize_t i = 0; i < m; ++i) {
+    const ssize_t len = H5Fget_name(ids[static_cast<std::size_t>(i)], nullptr, 0);
+    if (len < 0) continue;
+    std::string name(static_cast<std::size_t>(len) + 1, '\0');
+    H5Fget_name(ids[static_cast<std::size_t>(i)], name.data(), name.size());
+    name.resize(static_cast<std::size_t>(len));
+    if (name == path) return true;
+  }
+  return false;
+}
+
+bool close_everything() noexcept {
+  if (close_failed) return false;
+  for (unsigned types : {H5F_OBJ_FILE, H5F_OBJ_DATASET | H5F_OBJ_GROUP | H5F_OBJ_DATATYPE | H5F_OBJ_ATTR}) {
+    const ssize_t n = H5Fget_obj_count(H5F_OBJ_ALL, types);
+    if (n <= 0) continue;
+    std::vector<hid_t> ids(static_cast<std::size_t>(n));
+    const ssize_t m = H5Fget_obj_ids(H5F_OBJ_ALL, types, ids.size(), ids.data());
+    for (ssize_t i = 0; i < m; ++i) {
+      const hid_t id = ids[static_cast<std::size_t>(i)];
+      if (H5Iget_type(id) == H5I_FILE) H5Fclose(id);
+      else H5Oclose(id);
+    }
+  }
+  H5Eclear2(H5E_DEFAULT);
+  return !close_failed;
+}
+
 File File::create(const std::string& path) {
-  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT));
-  if (!f.valid()) throw output_error("file '" + path + "': cannot create");
+  Handle fapl = write_access();
+  Handle f(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()));
+  if (!f.valid()) throw output_error("file '" + path + "': cannot create: " + last_reason());
   Handle root(H5Gopen2(f.get(), "/", H5P_DEFAULT));
   File out(std::move(root), path, "/");
   out.file_handle_ = std::move(f);
+  out.writing_ = true;
   return out;
 }
 
@@ -412,11 +543,13 @@ File File::open_read(const std::string& path) {
 }
 
 File File::open_rw(const std::string& path) {
-  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT));
+  Handle fapl = write_access();
+  Handle f(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl.get()));
   if (!f.valid()) throw output_error("file '" + path + "': cannot open for writing");
   Handle root(H5Gopen2(f.get(), "/", H5P_DEFAULT));
   File out(std::move(root), path, "/");
   out.file_handle_ = std::move(f);
+  out.writing_ = true;
   return out;
 }
 
@@ -439,7 +572,9 @@ void File::check_schema(const std::string& schema, int version) const {
                       ", this program reads version " + std::to_string(version));
 }
 
-void File::flush() const { H5Fflush(id(), H5F_SCOPE_GLOBAL); }
+void File::flush() const {
+  if (H5Fflush(id(), H5F_SCOPE_GLOBAL) < 0) throw output_error("file '" + file_ + "': cannot write: " + last_reason());
+}
 
 #define FRAG_H5_INSTANTIATE(T)                                                                          \
   template void Group::write<T>(const std::string&, std::span<const T>, const std::vector<std::size_t>&, \

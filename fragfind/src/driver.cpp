@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <optional>
 
 #include "frag/error.h"
@@ -198,16 +199,17 @@ int run_fragfind(const Options& o, RunRecord rec) {
     geo.create_group("nodes").write_rows<double>("position", last.x, 3, "m");
     geo.create_group("elements").write_rows<std::int64_t>("connectivity", mesh.conn,
                                                            static_cast<std::size_t>(mesh.npe()), "index");
-  }
-  out.commit();
-  {
-    char note[160];
-    std::snprintf(note, sizeof note, "fragfind: %.2f s in all: snapshots read %.2f s, fragments found %.2f s, output written %.2f s",
-                  since(t_start), t_read, t_find, since(t_write0));
-    info(note);
+    g.close();  // checked: a write that failed in the flush is an output error
   }
 
-  // 6. Side files: XDMF beside the output, the CSV.
+  // 6. Side files (XDMF beside the output, the CSV), written before anything is
+  //    renamed: a failed write leaves none of the outputs.
+  std::vector<std::unique_ptr<AtomicOutput>> sides;
+  const auto side = [&](const std::string& path, const std::string& text) {
+    sides.push_back(std::make_unique<AtomicOutput>(path, o.force, std::vector<std::string>{o.input},
+                                                   AtomicOutput::Lock::no));
+    write_file(sides.back()->temp_path(), text, path);
+  };
   {
     const std::string h5name = file_name_only(o.output);
     XdmfGrid grid;
@@ -219,7 +221,7 @@ int run_fragfind(const Options& o, RunRecord rec) {
     grid.num_elements = mesh.num_elements();
     grid.type = mesh.type;
     grid.fields.push_back({"fragment", "/element_fragment", false, 1, "Int", 8});
-    write_text_atomic(xdmf_path_for(o.output, ""), xdmf_text(h5name, {grid}));
+    side(xdmf_path_for(o.output, ""), xdmf_text(h5name, {grid}));
     XdmfGrid pg;
     pg.name = "particles";
     pg.time = sets.back().time;
@@ -228,9 +230,17 @@ int run_fragfind(const Options& o, RunRecord rec) {
     pg.num_nodes = pg.num_elements = sets.back().particles.size();
     pg.fields.push_back({"mass", "/particles/mass", true, 1, "Float", 8});
     pg.fields.push_back({"velocity", "/particles/velocity", true, 3, "Float", 8});
-    if (pg.num_nodes > 0) write_text_atomic(xdmf_path_for(o.output, "_particles"), xdmf_text(h5name, {pg}));
+    if (pg.num_nodes > 0) side(xdmf_path_for(o.output, "_particles"), xdmf_text(h5name, {pg}));
   }
-  if (!o.csv.empty()) write_text_atomic(o.csv, csv_text(sets.back()));
+  if (!o.csv.empty()) side(o.csv, csv_text(sets.back()));
+  out.commit();
+  for (auto& s : sides) s->commit();
+  {
+    char note[160];
+    std::snprintf(note, sizeof note, "fragfind: %.2f s in all: snapshots read %.2f s, fragments found %.2f s, output written %.2f s",
+                  since(t_start), t_read, t_find, since(t_write0));
+    info(note);
+  }
 
   // 7. Summary on stdout.
   for (std::size_t i = 0; i < sets.size(); ++i) {

@@ -364,7 +364,7 @@ std::string xdmf_path(const std::string& output) {
 void write_checkpoint_file(const std::string& path, const Simulation& sim, const History& hist,
                            std::size_t next_snapshot, double next_checkpoint, const std::string& input_sha,
                            const frag::Scene& scene) {
-  frag::AtomicOutput out(path, true);
+  frag::AtomicOutput out(path, true, {}, frag::AtomicOutput::Lock::no);  // the work folder is locked with the output
   {
     auto f = frag::h5::File::create(out.temp_path());
     f.set_schema(kCheckpointSchema, kCheckpointVersion);
@@ -375,7 +375,7 @@ void write_checkpoint_file(const std::string& path, const Simulation& sim, const
     f.set_attr("scene_source", scene.source());
     sim.write_checkpoint(f.create_group("checkpoint"));
     frag::write_run_history(f, hist.columns());
-    f.flush();
+    f.close();
   }
   out.commit();
 }
@@ -385,20 +385,22 @@ void write_checkpoint_file(const std::string& path, const Simulation& sim, const
 std::string header_part(const std::string& work) { return (fs::path(work) / "header.h5").string(); }
 
 void write_header_part(const std::string& path, const frag::Mesh& mesh) {
-  frag::AtomicOutput out(path, true);
+  frag::AtomicOutput out(path, true, {}, frag::AtomicOutput::Lock::no);
   {
     auto f = frag::h5::File::create(out.temp_path());
     frag::write_run_header(f, mesh, nullptr);
+    f.close();
   }
   out.commit();
 }
 
 void write_snapshot_part(const std::string& path, const std::string& header, const frag::Snapshot& s) {
-  frag::AtomicOutput out(path, true);
+  frag::AtomicOutput out(path, true, {}, frag::AtomicOutput::Lock::no);
   {
     auto f = frag::h5::File::create(out.temp_path());
     frag::write_run_header(f, frag::h5::File::open_read(header), nullptr);
     frag::append_snapshot(f, s);
+    f.close();
   }
   out.commit();
 }
@@ -513,7 +515,7 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
   //    that a long run does not end in a refusal.
   frag::AtomicOutput out(opt.output, opt.force, {opt.input});
   frag::check_side_file(xdmf_path(opt.output), opt.output, opt.force || opt.restart, {opt.input});
-  const std::string work = opt.output + ".work";
+  const std::string work = frag::beside_path(opt.output, ".work");
   const std::string ckpt = (fs::path(work) / "checkpoint.h5").string();
   const std::string input_sha = opt.input.empty() ? std::string() : frag::sha256_file(opt.input);
 
@@ -532,9 +534,26 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
     check_restart_scene(f, ckpt, scene);  // before the set-up: a refused restart costs nothing
   } else {
     if (fs::exists(work, ec)) {
-      if (!opt.force)
-        throw output_error("work folder '" + work + "' exists (an interrupted run?): use --restart to resume it "
-                           "or --force to start over");
+      if (!opt.force) {
+        std::string how;
+        if (fs::exists(ckpt, ec)) {
+          std::string at;
+          try {
+            char b[64];
+            std::snprintf(b, sizeof b, " (t = %.6g us)",
+                          frag::h5::File::open_read(ckpt).open_group("checkpoint").attr_double("time") * 1e6);
+            at = b;
+          } catch (const frag::Error&) {
+          }
+          how = "to go on from its last checkpoint '" + ckpt + "'" + at +
+                ", run the same command with --restart; to start over, run it with --force (which removes the folder)";
+        } else {
+          how = "it holds no checkpoint, so it cannot be resumed ([solver] checkpoint_interval makes them); to start "
+                "over, run the same command with --force (which removes the folder)";
+        }
+        throw output_error("work folder '" + work + "' exists (an interrupted run? one killed, or ended by an "
+                           "error such as a numerical failure): " + how);
+      }
       fs::remove_all(work, ec);
     }
     fs::create_directories(work, ec);
@@ -607,7 +626,17 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
   std::size_t kept_checkpoints = 0;  // RunOptions::keep_checkpoints
   while (sim.time() < plan.end_time) {
     const double target = next_snap < plan.times.size() ? plan.times[next_snap] : plan.end_time;
-    sim.step(target);
+    try {
+      sim.step(target);
+    } catch (const frag::Error& e) {
+      if (e.code() != frag::ExitCode::numerical) throw;
+      throw frag::Error(e.code(), std::string(e.what()) + "\n(the work folder '" + work +
+                                      "' is kept: start over with --force once the scene or mesh is changed" +
+                                      (fs::exists(ckpt, ec) ? std::string(", or go on from its last checkpoint with "
+                                                                          "--restart, e.g. with an earlier end_time")
+                                                            : std::string()) +
+                                      ")");
+    }
     if (sim.cycle() % plan.history_interval == 0) hist.record(sim);
     while (next_snap < plan.times.size() && plan.times[next_snap] <= sim.time()) {
       write_snapshot_part(snapshot_part(work, next_snap), header, make_snapshot(sim, plan.fields));
@@ -681,11 +710,17 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
       std::snprintf(name, sizeof name, "%06zu/nodes/id", si.index);
       split_nodes.push_back(snaps.has(name) ? static_cast<long long>(snaps.dims(name).at(0)) : 0);
     }
+    snaps = {};
+    f.close();  // checked: a write that failed in the flush is an output error
   }
+  // The XDMF written before either is renamed: a failed write leaves neither.
+  frag::AtomicOutput side(xdmf_path(opt.output), true, {opt.input}, frag::AtomicOutput::Lock::no);
+  frag::write_file(side.temp_path(),
+                   xdmf_for(fs::path(opt.output).filename().string(), shape, infos, plan.fields, num_particles,
+                            split_nodes),
+                   xdmf_path(opt.output));
   out.commit();
-  frag::write_text_atomic(xdmf_path(opt.output),
-                          xdmf_for(fs::path(opt.output).filename().string(), shape, infos, plan.fields, num_particles,
-                                   split_nodes));
+  side.commit();
   fs::remove_all(work, ec);
 
   sum.cycles = sim.cycle();

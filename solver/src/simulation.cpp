@@ -97,7 +97,7 @@ void Simulation::build(frag::Mesh& mesh) {
   }
   for (auto p : mesh.part)
     if (p < 0 || static_cast<std::size_t>(p) >= mesh.parts.size())
-      throw input_error("solver: an element has part index " + std::to_string(p) + ", expected 0.." +
+      throw input_error("solver: '/elements/part': an element has part index " + std::to_string(p) + ", expected 0.." +
                         std::to_string(static_cast<long long>(mesh.parts.size()) - 1));
 
   // Nodes.
@@ -118,7 +118,7 @@ void Simulation::build(frag::Mesh& mesh) {
   for (std::size_t k = 0; k < npe * ne; ++k) {
     const auto c = mesh.conn[k];
     if (c < 0 || static_cast<std::size_t>(c) >= nn)
-      throw input_error("solver: element " + std::to_string(k / npe) + " refers to node " + std::to_string(c) +
+      throw input_error("solver: '/elements/connectivity': element " + std::to_string(k / npe) + " refers to node " + std::to_string(c) +
                         ", expected 0.." + std::to_string(nn - 1));
     el_.conn[k] = static_cast<std::int32_t>(c);
   }
@@ -135,11 +135,13 @@ void Simulation::build(frag::Mesh& mesh) {
     const ElementGeometry g = element_geometry(nodes_, el_, e);
     el_.vol0[e] = g.vol;
     if (!(g.min_jacobian > 0))
-      throw input_error("solver: element " + std::to_string(el_.id[e]) + " (part '" +
+      throw input_error("solver: '/nodes/position' with '/elements/connectivity': element " +
+                        std::to_string(el_.id[e]) + " (row " + std::to_string(e) + ", part '" +
                         part_names_.at(static_cast<std::size_t>(el_.part[e])) +
                         "') has a non-positive corner Jacobian in the initial mesh");
     if (!(el_.mass[e] > 0))
-      throw input_error("solver: element " + std::to_string(el_.id[e]) + " has non-positive mass");
+      throw input_error("solver: '/elements/mass': element " + std::to_string(el_.id[e]) + " (row " +
+                        std::to_string(e) + ") has non-positive mass");
   }
   el_.status.assign(ne, 0);
   el_.criterion.assign(ne, 0);

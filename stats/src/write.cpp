@@ -538,14 +538,7 @@ void write_h5(const std::string& path, const Analysis& a, const StatsOptions& o,
     g.set_attr("mott_mu_se", a.reference_mott.mu_se);
   }
   rec.write(f);
-}
-
-void write_file(const std::string& path, const std::string& text) {
-  std::ofstream f(path, std::ios::binary);
-  if (!f) throw output_error("cannot write '" + path + "'");
-  f << text;
-  f.flush();
-  if (!f) throw output_error("cannot write '" + path + "' (disk full?)");
+  f.close();  // checked: a write that failed in the flush is an output error
 }
 
 std::vector<std::string> data_names(const Analysis& a) {
@@ -617,29 +610,17 @@ void run_gnuplot(const std::string& dir, const std::string& script_path) {
 
 void write_outputs(const std::string& dir, const Analysis& a, const StatsOptions& o, const RunRecord& rec, bool force,
                    const std::vector<std::string>& inputs) {
-  // 1. The folder, and every target checked before anything is written.
-  std::error_code ec;
-  bool created = false;
-  if (!fs::exists(dir, ec)) {
-    if (!fs::create_directories(dir, ec)) throw output_error("cannot create the output folder '" + dir + "': " + ec.message());
-    created = true;
-  } else if (!fs::is_directory(dir, ec)) {
-    throw output_error("output '" + dir + "' exists and is not a folder (stats writes a folder of files)");
-  }
-  struct Cleanup {  // remove a folder we created if nothing was committed
-    std::string dir;
-    bool armed;
-    ~Cleanup() {
-      std::error_code e;
-      if (armed && fs::is_empty(dir, e)) fs::remove(dir, e);
-    }
-  } cleanup{dir, created};
-  std::map<std::string, std::unique_ptr<AtomicOutput>> out;
-  for (const auto& n : output_names(a, o))
-    out[n] = std::make_unique<AtomicOutput>((fs::path(dir) / n).string(), force, inputs);
+  // 1. The folder is written as a whole: every file into a temporary folder
+  //    beside it, put in place of the old folder at the end (frag/output.h);
+  //    anything that fails on the way, the plots included, leaves the old
+  //    folder as it was.
+  const std::vector<std::string> names = output_names(a, o);
+  FolderOutput out(dir, force, names, inputs);
+  const auto put = [&](const std::string& n, const std::string& text) {
+    write_file(out.temp_path(n), text, (fs::path(dir) / n).string());
+  };
 
   // 2. Data files.
-  const auto put = [&](const std::string& n, const std::string& text) { write_file(out.at(n)->temp_path(), text); };
   for (int k = 0; k < n_populations; ++k) {
     if (a.runs[0].pop[k].present) put(std::string("cumulative_") + population_key(k) + ".csv", csv_cumulative(a, k, o));
     if (a.band_present[k]) put(std::string("ensemble_") + population_key(k) + ".csv", csv_band(a.band[k], o));
@@ -656,40 +637,26 @@ void write_outputs(const std::string& dir, const Analysis& a, const StatsOptions
   put("velocity_mass.csv", csv_velocity(a, o));
   put("mass_balance.csv", csv_balance(a));
   put("summary.txt", summary_text(a, o));
-  write_h5(out.at("stats.h5")->temp_path(), a, o, rec);
-  for (const auto& n : data_names(a))
-    if (n != "summary.txt") out.at(n)->commit();
-  cleanup.armed = false;
+  write_h5(out.temp_path("stats.h5"), a, o, rec);
 
-  // 3. Plots: gnuplot reads the committed CSV files and writes to temporary
-  //    names, renamed when it succeeds; the kept script names the final files.
+  // 3. Plots: gnuplot runs in the temporary folder, on its CSV files; the
+  //    script it ran is the one kept.
+  std::error_code ec;
   for (const auto& p : plots(a)) {
     if (o.plot_formats.empty()) break;
-    std::map<std::string, std::string> finals, temps;
+    std::map<std::string, std::string> finals;
+    for (const auto& f : o.plot_formats) finals[f] = p.name + "." + f;
+    const std::string script = out.temp_path(p.name + ".gp");
+    put(p.name + ".gp", plot_script(p.name, a, o, finals));
+    run_gnuplot(out.temp_dir(), fs::absolute(script).string());
     for (const auto& f : o.plot_formats) {
-      finals[f] = p.name + "." + f;
-      temps[f] = fs::path(out.at(finals[f])->temp_path()).filename().string();
-    }
-    const std::string run_script = out.at(p.name + ".gp")->temp_path() + ".run";
-    write_file(run_script, plot_script(p.name, a, o, temps));
-    try {
-      run_gnuplot(dir, fs::absolute(run_script).string());
-    } catch (...) {
-      fs::remove(run_script, ec);
-      throw;
-    }
-    fs::remove(run_script, ec);
-    for (const auto& f : o.plot_formats) {
-      const std::string t = out.at(finals[f])->temp_path();
+      const std::string t = out.temp_path(finals[f]);
       if (!fs::exists(t, ec) || fs::file_size(t, ec) == 0)
-        throw output_error("gnuplot wrote no '" + finals[f] + "' in '" + dir + "'");
+        throw output_error("gnuplot wrote no '" + finals[f] + "' for '" + dir + "'");
     }
-    write_file(out.at(p.name + ".gp")->temp_path(), plot_script(p.name, a, o, finals));
-    for (const auto& f : o.plot_formats) out.at(finals[f])->commit();
-    out.at(p.name + ".gp")->commit();
   }
-  // 4. The summary last: its presence says the folder is complete (make's target).
-  out.at("summary.txt")->commit();
+  // 4. The folder in place (its summary.txt says it is complete: make's target).
+  out.commit();
 }
 
 }  // namespace frag::stats

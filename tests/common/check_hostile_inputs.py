@@ -22,47 +22,8 @@ BUILD, WORK = sys.argv[1], sys.argv[2]
 TOOL = {t: os.path.join(BUILD, t, t) for t in ("mesher", "solver", "fragfind", "subgrid", "stats")}
 TIMEOUT = 60
 
-# A small scene whose pipeline runs in seconds: a 45 degree sector of a steel
-# tube round a charge, 10 mm elements, 3 us.
-BASE = """
-[scene]
-name = "hostile"
-seed = 1
-
-[[part]]
-name = "casing"
-material = "armco_iron"
-inner_radius = "20 mm"
-outer_radius = "30 mm"
-z_min = "0 mm"
-z_max = "40 mm"
-velocity = [0.0, 0.0, 0.0]
-
-[[part]]
-name = "charge"
-material = "composition_b"
-outer_radius = "20 mm"
-z_min = "0 mm"
-z_max = "40 mm"
-
-[explosive]
-initiation_point = [0.0, 0.0, 0.0]
-
-[mesh]
-size = "10 mm"
-wall_elements = 1
-
-[domain]
-kind = "sector"
-sector_angle = "45 deg"
-
-[solver]
-end_time = "3 us"
-
-[fracture]
-enabled = true
-min_scaled_jacobian = 0.05
-"""
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from small_scene import BASE  # noqa: E402  (a small scene whose pipeline runs in seconds)
 
 
 def scene_with(section, key, value):
@@ -337,15 +298,39 @@ p = write(os.path.join(S, "density.toml"), BASE + "\n[materials.armco_iron]\nden
 expect_refused("solver --scene with another density than the mesh's", [TOOL["solver"], mesh, "-o", x, "--force",
                                                                        "--scene", p], {3},
                [mesh, "/elements/mass", "density"])
+# The solver's mesh checks name the file and the field: an inverted element, a material the scene lacks.
+def invert_element(f):
+    c = f["elements/connectivity"]
+    a = c[()]
+    a[0] = a[0][[4, 5, 6, 7, 0, 1, 2, 3]]
+    c[...] = a
+
+
+def unknown_material(f):
+    d = f["materials/name"]
+    a = d[()]
+    a[0] = b"zz"
+    d[...] = a
+
+
+for name, edit, needles in [("mesh_inverted.h5", invert_element, ["/nodes/position", "Jacobian"]),
+                            ("mesh_unknown_material.h5", unknown_material, ["/materials", "'zz'"])]:
+    p = tampered(mesh, name, edit)
+    expect_refused(f"solver: {name}", [TOOL["solver"], p, "-o", x, "--force"], {3}, [p] + needles)
 longname = os.path.join(WORK, "n" * 248 + ".h5")
 expect_ok("mesher -o <251-character name>", [TOOL["mesher"], good, "-o", longname, "--force", "--quiet"],
           lambda: os.path.exists(longname))
-if os.path.exists(longname):
-    os.remove(longname)
+# The solver's temporaries, lock and work folder beside a 251-character name stay within 255 characters.
+longrun = os.path.join(WORK, "r" * 248 + ".h5")
+expect_ok("solver -o <251-character name>", [TOOL["solver"], mesh, "-o", longrun, "--force", "--quiet"],
+          lambda: os.path.exists(longrun))
+for f in (longname, longrun):
+    if os.path.exists(f):
+        os.remove(f)
 
 failed = [r for r in results if not r[1]]
 for name, ok, d in results:
     print(("ok   " if ok else "FAIL ") + name + ": " + d)
-hostile = len(results) - 5  # less the four pipeline runs and the long output name (must succeed)
+hostile = len(results) - 6  # less the four pipeline runs and the two long output names (must succeed)
 print(f"\n{len(results)} cases ({hostile} hostile inputs), {len(failed)} failed")
 sys.exit(1 if failed else 0)

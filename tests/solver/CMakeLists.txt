@@ -5,7 +5,13 @@ file(GLOB SOLVER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test
 add_executable(test_solver ${SOLVER_TEST_SOURCES})
 target_link_libraries(test_solver PRIVATE solver_lib GTest::gtest_main tomlplusplus::tomlplusplus)
 target_compile_definitions(test_solver PRIVATE SOLVER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(test_solver TEST_PREFIX "solver." PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(test_solver TEST_PREFIX "solver." TEST_FILTER "-Restart.*" PROPERTIES LABELS "unit"
+                     DISCOVERY_TIMEOUT 60)
+# The restart tests are reliability tests too (issue #16: bit-exact from every
+# checkpoint); listed from the source, so that they can carry two labels.
+gtest_add_tests(TARGET test_solver SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_restart.cpp TEST_PREFIX "solver."
+                TEST_LIST _restart_tests)
+set_tests_properties(${_restart_tests} PROPERTIES LABELS "unit;reliability" TIMEOUT 300)
 
 # Gurney check on a cylinder sector meshed by the mesher (when it is built):
 # mesher -> solver -> check_gurney against data/gurney.toml.

@@ -470,11 +470,10 @@ TEST_F(StatsProgram, FailingGnuplotIsAnOutputErrorAndLeavesNoPlot) {
   const ProgramResult r = run_stats(p("good.h5") + " -o " + p("out") + " --quiet", "GNUPLOT=/bin/false");
   EXPECT_EQ(r.code, 5) << r.out;
   EXPECT_NE(r.out.find("gnuplot failed"), std::string::npos) << r.out;
-  EXPECT_FALSE(fs::exists(dir / "out" / "summary.txt")) << "an unfinished folder must not look finished";
-  for (const auto& e : fs::directory_iterator(dir / "out")) {
-    EXPECT_NE(e.path().extension(), ".png") << e.path();
+  // The folder is committed as a whole (issue #16): nothing of it, and no temporary folder beside it.
+  EXPECT_FALSE(fs::exists(dir / "out")) << "an unfinished folder must not look finished";
+  for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "temporary left: " << e.path();
-  }
   const ProgramResult m = run_stats(p("good.h5") + " -o " + p("out2") + " --quiet", "GNUPLOT=/nonexistent/gnuplot");
   EXPECT_EQ(m.code, 5) << m.out;
   EXPECT_NE(m.out.find("plot_formats"), std::string::npos) << m.out;

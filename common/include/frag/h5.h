@@ -32,6 +32,11 @@ class Handle {
   hid_t get() const { return id_; }
   bool valid() const { return id_ >= 0; }
   void close();
+  hid_t release() {  // gives up ownership
+    hid_t id = id_;
+    id_ = H5I_INVALID_HID;
+    return id;
+  }
 
  private:
   hid_t id_ = H5I_INVALID_HID;
@@ -119,8 +124,20 @@ class Group {
 
 // A file. Create truncates (use frag::AtomicOutput for outputs: it writes to a
 // temporary name and renames on success). open_read never modifies the file.
+//
+// A file made by create() or open_rw() is closed by close() (output error
+// naming the file and the system's reason if the flush in it fails: disk
+// full, file size limit) or, unchecked by the caller, by the destructor,
+// which then records a failure for take_write_failure(): AtomicOutput::commit
+// asks for it, so a failed close never reaches the final name either way.
 class File : public Group {
  public:
+  File() = default;
+  File(File&&) noexcept = default;
+  File& operator=(File&& o) noexcept;
+  ~File() { finish(); }
+  void close();
+
   static File create(const std::string& path);
   static File open_read(const std::string& path);  // bad_input error if unreadable or not HDF5
   static File open_rw(const std::string& path);    // for checkpoints only
@@ -129,11 +146,24 @@ class File : public Group {
   void set_schema(const std::string& schema, int version) const;
   // Fails with a message naming the file, the schema found and the one expected.
   void check_schema(const std::string& schema, int version) const;
-  void flush() const;
+  void flush() const;  // output error (naming the file) if it fails
 
  private:
   using Group::Group;
+  void finish() noexcept;
   Handle file_handle_;  // the file itself; closed after the root group
+  bool writing_ = false;
 };
+
+// The reason writing the HDF5 file `path` failed in a close that nobody could
+// check (File's destructor), and forgets it; "" if none did.
+std::string take_write_failure(const std::string& path);
+// Whether this process has the HDF5 file `path` open.
+bool is_open(const std::string& path);
+// Closes every HDF5 object still open (files first); false, touching
+// nothing, when a file's close failed before (a full disk: the library then
+// holds a half-closed file that must not be closed again, so the library is
+// not closed either; it registers no exit handler, see h5.cpp).
+bool close_everything() noexcept;
 
 }  // namespace frag::h5

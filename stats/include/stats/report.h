@@ -95,8 +95,10 @@ Analysis analyse(std::vector<RunPieces> runs, const StatsOptions& o, const Popul
 
 // Names of every file write_outputs makes in the folder (for the up-front check).
 std::vector<std::string> output_names(const Analysis& a, const StatsOptions& o);
-// Writes everything into `dir` (created if missing): each file to a
-// temporary name, renamed when complete; refuses existing files without force.
+// Writes the folder `dir` as a whole (frag::FolderOutput): every file into a
+// temporary folder beside it, which replaces `dir` only when everything,
+// the plots included, is written; refuses a folder holding these files
+// without force, and one holding anything else.
 void write_outputs(const std::string& dir, const Analysis& a, const StatsOptions& o, const RunRecord& rec,
                    bool force, const std::vector<std::string>& inputs);
 // The one-screen summary (also written as summary.txt).
