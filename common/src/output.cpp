@@ -228,16 +228,14 @@ FolderOutput::FolderOutput(std::string final_dir, bool force, const std::vector<
       const std::string f = entry.path().filename().string();
       bool ours = false;
       for (const auto& n : names) ours = ours || n == f;
-      if (!ours)
-        throw output_error("output folder '" + final_ + "' holds '" + f +
-                           "', which this program does not write; the folder is replaced as a whole, so name a new "
-                           "or empty folder");
-      if (!force) throw output_error("output folder '" + final_ + "' holds '" + f + "'; use --force to replace it");
+      if (ours && !force)
+        throw output_error("output folder '" + final_ + "' holds '" + f + "'; use --force to replace it");
     }
   }
   for (const auto& in : inputs)
-    if (same_file(in, final_) || (fs::exists(final_, ec) && same_file(fs::path(in).parent_path().string(), final_)))
-      throw output_error("output folder '" + final_ + "' holds the input '" + in + "': a program never modifies its input");
+    if (same_file(in, final_))
+      throw output_error("output folder '" + final_ + "' is the input '" + in + "': a program never modifies its input");
+  names_ = names;
   if (force) remove_stale_temporaries(final_);
   temp_ = temp_name_for(final_);
   fs::remove_all(temp_, ec);
@@ -272,6 +270,25 @@ void FolderOutput::commit() {
       throw output_error("cannot rename '" + temp_ + "' to '" + final_ + "': " + ec.message());
     done_ = true;
     return;
+  }
+  // What the old folder holds besides this program's files (a scene put
+  // there, an input) is carried over, hard-linked (the old folder untouched).
+  for (const auto& entry : fs::directory_iterator(final_, ec)) {
+    const std::string f = entry.path().filename().string();
+    bool ours = false;
+    for (const auto& n : names_) ours = ours || n == f;
+    if (ours) continue;
+    std::error_code cp;
+    fs::copy(entry.path(), fs::path(temp_) / f,
+             fs::copy_options::recursive | fs::copy_options::create_hard_links | fs::copy_options::copy_symlinks, cp);
+    if (cp) {
+      cp.clear();
+      fs::copy(entry.path(), fs::path(temp_) / f,
+               fs::copy_options::recursive | fs::copy_options::copy_symlinks | fs::copy_options::overwrite_existing, cp);
+    }
+    if (cp)
+      throw output_error("cannot carry '" + entry.path().string() + "' over into the new folder '" + final_ +
+                         "': " + cp.message() + "; the folder is left as it was");
   }
   // Swap the new folder and the old one in one step, then remove the old one.
   if (::renameat2(AT_FDCWD, temp_.c_str(), AT_FDCWD, final_.c_str(), RENAME_EXCHANGE) == 0) {

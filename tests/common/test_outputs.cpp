@@ -93,7 +93,7 @@ TEST(AtomicOutput, LongNamesGetDistinctTemporariesAndLocksWithin255Characters) {
 
 // A folder output (stats) is committed as a whole: nothing of the new one is
 // visible, and the old one is intact, until commit().
-TEST(FolderOutput, OldFolderIntactUntilCommitAndForeignFilesRefused) {
+TEST(FolderOutput, OldFolderIntactUntilCommitAndOtherFilesCarriedOver) {
   const std::string dir = tmpdir() + "/folder";
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -125,8 +125,16 @@ TEST(FolderOutput, OldFolderIntactUntilCommitAndForeignFilesRefused) {
   EXPECT_TRUE(fs::exists(d + "/b.csv"));
   for (const auto& e : fs::directory_iterator(dir))
     EXPECT_EQ(e.path().filename().string().find(".tmp."), std::string::npos) << e.path();
+  // What else the folder holds (a scene put there, an input) is carried over.
   std::ofstream(d + "/mine.txt") << "not a stats file";
-  EXPECT_NE(message_of([&] { FolderOutput out(d, true, names); }).find("'mine.txt'"), std::string::npos);
+  {
+    FolderOutput out(d, true, names);
+    write_file(out.temp_path("a.csv"), "a again");
+    out.commit();
+  }
+  EXPECT_TRUE(fs::exists(d + "/mine.txt"));
+  EXPECT_TRUE(fs::exists(d + "/a.csv"));
+  EXPECT_FALSE(fs::exists(d + "/b.csv"));
 }
 
 // Every write of a text output is checked, the close included.

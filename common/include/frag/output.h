@@ -68,9 +68,9 @@ class AtomicOutput {
 // A folder written as a whole (stats' output): the files go to a temporary
 // folder beside it, and commit() puts that folder in place of the old one in
 // one step (the old contents stay intact until then, and whenever anything
-// fails). Refuses a folder that holds anything but `names` (what the tool
-// writes), and, without `force`, one that holds any of them; locked like any
-// output.
+// fails). Refuses, without `force`, a folder that holds any of `names` (what
+// the tool writes); what else the old folder holds is carried over into the
+// new one (hard links). Locked like any output.
 class FolderOutput {
  public:
   FolderOutput(std::string final_dir, bool force, const std::vector<std::string>& names,
@@ -85,6 +85,7 @@ class FolderOutput {
 
  private:
   std::string final_, temp_;
+  std::vector<std::string> names_;
   std::unique_ptr<OutputLock> lock_;
   bool done_ = false;
 };

@@ -98,7 +98,7 @@ std::vector<std::string> output_names(const Analysis& a, const StatsOptions& o);
 // Writes the folder `dir` as a whole (frag::FolderOutput): every file into a
 // temporary folder beside it, which replaces `dir` only when everything,
 // the plots included, is written; refuses a folder holding these files
-// without force, and one holding anything else.
+// without force, and carries over whatever else it holds.
 void write_outputs(const std::string& dir, const Analysis& a, const StatsOptions& o, const RunRecord& rec,
                    bool force, const std::vector<std::string>& inputs);
 // The one-screen summary (also written as summary.txt).
