@@ -24,6 +24,7 @@ with h5py.File(run, "r") as f:
     n_el = f["mesh/elements/id"].shape[0]
     rec = f["provenance"].attrs
     cmd = rec["command_line"]
+    cmd = cmd.decode() if isinstance(cmd, bytes) else cmd  # fixed-length strings: bytes in h5py
 tau = (t - t_entry) * 1e6
 r0 = r[0]
 strain = (r - r0) / r0

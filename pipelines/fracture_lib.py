@@ -15,9 +15,14 @@ import numpy as np
 REPO = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
 
 
+def text(value):
+    """A string attribute or dataset value as str (the tools write fixed-length strings: bytes in h5py)."""
+    return value.decode() if isinstance(value, bytes) else str(value)
+
+
 def scene_of(run):
     """The scene recorded in a run (its run record) as a dict."""
-    return tomllib.loads(run["provenance"].attrs["scene_text"])
+    return tomllib.loads(text(run["provenance"].attrs["scene_text"]))
 
 
 def front_entry_time(scene, casing="casing"):
@@ -107,7 +112,7 @@ def write_csv(path, header_rows, columns, rows):
 
 
 def command_of(run):
-    return run["provenance"].attrs["command_line"]
+    return text(run["provenance"].attrs["command_line"])
 
 
 def draw_unrolled(ax, casing, values, cmap, vmin, vmax, title, mask_colour=None, mask=None):

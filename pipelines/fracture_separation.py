@@ -52,7 +52,7 @@ with h5py.File(run_path, "r") as run:
     names = [n.decode() if isinstance(n, bytes) else n for n in run["mesh/materials/name"][()]]
     by_material = {names[i]: int((mat == i).sum()) for i in np.unique(mat)}
     cmd = fl.command_of(run)
-    domain = run["mesh"].attrs["domain"]
+    domain = fl.text(run["mesh"].attrs["domain"])
     angle = float(run["mesh"].attrs["sector_angle"])
 
 top_eq = int(np.ceil(TOP * angle / (2 * np.pi) - 1e-9))  # the sector's share of the full cylinder's fifty

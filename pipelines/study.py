@@ -52,8 +52,9 @@ class Run:
             self.cycles = int(h["cycle"][()][-1])
             self.elements = int(f["mesh/elements/id"].shape[0])
             p = f["provenance"].attrs
-            self.git_hash = str(p["git_hash"])
-            self.date = str(p["date"])
+            text = lambda v: v.decode() if isinstance(v, bytes) else str(v)  # fixed-length strings: bytes
+            self.git_hash = text(p["git_hash"])
+            self.date = text(p["date"])
             self.threads = int(p["threads"])
 
     def terminal_velocity(self):

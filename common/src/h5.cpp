@@ -105,14 +105,44 @@ Handle string_type() {
   return Handle(t);
 }
 
+// The type of strings written: fixed-length UTF-8 of `size` bytes, padded with
+// nulls (stored where the checksums cover them, unlike variable-length ones).
+Handle fixed_string_type(std::size_t size) {
+  hid_t t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, std::max<std::size_t>(size, 1));
+  H5Tset_strpad(t, H5T_STR_NULLPAD);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  return Handle(t);
+}
+
 void write_string_attr(hid_t obj, const std::string& name, const std::string& value, const std::string& where) {
   if (H5Aexists(obj, name.c_str()) > 0) H5Adelete(obj, name.c_str());
-  Handle type = string_type();
+  Handle type = fixed_string_type(value.size());
   Handle space(H5Screate(H5S_SCALAR));
   Handle a(H5Acreate2(obj, name.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
-  if (!a.valid()) throw output_error(where + ": cannot create attribute '" + name + "'");
-  const char* p = value.c_str();
-  if (H5Awrite(a.get(), type.get(), &p) < 0) throw output_error(where + ": cannot write attribute '" + name + "'");
+  if (!a.valid()) throw output_error(where + ": cannot create attribute '" + name + "': " + last_reason());
+  std::string buf = value;
+  buf.resize(std::max<std::size_t>(value.size(), 1), '\0');
+  if (H5Awrite(a.get(), type.get(), buf.data()) < 0)
+    throw output_error(where + ": cannot write attribute '" + name + "': " + last_reason());
+}
+
+// Chunked, with a Fletcher32 checksum of every chunk (and shuffle + deflate
+// when `compress` and the dataset is large enough to pay): chunks of whole
+// rows, at most 64 Ki values (the whole dataset when smaller).
+void set_layout(hid_t dcpl, const std::vector<hsize_t>& hd, bool compress) {
+  std::size_t total = 1;
+  for (auto d : hd) total *= d;
+  if (hd.empty() || total == 0) return;  // nothing stored: nothing to check
+  const std::size_t row = total / hd[0];
+  std::vector<hsize_t> chunk(hd);
+  chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(hd[0], (1u << 16) / std::max<std::size_t>(row, 1)));
+  H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data());
+  if (compress && total >= 4096) {
+    H5Pset_shuffle(dcpl);
+    H5Pset_deflate(dcpl, 4);
+  }
+  H5Pset_fletcher32(dcpl);
 }
 
 std::string read_string_attr(hid_t obj, const std::string& name, const std::string& where) {
@@ -131,9 +161,8 @@ std::string read_string_attr(hid_t obj, const std::string& name, const std::stri
   }
   std::size_t n = H5Tget_size(ftype.get());
   std::string s(n, '\0');
-  Handle type(H5Tcopy(H5T_C_S1));
-  H5Tset_size(type.get(), n);
-  if (H5Aread(a.get(), type.get(), s.data()) < 0) throw input_error(where + ": cannot read attribute '" + name + "'");
+  if (H5Aread(a.get(), ftype.get(), s.data()) < 0)
+    throw input_error(where + ": cannot read attribute '" + name + "' (corrupt file?): " + last_reason());
   s.erase(std::find(s.begin(), s.end(), '\0'), s.end());
   return s;
 }
@@ -235,7 +264,7 @@ Group Group::create_group(const std::string& name) const {
 Group Group::open_group(const std::string& name) const {
   if (!has(name)) throw input_error(where(name) + ": missing group");
   Handle g(H5Gopen2(id(), name.c_str(), H5P_DEFAULT));
-  if (!g.valid()) throw input_error(where(name) + ": not a group");
+  if (!g.valid()) throw input_error(where(name) + ": cannot open as a group (not one, or corrupt): " + last_reason());
   return Group(std::move(g), file_, join_path(path_, name));
 }
 
@@ -250,14 +279,7 @@ void Group::write(const std::string& name, std::span<const T> data, const std::v
   std::vector<hsize_t> hd(dims.begin(), dims.end());
   Handle space(H5Screate_simple(static_cast<int>(hd.size()), hd.data(), nullptr));
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
-  if (opt.compress && total >= 4096 && !dims.empty() && dims[0] > 0) {
-    std::size_t row = total / dims[0];
-    std::vector<hsize_t> chunk(hd);
-    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(hd[0], (1u << 16) / std::max<std::size_t>(row, 1)));
-    H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data());
-    H5Pset_shuffle(dcpl.get());
-    H5Pset_deflate(dcpl.get(), 4);
-  }
+  set_layout(dcpl.get(), hd, opt.compress);
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
   H5Pset_create_intermediate_group(lcpl.get(), 1);
   if (has(name)) H5Ldelete(id(), name.c_str(), H5P_DEFAULT);
@@ -270,24 +292,28 @@ void Group::write(const std::string& name, std::span<const T> data, const std::v
 
 void Group::write_strings(const std::string& name, const std::vector<std::string>& values) const {
   hsize_t n = values.size();
+  std::size_t width = 1;
+  for (const auto& v : values) width = std::max(width, v.size());
   Handle space(H5Screate_simple(1, &n, nullptr));
-  Handle type = string_type();
+  Handle type = fixed_string_type(width);
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE));
+  set_layout(dcpl.get(), {n}, false);
   Handle lcpl(H5Pcreate(H5P_LINK_CREATE));
   H5Pset_create_intermediate_group(lcpl.get(), 1);
   if (has(name)) H5Ldelete(id(), name.c_str(), H5P_DEFAULT);
-  Handle ds(H5Dcreate2(id(), name.c_str(), type.get(), space.get(), lcpl.get(), H5P_DEFAULT, H5P_DEFAULT));
+  Handle ds(H5Dcreate2(id(), name.c_str(), type.get(), space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT));
   if (!ds.valid()) throw output_error(where(name) + ": cannot create dataset: " + last_reason());
-  std::vector<const char*> p;
-  for (auto& v : values) p.push_back(v.c_str());
-  if (n > 0 && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
-    throw output_error(where(name) + ": cannot write dataset");
+  std::string buf(static_cast<std::size_t>(n) * width, '\0');
+  for (std::size_t i = 0; i < values.size(); ++i) buf.replace(i * width, values[i].size(), values[i]);
+  if (n > 0 && H5Dwrite(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+    throw output_error(where(name) + ": cannot write dataset: " + last_reason());
   write_string_attr(ds.get(), "units", "text", where(name));
 }
 
 std::vector<std::size_t> Group::dims(const std::string& name) const {
   if (!has(name)) throw input_error(where(name) + ": missing dataset");
   Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT));
-  if (!ds.valid()) throw input_error(where(name) + ": not a dataset");
+  if (!ds.valid()) throw input_error(where(name) + ": cannot open as a dataset (not one, or corrupt): " + last_reason());
   Handle space(H5Dget_space(ds.get()));
   int rank = H5Sget_simple_extent_ndims(space.get());
   std::vector<hsize_t> hd(static_cast<std::size_t>(std::max(rank, 0)));
@@ -298,7 +324,7 @@ std::vector<std::size_t> Group::dims(const std::string& name) const {
 std::string Group::units(const std::string& name) const {
   if (!has(name)) throw input_error(where(name) + ": missing dataset");
   Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT));
-  if (!ds.valid()) throw input_error(where(name) + ": not a dataset");
+  if (!ds.valid()) throw input_error(where(name) + ": cannot open as a dataset (not one, or corrupt): " + last_reason());
   if (H5Aexists(ds.get(), "units") <= 0) return "";
   return read_string_attr(ds.get(), "units", where(name));
 }
@@ -307,7 +333,7 @@ template <class T>
 std::vector<T> Group::read(const std::string& name, const Expect& expect, std::vector<std::size_t>* dims_out) const {
   if (!has(name)) throw input_error(where(name) + ": missing dataset");
   Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT));
-  if (!ds.valid()) throw input_error(where(name) + ": not a dataset");
+  if (!ds.valid()) throw input_error(where(name) + ": cannot open as a dataset (not one, or corrupt): " + last_reason());
   Handle ftype(H5Dget_type(ds.get()));
   H5T_class_t cls = H5Tget_class(ftype.get());
   bool want_float = std::is_floating_point_v<T>;
@@ -334,7 +360,7 @@ std::vector<T> Group::read(const std::string& name, const Expect& expect, std::v
   std::vector<T> out(total);
   if (total > 0 && H5Dread(ds.get(), mem_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0)
     throw input_error(where(name) + ": cannot read dataset (corrupt, or a type that does not convert to " +
-                      type_name<T>() + ")");
+                      type_name<T>() + "): " + last_reason());
   if (expect.range.checked) {
     const std::size_t row = d.empty() || d[0] == 0 ? 1 : total / d[0];
     for (std::size_t i = 0; i < total; ++i) {
@@ -351,14 +377,27 @@ std::vector<T> Group::read(const std::string& name, const Expect& expect, std::v
 std::vector<std::string> Group::read_strings(const std::string& name) const {
   if (!has(name)) throw input_error(where(name) + ": missing dataset");
   Handle ds(H5Dopen2(id(), name.c_str(), H5P_DEFAULT));
-  if (!ds.valid()) throw input_error(where(name) + ": not a dataset");
+  if (!ds.valid()) throw input_error(where(name) + ": cannot open as a dataset (not one, or corrupt): " + last_reason());
   Handle ftype(H5Dget_type(ds.get()));
-  if (H5Tget_class(ftype.get()) != H5T_STRING || H5Tis_variable_str(ftype.get()) <= 0)
-    throw input_error(where(name) + ": expected a dataset of variable-length strings");
+  if (H5Tget_class(ftype.get()) != H5T_STRING)
+    throw input_error(where(name) + ": expected a dataset of strings");
   Handle space(H5Dget_space(ds.get()));
   hssize_t n = H5Sget_simple_extent_npoints(space.get());
   if (n < 0) throw input_error(where(name) + ": cannot read dataset");
   checked_size(ds.get(), ftype.get(), {static_cast<std::size_t>(n)}, file_, where(name));
+  if (H5Tis_variable_str(ftype.get()) <= 0) {  // fixed length (what we write)
+    const std::size_t width = std::max<std::size_t>(H5Tget_size(ftype.get()), 1);
+    std::string buf(static_cast<std::size_t>(n) * width, '\0');
+    if (n > 0 && H5Dread(ds.get(), ftype.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, buf.data()) < 0)
+      throw input_error(where(name) + ": cannot read dataset (corrupt file?): " + last_reason());
+    std::vector<std::string> out;
+    for (std::size_t i = 0; i < static_cast<std::size_t>(n); ++i) {
+      std::string v = buf.substr(i * width, width);
+      v.erase(std::find(v.begin(), v.end(), '\0'), v.end());
+      out.push_back(std::move(v));
+    }
+    return out;
+  }
   std::vector<char*> p(static_cast<std::size_t>(n), nullptr);
   Handle type = string_type();
   if (n > 0 && H5Dread(ds.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()) < 0)
@@ -440,6 +479,8 @@ namespace {
 Handle write_access() {
   Handle fapl(H5Pcreate(H5P_FILE_ACCESS));
   H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
+  // The v1.10 format: checksums on the superblock and every object header.
+  H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_V110);
   return fapl;
 }
 }  // namespace
@@ -535,7 +576,7 @@ File File::open_read(const std::string& path) {
   if (!std::filesystem::exists(path)) throw input_error("file '" + path + "': does not exist");
   if (H5Fis_hdf5(path.c_str()) <= 0) throw input_error("file '" + path + "': not an HDF5 file (or unreadable)");
   Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  if (!f.valid()) throw input_error("file '" + path + "': cannot open for reading");
+  if (!f.valid()) throw input_error("file '" + path + "': cannot open for reading (corrupt?): " + last_reason());
   Handle root(H5Gopen2(f.get(), "/", H5P_DEFAULT));
   File out(std::move(root), path, "/");
   out.file_handle_ = std::move(f);

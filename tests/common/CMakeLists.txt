@@ -20,3 +20,9 @@ add_test(NAME common.outputs_under_faults
   COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_outputs_under_faults.py ${CMAKE_BINARY_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/faults)
 set_tests_properties(common.outputs_under_faults PROPERTIES LABELS "unit;reliability" TIMEOUT 600)
+# Data integrity (issue #16): single bytes flipped in files the tools wrote
+# are refused (Fletcher32 and the v1.10 format's checksums) or change nothing.
+add_test(NAME common.byte_flips_detected
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_byte_flips.py ${CMAKE_BINARY_DIR}
+          ${CMAKE_CURRENT_BINARY_DIR}/flips)
+set_tests_properties(common.byte_flips_detected PROPERTIES LABELS "unit;reliability" TIMEOUT 600)

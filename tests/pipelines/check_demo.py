@@ -19,7 +19,9 @@ for name, schema in expect.items():
     path = os.path.join(work, name)
     assert os.path.exists(path), f"{path} missing"
     with h5py.File(path, "r") as f:
-        assert f.attrs["schema"] == schema, (name, f.attrs["schema"])
+        found = f.attrs["schema"]
+        found = found.decode() if isinstance(found, bytes) else found  # strings are fixed-length (bytes in h5py)
+        assert found == schema, (name, found)
         assert "provenance" in f and f["provenance"].attrs["scene_text"], f"{name}: no run record"
 for plot in ("summary.txt",):
     assert os.path.exists(os.path.join(work, "stats", plot)), plot

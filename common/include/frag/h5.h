@@ -6,8 +6,13 @@
 //
 // Datasets are row-major; dims[0] is the entity count (nodes, elements, ...),
 // further dims the components (3 for a vector, 6 for a symmetric tensor
-// stored xx, yy, zz, xy, yz, zx). Large datasets are chunked along dims[0]
-// and compressed (shuffle + deflate).
+// stored xx, yy, zz, xy, yz, zx). Every dataset is chunked along dims[0]
+// with a Fletcher32 checksum of each chunk (large ones compressed too:
+// shuffle + deflate); strings are stored fixed-length, so that they sit in
+// the checksummed chunks and object headers, not in the unchecksummed global
+// heap; files are written in the v1.10 format (H5F_LIBVER_V110), whose
+// superblock and object headers carry checksums. A checksum that fails on
+// read is an input error naming the file and the dataset or group (exit 3).
 #include <hdf5.h>
 
 #include <cstdint>
