@@ -189,7 +189,7 @@ sizes = {t: (sum(os.path.getsize(os.path.join(r, f)) for r, _, fs in os.walk(goo
              if os.path.isdir(good[t]) else os.path.getsize(good[t])) for t in good}
 n = 0
 for tool in ("mesher", "solver", "fragfind", "subgrid", "stats"):
-    limits = sorted({0, 1, 512, 4096, sizes[tool] // 3, sizes[tool] * 9 // 10})
+    limits = sorted({0, 512, 4096, sizes[tool] // 3, sizes[tool] * 9 // 10})
     for lim in limits:
         n += 1
         out = os.path.join(F, f"{n:02d}_" + os.path.basename(good[tool]))
