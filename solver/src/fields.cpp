@@ -181,12 +181,13 @@ constexpr std::array kConstraintFields{
 static_assert(sizeof(NodeConstraints) == kConstraintFields.size() * sizeof(std::vector<double>),
               "a member of NodeConstraints is missing from its field table (fields.cpp)");
 
-// The node set of a boundary condition (name, kind, normal, velocity: the scene's).
+// The node set of a boundary condition (name, kind, normal, velocity, friction: the scene's).
 constexpr std::array kBoundaryFields{
     F(BoundaryCondition, "nodes", nodes, 1, "index", CUR, HALO),
 };
 static_assert(sizeof(BoundaryCondition) == offsetof(BoundaryCondition, nodes) + kBoundaryFields.size() *
-                                               sizeof(std::vector<double>) + 2 * sizeof(std::array<double, 3>),
+                                               sizeof(std::vector<double>) + 2 * sizeof(std::array<double, 3>) +
+                                               sizeof(double),  // friction: the scene's, like normal and velocity
               "a member of BoundaryCondition is missing from its field table (fields.cpp)");
 
 // Cracks along faces (crack_phase.h). Per face of the table, then per node

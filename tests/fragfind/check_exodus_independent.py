@@ -31,6 +31,11 @@ import meshio
 import netCDF4
 import numpy as np
 
+
+def as_str(a):
+    """An HDF5 string attribute as str (the tools write fixed-length strings, which h5py returns as bytes)."""
+    return a.decode() if isinstance(a, bytes) else str(a)
+
 fragfind, subgrid, stats, scene, work = sys.argv[1:6]
 shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
@@ -117,7 +122,7 @@ out = os.path.join(work, "fragments.h5")
 r = run(exo, "-o", out)
 assert r.returncode == 0, r.stderr
 with h5py.File(out, "r") as f:
-    assert f.attrs["schema"] == "frag.fragments"
+    assert as_str(f.attrs["schema"]) == "frag.fragments"
     fr = f["fragments"]
     m = fr["mass"][()]
     assert len(m) == 2, m
@@ -128,7 +133,7 @@ with h5py.File(out, "r") as f:
     assert np.allclose(fr["center"][()], [[h + d, h, h], [4.5 * h + d, h, h]], rtol=1e-12, atol=1e-15), fr["center"][()]
     assert np.isclose(f.attrs["broken_element_mass"], 4 * rho["steel"] * v, rtol=1e-12)
     assert list(f["selection"].asstr()[()]) == ["steel", "alu"]
-    opts = f["provenance"].attrs["options"]
+    opts = as_str(f["provenance"].attrs["options"])
     assert "exodus-damage = DAMAGE" in opts and "DENSITY x volume" in opts, opts
     assert f["provenance/inputs/0"].attrs["sha256"]
 
