@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "common_test_util.h"
 #include "frag/error.h"
 #include "frag/h5.h"
 #include "frag/materials.h"
@@ -18,19 +19,8 @@ namespace fs = std::filesystem;
 using namespace frag;
 
 namespace {
-std::string tmpdir() {
-  auto d = fs::temp_directory_path() / ("frag_test_common_" + std::to_string(::getpid()));
-  fs::create_directories(d);
-  return d.string();
-}
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+std::string tmpdir() { return common_test::tmpdir("common"); }
+using common_test::message_of;
 const char* kScene = R"(
 [scene]
 name = "t"
