@@ -138,10 +138,23 @@ int bench_mesh_file(const std::string& path, double t_advance, int cycles) {
               "max eps_p %.3f, energy error %.2e\n",
               path.c_str(), ne, nn, sim.time() * 1e6, sim.cycle(), omp_get_wtime() - w0, maxeps,
               sim.energy().error);
+  sim.reset_phase_times();
   time_rounds(sim, cycles);
+  // Each phase's share of the cycle over all timed rounds (1 and 2 threads).
+  const PhaseTimes& p = sim.phase_times();
+  const double T = p.total() > 0 ? 100.0 / p.total() : 0.0;
+  std::printf("phases (%% of the cycle, all rounds): forces %.1f, assemble %.1f, nodes %.1f, kinematics %.1f, "
+              "materials %.1f, particles and contact %.1f, conversion %.1f, cracks (cohesive, closing, insertion) "
+              "%.1f, dt %.1f, energy %.1f\n",
+              p.forces * T, p.assemble * T, p.nodes * T, p.kinematics * T, p.materials * T, p.particles * T,
+              p.conversion * T, p.cracks * T, p.dt * T, p.energy * T);
+  if (sim.crack().on)
+    std::printf("faces mode: %zu faces broken, %zu nodes added (%zu nodes now)\n", sim.crack().faces_broken,
+                sim.crack().nodes_added, sim.nodes().size());
   std::printf("peak memory: %.0f bytes per element for the solver's state (%.0f with the mesh read and taken over: "
-              "the process's peak per element; peak RSS %ld kB)\n",
-              1024.0 * (rss_sim - rss_mesh) / ne, 1024.0 * (rss_sim - rss0) / ne, peak_rss_kb());
+              "the process's peak per element; peak RSS %ld kB; at the end: %.0f bytes per element)\n",
+              1024.0 * (rss_sim - rss_mesh) / ne, 1024.0 * (rss_sim - rss0) / ne, peak_rss_kb(),
+              1024.0 * peak_rss_kb() / ne);
   return 0;
 }
 

@@ -451,8 +451,9 @@ void Simulation::step(double t_stop) {
   assemble_nodal_forces(nodes_, el_);
   lap(times_.assemble);
   contact_forces(dt);  // particles against the mesh at x^n
-  crack_forces(crack_, el_, nodes_, dt);  // cohesive tractions and closing penalty on the crack faces at x^n
   lap(times_.particles);
+  crack_forces(crack_, el_, nodes_, dt);  // cohesive tractions and closing penalty on the crack faces at x^n
+  lap(times_.cracks);
   std::swap(nodes_.x, nodes_.x_prev);  // x_prev = x^n
   std::swap(nodes_.v, nodes_.v_prev);  // v_prev = v^(n-1/2)
   double dt_avg = 0, wb = 0, wf = 0;
@@ -526,6 +527,7 @@ void Simulation::step(double t_stop) {
   if (crack_.on)
     crack_insert(crack_, setup_.models, nodes_, el_, next_, bc_, setup_.boundaries, active_per_node_, contact_,
                  partial_, dt);
+  lap(times_.cracks);
   if (prm.fracture.converts()) {
     const ConversionList cl = find_failed_elements(prm, setup_.models, nodes_, el_, next_);
     if (cl.size() > 0) {

@@ -41,8 +41,9 @@ MaterialModel make_material_model(const frag::Material& m, const Params& prm);
 struct PhaseTimes {
   double forces = 0, assemble = 0, nodes = 0, kinematics = 0, materials = 0, particles = 0, conversion = 0, dt = 0,
          energy = 0;
+  double cracks = 0;  // faces mode: cohesive and closing forces, insertion and splitting
   double total() const {
-    return forces + assemble + nodes + kinematics + materials + particles + conversion + dt + energy;
+    return forces + assemble + nodes + kinematics + materials + particles + conversion + dt + energy + cracks;
   }
 };
 
