@@ -120,7 +120,7 @@ reprocess:
 RUN_INPUT_SCENE = $(dir $(RUN))reprocess/recorded_scene.toml
 $(dir $(RUN))reprocess/recorded_scene.toml: $(RUN)
 	mkdir -p $(@D)
-	$(PY) -c "import h5py, sys; sys.stdout.write(h5py.File(sys.argv[1], 'r')['provenance'].attrs['scene_text'])" $(RUN) > $@.tmp
+	$(PY) -c "import h5py, sys; t = h5py.File(sys.argv[1], 'r')['provenance'].attrs['scene_text']; sys.stdout.write(t.decode() if isinstance(t, bytes) else t)" $(RUN) > $@.tmp
 	mv $@.tmp $@
 
 # N runs of the scene with Weibull seeds 1..N, side by side under make -j, into one stats call.

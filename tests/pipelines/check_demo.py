@@ -63,4 +63,13 @@ third = subprocess.run(make[:-3] + [f"SCENE={variant}", f"BUILD={build}", f"WORK
                        check=True, capture_output=True, text=True).stdout
 ran = {t for t in ("mesher", "solver", "fragfind", "subgrid", "stats") if f"/{t}/{t} " in third}
 assert ran == {"subgrid", "stats"}, f"after editing [subgrid], these ran: {sorted(ran)}\n{third}"
+# Reprocessing the run with the scene it records: fragfind, subgrid and stats
+# again into reprocess/, the solver not at all.
+fourth = subprocess.run(make[:3] + ["reprocess", f"RUN={os.path.join(work, 'run.h5')}", f"BUILD={build}"],
+                        check=True, capture_output=True, text=True).stdout
+ran = {t for t in ("mesher", "solver", "fragfind", "subgrid", "stats") if f"/{t}/{t} " in fourth}
+assert ran == {"fragfind", "subgrid", "stats"}, f"reprocess ran: {sorted(ran)}\n{fourth}"
+with open(os.path.join(work, "reprocess", "recorded_scene.toml")) as f:
+    assert "[scene]" in f.read(), "the recorded scene was not extracted from the run"
+assert os.path.exists(os.path.join(work, "reprocess", "stats", "summary.txt"))
 print(f"demo: every stage ran; debris mass {m_mesh:.6g} kg kept through fragments and debris; a second make ran nothing; editing [subgrid] reran subgrid and stats only")
