@@ -12,7 +12,10 @@ target_link_libraries(fragfind_cgal PRIVATE CGAL::CGAL Eigen3::Eigen OpenMP::Ope
 add_library(fragfind_lib STATIC src/components.cpp src/properties.cpp src/fragfind.cpp src/driver.cpp src/exodus.cpp)
 target_include_directories(fragfind_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Exodus II (src/exodus.cpp): other codes' results in, a run's snapshot out.
-target_link_libraries(fragfind_lib PUBLIC common Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE fragfind_cgal exodus::exodus)
+# The face table of the solver's faces mode (solver_fracture, a kernel library
+# without I/O) names the crack faces of a run's snapshots.
+target_link_libraries(fragfind_lib PUBLIC common Eigen3::Eigen OpenMP::OpenMP_CXX PRIVATE fragfind_cgal exodus::exodus
+                      solver_fracture)
 
 add_executable(fragfind src/main.cpp)
 target_link_libraries(fragfind PRIVATE fragfind_lib CLI11::CLI11)

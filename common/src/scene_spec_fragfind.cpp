@@ -10,6 +10,9 @@ SectionSpec spec_fragfind() {
                false, {"face", "edge", "node"}},
               {"damage_threshold", KeyKind::number, Dim::none, "1.0",
                "an element with damage at or above this counts as broken (below 1: the snapshot must hold the damage field)", Range::closed(0.0, 1.0)},
+              {"crack_open", KeyKind::number, Dim::none, "1.0",
+               "faces mode: a broken face holds its two elements in one fragment until every node pair of it has "
+               "opened to d_max / delta_c >= this (1: the cohesive traction is zero)", Range::positive(1.0e6)},
               {"lump_below", KeyKind::number, Dim::mass, "0",
                "fragments lighter than this are lumped into one class, reported apart (0: none)", Range::non_negative(1.0e6)},
               {"obb", KeyKind::string, Dim::none, "\"none\"",

@@ -104,11 +104,12 @@ int run_fragfind(const Options& o, RunRecord rec) {
   }
   Params p;
   std::string connectivity = "face", obb = "none";
-  double threshold = 1.0, lump = 0;
+  double threshold = 1.0, lump = 0, crack_open = 1.0;
   if (scene) {
     const Section& s = scene->section("fragfind");
     connectivity = s.string("connectivity");
     threshold = s.number("damage_threshold");
+    crack_open = s.number("crack_open");
     lump = s.number("lump_below");
     obb = s.string("obb");
     if (s.has("parts")) p.parts = s.string_list("parts");
@@ -149,6 +150,9 @@ int run_fragfind(const Options& o, RunRecord rec) {
     threshold = std::numeric_limits<double>::infinity();
   if (!o.connectivity.empty()) connectivity = o.connectivity;
   if (o.damage_threshold) threshold = *o.damage_threshold;
+  if (o.crack_open) crack_open = *o.crack_open;
+  if (!(crack_open > 0)) throw usage_error("--crack-open: expected > 0");
+  p.crack_open = crack_open;
   if (!o.lump_below.empty()) lump = option_number(o.lump_below, key_spec("fragfind", "lump_below"), "--lump-below");
   if (!o.obb.empty()) obb = o.obb;
   if (!o.parts.empty()) p.parts = o.parts;
@@ -197,6 +201,7 @@ int run_fragfind(const Options& o, RunRecord rec) {
     rec.add_option("times", ts);
   }
   rec.add_option("connectivity", connectivity);
+  rec.add_option("crack_open", num(crack_open));
   rec.add_option("damage_threshold", num(threshold));
   rec.add_option("damage_required", p.damage_required ? "true" : "false");
   rec.add_option("lump_below", num(lump));

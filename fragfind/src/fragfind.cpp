@@ -11,9 +11,54 @@
 
 #include "frag/error.h"
 #include "frag/units.h"
+#include "solver/crack_topology.h"
 
 namespace frag::fragfind {
 namespace {
+
+// Faces mode: a broken face whose node pairs have not all opened to
+// `open` (d_max / delta_c) still binds its two elements, since its cohesive
+// traction is not zero; they stay adjacent although the split nodes no
+// longer join them. The snapshot lists the separated pairs of each broken
+// face by the face id of the solver's face table over the conforming mesh
+// (fpe x global id of side a + local face; solver/crack_topology.h), so a
+// face with fewer listed pairs than nodes still shares nodes and is joined
+// through them anyway.
+Csr join_across_holding_cracks(const Csr& adj, const Mesh& conforming, const Snapshot& snap, double open,
+                               const std::string& file) {
+  namespace fr = frag::fracture;
+  const std::vector<std::int32_t> conn32(conforming.conn.begin(), conforming.conn.end());
+  const fr::FaceTable t = fr::build_face_table(conforming.type, conn32, conforming.elem_id);
+  std::map<std::int64_t, std::pair<int, bool>> faces;  // face id -> (pairs listed, all opened to `open`)
+  for (std::size_t i = 0; i < snap.crack_face.size(); ++i) {
+    auto [it, fresh] = faces.try_emplace(snap.crack_face[i], 0, true);
+    ++it->second.first;
+    it->second.second = it->second.second && snap.crack_opening[i] >= open;
+  }
+  std::vector<std::vector<std::int64_t>> extra(adj.rows());
+  for (const auto& [id, st] : faces) {
+    if (st.first >= t.npf && st.second) continue;  // separated for good
+    const auto it = std::lower_bound(t.id.begin(), t.id.end(), id);
+    if (it == t.id.end() || *it != id)
+      throw input_error("file '" + file + "', snapshot at t = " + std::to_string(snap.time) + ": cracks/face: " +
+                        std::to_string(id) + " is not an interior face of the mesh");
+    const auto k = static_cast<std::size_t>(it - t.id.begin());
+    const auto a = static_cast<std::size_t>(t.elem[2 * k]), b = static_cast<std::size_t>(t.elem[2 * k + 1]);
+    extra[a].push_back(static_cast<std::int64_t>(b));
+    extra[b].push_back(static_cast<std::int64_t>(a));
+  }
+  Csr out;
+  out.offset.assign(adj.rows() + 1, 0);
+  for (std::size_t i = 0; i < adj.rows(); ++i) {
+    std::vector<std::int64_t> row(adj.row(i).begin(), adj.row(i).end());
+    row.insert(row.end(), extra[i].begin(), extra[i].end());
+    std::sort(row.begin(), row.end());
+    row.erase(std::unique(row.begin(), row.end()), row.end());
+    out.items.insert(out.items.end(), row.begin(), row.end());
+    out.offset[i + 1] = static_cast<std::int64_t>(out.items.size());
+  }
+  return out;
+}
 std::string join(const std::vector<std::string>& v) {
   std::string s;
   for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + v[i];
@@ -214,7 +259,8 @@ FragmentSet find_fragments(const Mesh& mesh_in, const Snapshot& snap, const Sele
   }
 
   // 2. Components and numbering.
-  const Csr adj = element_adjacency(mesh.type, mesh.conn, nn, p.connectivity);
+  Csr adj = element_adjacency(mesh.type, mesh.conn, nn, p.connectivity);
+  if (!snap.crack_face.empty()) adj = join_across_holding_cracks(adj, mesh_in, snap, p.crack_open, file);
   const auto root = components(adj, alive);
   Numbering num = number_fragments(root, mesh.mass, mesh.elem_id);
 

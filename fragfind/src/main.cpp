@@ -24,6 +24,10 @@ int main(int argc, char** argv) {
     auto* thr = frag::add_key_option(app, "--damage-threshold", threshold, "fragfind", "damage_threshold",
                                      "an element with damage >= X counts as broken (needs the damage field; default: "
                                      "scene, else 1 and converted elements only)");
+    double crack_open = 1.0;
+    auto* copen = frag::add_key_option(app, "--crack-open", crack_open, "fragfind", "crack_open",
+                                       "faces mode: a broken face holds its elements together until every node pair "
+                                       "of it has opened to d_max/delta_c >= X (default: scene, else 1)");
     app.add_option("--lump-below", o.lump_below,
                    "lump fragments lighter than this mass (e.g. \"1 grain\") into one class");
     app.add_option("--obb", o.obb, "CGAL optimal oriented box: none, all or above:N (at least N elements)");
@@ -79,6 +83,7 @@ int main(int argc, char** argv) {
     o.scene = common.scene;
     o.force = common.force;
     if (*thr) o.damage_threshold = threshold;
+    if (*copen) o.crack_open = crack_open;
     return frag::fragfind::run_fragfind(o, rec);
   });
 }

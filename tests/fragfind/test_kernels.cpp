@@ -583,3 +583,51 @@ TEST(Components, SplitMeshSnapshotSeparatesAlongTheCrack) {
   EXPECT_NEAR(r.fragments.mass[0] + r.fragments.mass[1], 16 * me, 1e-14 * me);
   for (int f = 0; f < 2; ++f) EXPECT_EQ(r.fragments.symmetry_planes[f] & 1u, 1u);  // both touch y = 0
 }
+
+// Faces mode: a block of 2 x 1 x 1 split along the face between its elements
+// (element 1 took copies of the four nodes at x = h). While some node pair of
+// that face has opened less than crack_open (d_max / delta_c), the cohesive
+// traction still binds: one fragment. Once all four pairs are past it: two.
+TEST(Kernels, CrackFacesBindUntilFullyOpen) {
+  auto b = fragtest::make_block(2, 1, 1, 1e-3, 1e-3, 1e-3);
+  Snapshot s = fragtest::rest_snapshot(b.mesh, 1e-5, 10);
+  s.node_id = b.mesh.node_id;
+  s.conn = b.mesh.conn;
+  const std::size_t e1 = static_cast<std::size_t>(b.elem(1, 0, 0));
+  std::int64_t next = static_cast<std::int64_t>(b.mesh.num_nodes());
+  for (int c = 0; c < 8; ++c) {
+    auto& n = s.conn[8 * e1 + static_cast<std::size_t>(c)];
+    if (b.mesh.x[3 * static_cast<std::size_t>(n)] != 1e-3) continue;
+    s.node_id.push_back(1000 + n);
+    for (int q = 0; q < 3; ++q) s.x.push_back(b.mesh.x[3 * static_cast<std::size_t>(n) + q] + (q == 0 ? 1e-5 : 0));
+    s.v.insert(s.v.end(), {0.0, 0.0, 0.0});
+    n = next++;
+  }
+  // The face id of the solver's table: 6 x (global id of the smaller side) + its local face normal to x.
+  const std::int64_t a = std::min(b.mesh.elem_id[0], b.mesh.elem_id[1]);
+  std::int64_t face = -1;
+  for (std::int64_t k = 0; k < 6; ++k) {
+    s.crack_face.assign(4, 6 * a + k);
+    s.crack_opening.assign(4, 0.5);  // binding: only the interior face joins the two
+    try {
+      if (find(b.mesh, s).fragments.size() == 1) face = 6 * a + k;
+    } catch (const Error&) {  // not an interior face of the mesh
+    }
+  }
+  ASSERT_GE(face, 0) << "no local face of element 0 is the interior face";
+  s.crack_face.assign(4, face);
+  s.crack_opening.assign(4, 2.0);  // every pair past delta_c: two pieces
+  EXPECT_EQ(find(b.mesh, s).fragments.size(), 2u);
+  s.crack_opening = {2.0, 2.0, 2.0, 0.5};  // one pair still under delta_c
+  EXPECT_EQ(find(b.mesh, s).fragments.size(), 1u);
+  Params p;
+  p.crack_open = 0.4;  // a lower threshold: that pair counts as open
+  EXPECT_EQ(find(b.mesh, s, p).fragments.size(), 2u);
+  s.crack_face.assign(3, face);  // a pair not separated yet: the face shares a node
+  s.crack_opening.assign(3, 2.0);
+  EXPECT_EQ(find(b.mesh, s).fragments.size(), 1u);
+  // Without any crack rows the split nodes alone separate the two.
+  s.crack_face.clear();
+  s.crack_opening.clear();
+  EXPECT_EQ(find(b.mesh, s).fragments.size(), 2u);
+}

@@ -18,6 +18,7 @@ struct Options {
   std::vector<std::string> times;          // output times ("20 us", "2e-5"); empty: the last snapshot
   std::string connectivity;                // face | edge | node
   std::optional<double> damage_threshold;  // [-]
+  std::optional<double> crack_open;        // [-]
   std::string lump_below;                  // mass ("1 grain", "0.5e-4"); empty: the scene's
   std::string obb;                         // none | all | above:N
   std::vector<std::string> parts, materials;  // debris selection

@@ -22,6 +22,7 @@ namespace frag::fragfind {
 struct Params {
   Connectivity connectivity = Connectivity::face;  // what two elements of one fragment share
   double damage_threshold = 1.0;     // an element with damage >= this counts as broken [-]
+  double crack_open = 1.0;           // faces mode: a broken face joins its elements until all its pairs reach d_max/delta_c >= this [-]
   bool damage_required = false;      // the damage field must be in the snapshot (threshold chosen below 1 or given)
   double lump_below = 0;             // fragments lighter than this go to the lumped class [kg]; 0 none
   long long obb_min_elements = -1;   // CGAL optimal box for fragments of at least this many elements; -1 none
