@@ -215,18 +215,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
   const std::size_t nf = c.table.size(), ne = el.size();
   const int npf = c.table.npf;
   const std::size_t npe = static_cast<std::size_t>(el.npe);
-  // Per element: the damage that may still open a face and whether the
-  // element may crack (crack_insertion.h, crack_eligibility).
-  std::vector<double> dmg(ne);
-  std::vector<std::uint8_t> can(ne);
-  {
-    std::vector<std::uint8_t> material_can(ne);
-    for (std::size_t e = 0; e < ne; ++e)
-      material_can[e] = el.status[e] == 0 && models[static_cast<std::size_t>(el.material[e])].damage.enabled ? 1 : 0;
-    fr::crack_eligibility(c.insertion, std::span<const double>(st.hist.damage.data(), ne), c.damage_spent,
-                          std::span<const double>(st.hist.eps_p_rate.data(), ne), material_can, dmg, can);
-  }
-  const double* damage = dmg.data();
+  const std::span<const double> D(st.hist.damage.data(), ne);
 
   std::vector<fr::BreakingFace> brk;
   if (forced) {
@@ -245,7 +234,10 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
       const auto a = static_cast<std::size_t>(c.table.elem[2 * i]), b = static_cast<std::size_t>(c.table.elem[2 * i + 1]);
       double* n = &c.normal[3 * i];
       n[0] = n[1] = n[2] = 0.0;
-      if (c.broken[i] || damage[a] + damage[b] < 2 * c.factor[i]) continue;
+      if (c.broken[i] ||
+          fr::effective_damage(c.insertion, D, c.damage_spent, a) + fr::effective_damage(c.insertion, D, c.damage_spent, b) <
+              2 * c.factor[i])
+        continue;
       std::int32_t ids[4];
       double xyz[12];
       fr::face_nodes(c.table, el.conn, static_cast<std::int32_t>(i), 0, ids);
@@ -255,10 +247,17 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
       candidate = true;
     }
     if (!candidate) return 0;
-    std::vector<double> stress(6 * ne);
-    for (std::size_t e = 0; e < ne; ++e) cauchy_stress(st, e, &stress[6 * e]);
-    brk = fr::select_faces_to_break(c.insertion, c.table, c.broken, c.normal, c.factor,
-                                    std::span<const double>(damage, ne), stress, can);
+    // Per element: the damage that may still open a face and whether the
+    // element may crack (crack_insertion.h, crack_eligibility); the stress.
+    std::vector<double> dmg(ne), stress(6 * ne);
+    std::vector<std::uint8_t> can(ne), material_can(ne);
+    for (std::size_t e = 0; e < ne; ++e) {
+      material_can[e] = el.status[e] == 0 && models[static_cast<std::size_t>(el.material[e])].damage.enabled ? 1 : 0;
+      cauchy_stress(st, e, &stress[6 * e]);
+    }
+    fr::crack_eligibility(c.insertion, D, c.damage_spent, std::span<const double>(st.hist.eps_p_rate.data(), ne),
+                          material_can, dmg, can);
+    brk = fr::select_faces_to_break(c.insertion, c.table, c.broken, c.normal, c.factor, dmg, stress, can);
   }
   if (brk.empty()) return 0;
   std::vector<std::int32_t> faces;
@@ -281,7 +280,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     }
   }
   c.faces_broken += faces.size();
-  fr::spend_damage(c.table, brk, std::span<const double>(st.hist.damage.data(), ne), c.damage_spent);
+  fr::spend_damage(c.table, brk, D, c.damage_spent);
 
   // Split the nodes; bring every per-node array along.
   const std::size_t nn0 = nodes.size();

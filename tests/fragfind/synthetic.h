@@ -1,10 +1,14 @@
 #pragma once
 // Hand-built meshes and runs for the fragfind tests: a block of hexahedra (or
 // quadrilaterals) with known spacing and density, written through run_file.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -13,6 +17,46 @@
 #include "frag/run_file.h"
 
 namespace fragtest {
+
+// A scratch folder per test (<temp>/<prefix>_<pid>_<test name>), removed at the end.
+struct TempDir {
+  std::filesystem::path p;
+  explicit TempDir(const std::string& prefix = "fragfind_test") {
+    p = std::filesystem::temp_directory_path() /
+        (prefix + "_" + std::to_string(::getpid()) + "_" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(p);
+    std::filesystem::create_directories(p);
+  }
+  ~TempDir() { std::filesystem::remove_all(p); }
+  std::string operator/(const std::string& n) const { return (p / n).string(); }
+};
+
+// An nx x ny plate of quadrilaterals of side h from (x0, 0), one part
+// "plate" of steel_4340; volumes and masses left to the caller.
+inline frag::Mesh quad_plate(frag::MeshDomain domain, int nx, int ny, double h, double x0 = 0) {
+  frag::Mesh m;
+  m.type = frag::ElementType::quad4;
+  m.domain = domain;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      m.x.insert(m.x.end(), {x0 + i * h, j * h, 0.0});
+      m.node_id.push_back(static_cast<std::int64_t>(m.node_id.size()));
+    }
+  auto node = [&](int i, int j) { return static_cast<std::int64_t>(i + (nx + 1) * j); };
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      m.conn.insert(m.conn.end(), {node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)});
+      m.elem_id.push_back(static_cast<std::int64_t>(m.elem_id.size()));
+      m.part.push_back(0);
+      m.material.push_back(0);
+      m.min_scaled_jacobian.push_back(1);
+      m.aspect_ratio.push_back(1);
+    }
+  m.materials = {"steel_4340"};
+  m.parts = {frag::PartInfo{"plate", "steel_4340", {0, 0, 0}, true, 0, 0, 0, 0}};
+  return m;
+}
 
 // Density given to the block's elements (the tests check sums of element
 // masses, so any value serves; the materials table is checked against the library).

@@ -19,17 +19,7 @@ using namespace frag;
 
 namespace {
 
-struct TempDir {
-  fs::path p;
-  TempDir() {
-    p = fs::temp_directory_path() / ("fragfind_exodus_" + std::to_string(::getpid()) + "_" +
-                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(p);
-    fs::create_directories(p);
-  }
-  ~TempDir() { fs::remove_all(p); }
-  std::string operator/(const std::string& n) const { return (p / n).string(); }
-};
+using fragtest::TempDir;
 
 RunRecord record() {
   RunRecord r;
@@ -212,31 +202,15 @@ TEST(Exodus, QuadMeshRoundTrip) {
   // 2D: a 4 x 2 plate of quadrilaterals (QUAD4 blocks, two coordinates), the
   // column i = 1 converted: two pieces of 2 and 4 elements, through the export.
   TempDir d;
-  Mesh m;
-  m.type = ElementType::quad4;
-  m.domain = MeshDomain::axisymmetric;  // ring masses: the export's MASS keeps them
   const int nx = 4, ny = 2;
   const double h = 1e-3;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) {
-      m.x.insert(m.x.end(), {0.05 + i * h, j * h, 0.0});
-      m.node_id.push_back(static_cast<std::int64_t>(m.node_id.size()));
-    }
-  auto node = [&](int i, int j) { return static_cast<std::int64_t>(i + (nx + 1) * j); };
+  Mesh m = fragtest::quad_plate(MeshDomain::axisymmetric, nx, ny, h, 0.05);  // ring masses: the export's MASS keeps them
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
-      m.conn.insert(m.conn.end(), {node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)});
-      m.elem_id.push_back(static_cast<std::int64_t>(m.elem_id.size()));
-      m.part.push_back(0);
-      m.material.push_back(0);
-      const double* c = &m.x[3 * static_cast<std::size_t>(node(i, j))];
-      m.volume.push_back(2 * 3.14159265358979323846 * (c[0] + h / 2) * h * h);
+      const double r = 0.05 + (i + 0.5) * h;
+      m.volume.push_back(2 * 3.14159265358979323846 * r * h * h);
       m.mass.push_back(fragtest::kRho * m.volume.back());
-      m.min_scaled_jacobian.push_back(1);
-      m.aspect_ratio.push_back(1);
     }
-  m.materials = {"steel_4340"};
-  m.parts = {PartInfo{"ring", "steel_4340", {0, 0, 0}, true, 0, 0, 0, 0}};
   auto s = fragtest::rest_snapshot(m, 5e-6, 10);
   for (std::size_t n = 0; n < m.num_nodes(); ++n) s.v[3 * n] = 200 + 1e5 * m.x[3 * n + 1];
   for (int j = 0; j < ny; ++j) s.status[static_cast<std::size_t>(1 + nx * j)] = 1;

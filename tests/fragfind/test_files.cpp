@@ -20,18 +20,7 @@ using namespace frag;
 
 namespace {
 
-struct TempDir {
-  fs::path p;
-  TempDir() {
-    p = fs::temp_directory_path() /
-        ("fragfind_test_" + std::to_string(::getpid()) + "_" +
-         ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(p);
-    fs::create_directories(p);
-  }
-  ~TempDir() { fs::remove_all(p); }
-  std::string operator/(const std::string& n) const { return (p / n).string(); }
-};
+using fragtest::TempDir;
 
 // Two snapshots of a 6 x 2 x 2 casing block: t = 0 whole; t = 10 us with the
 // columns i = 2 and 4 converted (3 fragments) and a damage field.

@@ -156,29 +156,9 @@ TEST(Components, OneElementFragment) {
 
 TEST(Components, QuadMeshEdgeAndNodeConnectivity) {
   // 2D: a 3 x 2 quad block; converting quads (1,0) and (0,1)... a diagonal touch.
-  Mesh m;
-  m.type = ElementType::quad4;
-  m.domain = MeshDomain::plane_strain;
-  const int nx = 2, ny = 2;
-  for (int j = 0; j <= ny; ++j)
-    for (int i = 0; i <= nx; ++i) {
-      m.x.insert(m.x.end(), {double(i), double(j), 0.0});
-      m.node_id.push_back(static_cast<std::int64_t>(m.node_id.size()));
-    }
-  auto node = [&](int i, int j) { return static_cast<std::int64_t>(i + (nx + 1) * j); };
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      m.conn.insert(m.conn.end(), {node(i, j), node(i + 1, j), node(i + 1, j + 1), node(i, j + 1)});
-      m.elem_id.push_back(static_cast<std::int64_t>(m.elem_id.size()));
-      m.part.push_back(0);
-      m.material.push_back(0);
-      m.volume.push_back(1);
-      m.mass.push_back(1);
-      m.min_scaled_jacobian.push_back(1);
-      m.aspect_ratio.push_back(1);
-    }
-  m.materials = {"steel_4340"};
-  m.parts = {PartInfo{"plate", "steel_4340", {0, 0, 0}, true, 0, 0, 0, 0}};
+  Mesh m = fragtest::quad_plate(MeshDomain::plane_strain, 2, 2, 1.0);
+  m.volume.assign(m.num_elements(), 1.0);
+  m.mass.assign(m.num_elements(), 1.0);
   auto s = fragtest::rest_snapshot(m);
   s.status[1] = 1;  // (1,0)
   s.status[2] = 1;  // (0,1)

@@ -87,7 +87,7 @@ void crack_eligibility(const InsertionParams& p, std::span<const double> damage,
       material_can.size() != ne || effective_damage.size() != ne || can_crack.size() != ne)
     throw Error(ExitCode::internal, "crack_eligibility: per-element arrays of different sizes");
   for (std::size_t e = 0; e < ne; ++e) {
-    effective_damage[e] = p.damage_per_crack ? damage[e] - spent[e] : damage[e];
+    effective_damage[e] = fracture::effective_damage(p, damage, spent, e);
     can_crack[e] = material_can[e] && (!p.require_plastic_flow || plastic_rate[e] > 0) ? 1 : 0;
   }
 }

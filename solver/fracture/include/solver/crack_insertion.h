@@ -68,6 +68,12 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
                                                 std::span<const double> factor, std::span<const double> damage,
                                                 std::span<const double> stress, std::span<const std::uint8_t> can_crack);
 
+// The damage of element e that may open a face: D - spent with damage_per_crack, else D.
+inline double effective_damage(const InsertionParams& p, std::span<const double> damage, std::span<const double> spent,
+                               std::size_t e) {
+  return p.damage_per_crack ? damage[e] - spent[e] : damage[e];
+}
+
 // Per element: the damage that may open a face (D - spent with
 // damage_per_crack, else D) and whether the element may crack (`material_can`
 // (material with damage, not converted) and, with require_plastic_flow,
