@@ -35,6 +35,10 @@ SectionSpec spec_fracture() {
               {"one_face_per_element", KeyKind::boolean, Dim::none, "true",
                "faces mode: each element opens at most one new face per cycle (the one most normal to the largest "
                "principal stress)"},
+              {"most_normal_only", KeyKind::boolean, Dim::none, "true",
+               "faces mode: a face may break only if it is, of one of its two elements' unbroken faces, the one "
+               "with the largest normal traction (most normal to the largest principal stress); the flaws then "
+               "decide when it breaks, not which way the crack runs"},
               {"require_plastic_flow", KeyKind::boolean, Dim::none, "true",
                "faces mode: a face opens only while both its elements flow plastically (plastic strain rate > 0 in "
                "the last step): material that a nearby crack has unloaded stops flowing and does not crack (Mott's "

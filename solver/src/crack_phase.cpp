@@ -121,6 +121,7 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
   }
   c.insertion.min_normal_traction = fp.crack.min_normal_traction;
   c.insertion.one_face_per_element = fp.crack.one_face_per_element;
+  c.insertion.most_normal_only = fp.crack.most_normal_only;
   c.insertion.require_plastic_flow = fp.crack.require_plastic_flow;
   c.insertion.damage_per_crack = fp.crack.damage_per_crack;
   c.penalty_factor = fp.crack.penalty_factor;
@@ -171,8 +172,9 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       {
         const double deff = fr::cohesive_effective_opening(c.cohesive, open);
         const double ma = nodes.mass[a], mb = nodes.mass[b];
-        if (deff > 0 && deff < st.delta_max && ma > 0 && mb > 0)
-          c.max_unloading_ratio = std::max(c.max_unloading_ratio, dt * dt * A * teff / deff * (1 / ma + 1 / mb));
+        if (deff > 0 && deff < st.delta_max && ma > 0 && mb > 0 && teff > 0)
+          c.max_unloading_ratio =
+              std::max(c.max_unloading_ratio, dt * dt * A * fr::cohesive_unloading_slope(st) * (1 / ma + 1 / mb));
       }
       double F[3];
       for (int q = 0; q < 3; ++q) F[q] = A * (T[0] * n[q] + T[1] * s1[q] + T[2] * s2[q]);
@@ -247,6 +249,29 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
       candidate = true;
     }
     if (!candidate) return 0;
+    if (c.insertion.most_normal_only) {
+      // Rule (0) ranks all unbroken faces of an element with a candidate face: their normals too.
+      const std::size_t fpe = static_cast<std::size_t>(c.table.fpe);
+      std::vector<std::uint8_t> near(ne, 0);
+      for (std::size_t i = 0; i < nf; ++i)
+        if (c.normal[3 * i] != 0 || c.normal[3 * i + 1] != 0 || c.normal[3 * i + 2] != 0)
+          near[static_cast<std::size_t>(c.table.elem[2 * i])] = near[static_cast<std::size_t>(c.table.elem[2 * i + 1])] = 1;
+      for (std::size_t e = 0; e < ne; ++e) {
+        if (!near[e]) continue;
+        for (std::size_t k = 0; k < fpe; ++k) {
+          const std::int32_t i = c.table.face_of[fpe * e + k];
+          if (i < 0 || c.broken[static_cast<std::size_t>(i)]) continue;
+          double* n = &c.normal[3 * static_cast<std::size_t>(i)];
+          if (n[0] != 0 || n[1] != 0 || n[2] != 0) continue;
+          std::int32_t ids[4];
+          double xyz[12];
+          fr::face_nodes(c.table, el.conn, i, 0, ids);
+          gather(nodes, ids, npf, xyz);
+          const fr::FaceGeometry g = fr::face_geometry(c.type, c.domain, xyz);
+          for (int q = 0; q < 3; ++q) n[q] = g.normal[q];
+        }
+      }
+    }
     // Per element: the damage that may still open a face and whether the
     // element may crack (crack_insertion.h, crack_eligibility); the stress.
     std::vector<double> dmg(ne), stress(6 * ne);
@@ -390,6 +415,8 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     const double mb = nodes.mass[static_cast<std::size_t>(c.pair_nb[pk])];
     const double mstar = ma + mb > 0 ? ma * mb / (ma + mb) : 0.0;
     c.pair_stiffness[pk] = dt > 0 ? c.penalty_factor * mstar / (dt * dt) : 0.0;
+    // The unloading slope's bound (cohesive.h): dt^2 A k_max / m* = 1, a quarter of the stable limit.
+    if (dt > 0 && c.pair_area[pk] > 0) c.pair_state[pk].k_max = mstar / (c.pair_area[pk] * dt * dt);
     c.pair_open[pk] = 1;
     ++c.pairs_open;
     if (c.first_sigma_c == 0) c.first_sigma_c = c.pair_state[pk].sigma_c;

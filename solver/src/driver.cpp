@@ -98,6 +98,7 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
       cp.shear_weight = f.number("shear_weight");
       cp.min_normal_traction = f.number("min_normal_traction");
       cp.one_face_per_element = f.boolean("one_face_per_element");
+      cp.most_normal_only = f.boolean("most_normal_only");
       cp.require_plastic_flow = f.boolean("require_plastic_flow");
       cp.damage_per_crack = f.boolean("damage_per_crack");
       cp.penalty_factor = f.number("closing_penalty");
@@ -348,7 +349,7 @@ namespace {
 // Version 3: the node ids, the connectivity, the constraints, the boundary
 // node sets and the crack state too (faces mode: cracks change them).
 constexpr const char* kCheckpointSchema = "frag.solver_checkpoint";
-constexpr int kCheckpointVersion = 3;
+constexpr int kCheckpointVersion = 4;
 
 std::string snapshot_part(const std::string& work, std::size_t k) {
   char b[32];

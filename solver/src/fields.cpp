@@ -194,8 +194,8 @@ static_assert(sizeof(BoundaryCondition) == offsetof(BoundaryCondition, nodes) + 
 // pair of the broken faces (npf per face, in the order of breaking), then the
 // pairs not yet open.
 using frag::fracture::CohesiveState;
-static_assert(std::is_trivially_copyable_v<CohesiveState> && sizeof(CohesiveState) == 7 * sizeof(double),
-              "CohesiveState is checkpointed as 7 doubles (fields.h): a member added needs its column");
+static_assert(std::is_trivially_copyable_v<CohesiveState> && sizeof(CohesiveState) == 8 * sizeof(double),
+              "CohesiveState is checkpointed as 8 doubles (fields.h): a member added needs its column");
 constexpr std::array kCrackFields{
     F(CrackPhase, "broken", broken, 1, "flag", CUR, HALO),
     F(CrackPhase, "damage_spent", damage_spent, 1, "1", CUR, HALO),  // per element
@@ -212,7 +212,7 @@ constexpr std::array kCrackFields{
     F(CrackPhase, "pair_area", pair_area, 1, "m^2", CUR, HALO),
     F(CrackPhase, "pair_t0", pair_t0, 3, "Pa", CUR, HALO),
     F(CrackPhase, "pair_stiffness", pair_stiffness, 1, "N/m", CUR, HALO),
-    F(CrackPhase, "pair_state", pair_state, 7, "1", CUR, HALO),  // sigma_c Pa, delta_c m, delta_max m, dissipated J/m^2, t0 Pa (3)
+    F(CrackPhase, "pair_state", pair_state, 8, "1", CUR, HALO),  // sigma_c Pa, delta_c m, delta_max m, dissipated J/m^2, t0 Pa (3), k_max Pa/m
     F(CrackPhase, "waiting", waiting, 1, "index", CUR, HALO),
 };
 

@@ -129,7 +129,9 @@ TEST(CrackFaces, BarPulledApartDissipatesFractureEnergyTimesArea) {
   ASSERT_TRUE(all_finite(sim));
   for (const auto& st : sim.crack().pair_state) EXPECT_GE(st.delta_max, st.delta_c);  // separated for good
   const Energy& e = sim.energy();
-  EXPECT_NEAR(e.cohesive_dissipated, Gc * area, 0.03 * Gc * area);
+  EXPECT_NEAR(e.cohesive_dissipated, Gc * area, 0.01 * Gc * area);
+  // the unloading slope stayed inside the explicit step's stable range (bounded at insertion)
+  EXPECT_LT(sim.crack().max_unloading_ratio, 4.0);
   EXPECT_EQ(e.cohesive, e.cohesive_dissipated);  // separated: nothing stored, no penalty
   // The crack changes the balance by a few % of G_c A at most (without the
   // cohesive term it would be off by G_c A).

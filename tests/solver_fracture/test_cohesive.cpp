@@ -149,6 +149,51 @@ TEST(Cohesive, UnloadingAndReloadingBelowTheMaximumDissipateNothing) {
   EXPECT_NEAR(w.work / p.fracture_energy, 1.0, 0.01);
 }
 
+// The unloading slope bounded by k_max (the explicit step's stability just
+// after insertion): where it acts, the face turning to close drops from the
+// envelope to the line k_max d; the drop is dissipated, the line gives back
+// what it stored, the traction is continuous at the origin, and opening on
+// to separation still costs G_c in all.
+TEST(Cohesive, BoundedUnloadingSlopeDissipatesTheDropAndStillCostsGc) {
+  CohesiveParams p{5e4, 1.0};
+  Walker w(p, 1e9);
+  const double sc = w.s.sigma_c, dc = w.s.delta_c;
+  w.s.k_max = sc / (0.01 * dc);  // acts while d_max < about 0.01 delta_c
+  const double a[3] = {1e-3 * dc, 0, 0}, zero[3] = {0, 0, 0};
+  w.to(a, 100);
+  const double td = sc * (1 - 1e-3);
+  EXPECT_NEAR(w.T[0], td, 1e-9 * sc);
+  EXPECT_EQ(cohesive_unloading_slope(w.s), w.s.k_max);
+  const double W = sc * a[0] * (1 - 0.5e-3);  // the envelope's work to d_max
+  const double psi = 0.5 * w.s.k_max * a[0] * a[0];
+  EXPECT_NEAR(w.s.dissipated, W - psi, 1e-12 * p.fracture_energy);
+  EXPECT_NEAR(cohesive_stored_energy(p, w.s, w.d), psi, 1e-12 * p.fracture_energy);
+  // Turning back: the line k_max d, far below the envelope's t(d_max).
+  const double back[3] = {0.5 * a[0], 0, 0};
+  w.to(back, 50);
+  EXPECT_NEAR(w.T[0], w.s.k_max * back[0], 1e-9 * sc);
+  EXPECT_LT(w.T[0], 0.2 * td);
+  w.to(zero, 50);
+  EXPECT_EQ(w.T[0], 0.0);  // continuous at the origin
+  // Work given back on the line = what it stored (the trapezoid's first step
+  // across the drop costs at most (t(d_max) - k_max d_max) x one step).
+  const double drop_step = (td - w.s.k_max * a[0]) * a[0] / 100;
+  EXPECT_NEAR(w.work, W - psi, drop_step);
+  EXPECT_GE(w.work, w.s.dissipated - drop_step);  // the face gave back no more than it stored
+  // On to separation: G_c in all (the drop counted once).
+  const double end[3] = {1.2 * dc, 0, 0};
+  w.to(end, 2000);
+  EXPECT_NEAR(w.s.dissipated, p.fracture_energy, 1e-12 * p.fracture_energy);
+  EXPECT_NEAR(w.work / p.fracture_energy, 1.0, 0.01);
+  // Past t(d_max) / k_max the bound plays no part: the slope is t(d_max) / d_max again.
+  CohesiveState s2 = cohesive_insert(p, 1e9, 0, 0);
+  s2.k_max = w.s.k_max;
+  const double b[3] = {0.2 * dc, 0, 0};
+  double T[3];
+  cohesive_traction(p, s2, b, T);
+  EXPECT_NEAR(cohesive_unloading_slope(s2), T[0] / b[0], 1e-9 * T[0] / b[0]);
+}
+
 TEST(Cohesive, EnergyNeverGrowsOnARandomPath) {
   for (double beta : {0.7, 1.0}) {
     CohesiveParams p{5e4, beta};

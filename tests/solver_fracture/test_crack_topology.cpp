@@ -557,9 +557,11 @@ TEST(CrackInsertion, UniaxialTensionBreaksTheFacesNormalToIt) {
   }
   // Each element opens at most its own choice: no more faces than elements.
   EXPECT_LE(out.size(), b.ne());
-  // Without the one-face rule every face in enough tension breaks: above 150 MPa
-  // the faces normal to x (1 GPa) and to y (200 MPa), 48 each; not those normal to z.
+  // Without the one-face rule and the most-normal rule every face in enough
+  // tension breaks: above 150 MPa the faces normal to x (1 GPa) and to y
+  // (200 MPa), 48 each; not those normal to z.
   p.one_face_per_element = false;
+  p.most_normal_only = false;
   p.min_normal_traction = 1.5e8;
   out = select_faces_to_break(p, t, broken, normal, factor, damage, stress, can);
   EXPECT_EQ(out.size(), 96u);
@@ -575,6 +577,44 @@ TEST(CrackInsertion, UniaxialTensionBreaksTheFacesNormalToIt) {
   EXPECT_TRUE(select_faces_to_break(p, t, broken, normal, factor, low, stress, can).empty());
   std::vector<std::uint8_t> none(b.ne(), 0);
   EXPECT_TRUE(select_faces_to_break(p, t, broken, normal, factor, damage, stress, none).empty());
+}
+
+// The most-normal rule: the flaws decide when a face breaks, the stress which
+// way. Uniaxial tension along x with strong flaws on the faces normal to x
+// (factor 1.1) and weak ones elsewhere (0.6): at damage 1 the faces normal
+// to y and z are past their factors and in some tension, those normal to x
+// not yet. Without the rule the weak faces normal to y open; with it
+// nothing opens until the damage passes 1.1, and then only faces normal to x.
+TEST(CrackInsertion, FlawsDecideWhenNotWhichWay) {
+  Block b(4, 4, 4, 6);
+  const FaceTable t = build_face_table(b.type, b.conn, b.elem_id);
+  std::vector<double> normal(3 * t.size()), factor(t.size());
+  std::vector<std::int32_t> na(4);
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    face_nodes(t, b.conn, static_cast<std::int32_t>(i), 0, na);
+    std::vector<double> xf;
+    for (auto n : na) xf.insert(xf.end(), {b.x[3 * static_cast<std::size_t>(n)], b.x[3 * static_cast<std::size_t>(n) + 1], b.x[3 * static_cast<std::size_t>(n) + 2]});
+    const FaceGeometry g = face_geometry(b.type, MeshDomain::full3d, xf);
+    for (int k = 0; k < 3; ++k) normal[3 * i + static_cast<std::size_t>(k)] = g.normal[k];
+    factor[i] = std::abs(g.normal[0]) > 0.9 ? 1.1 : 0.6;
+  }
+  std::vector<double> stress(6 * b.ne(), 0.0);
+  for (std::size_t e = 0; e < b.ne(); ++e) {
+    stress[6 * e] = 1e9;      // sigma_xx
+    stress[6 * e + 1] = 5e7;  // a little tension across y
+  }
+  std::vector<std::uint8_t> broken(t.size(), 0), can(b.ne(), 1);
+  std::vector<double> d1(b.ne(), 1.0), d2(b.ne(), 1.15);
+  InsertionParams p;
+  p.most_normal_only = false;
+  auto out = select_faces_to_break(p, t, broken, normal, factor, d1, stress, can);
+  ASSERT_FALSE(out.empty());
+  for (const auto& f : out) EXPECT_GT(std::abs(normal[3 * static_cast<std::size_t>(f.face) + 1]), 0.9);  // normal to y
+  p.most_normal_only = true;
+  EXPECT_TRUE(select_faces_to_break(p, t, broken, normal, factor, d1, stress, can).empty());
+  out = select_faces_to_break(p, t, broken, normal, factor, d2, stress, can);
+  ASSERT_FALSE(out.empty());
+  for (const auto& f : out) EXPECT_GT(std::abs(normal[3 * static_cast<std::size_t>(f.face)]), 0.9);  // normal to x
 }
 
 TEST(CrackFlaws, FaceFactorsFollowTheFaceIdNotTheStorageOrder) {

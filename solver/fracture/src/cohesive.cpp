@@ -35,13 +35,26 @@ double cohesive_effective_opening(const CohesiveParams& p, const double d[3]) {
 
 namespace {
 double envelope(const CohesiveState& s, double d) { return d < s.delta_c ? s.sigma_c * (1 - d / s.delta_c) : 0.0; }
+// Work per area along the envelope from 0 to d.
+double envelope_work(const CohesiveState& s, double d) {
+  return d < s.delta_c ? s.sigma_c * d * (1 - 0.5 * d / s.delta_c) : 0.5 * s.sigma_c * s.delta_c;
+}
+// Unloading slope at d_max = dm > 0 with envelope traction td there.
+double slope(const CohesiveState& s, double dm, double td) {
+  const double k = td / dm;
+  return s.k_max > 0 && k > s.k_max ? s.k_max : k;
+}
+// Effective traction on the unloading branch from d_max = dm at d <= dm: the
+// line to the origin of slope k.
+double unloading(const CohesiveState& s, double dm, double td, double d) { return slope(s, dm, td) * d; }
 }  // namespace
 
 double cohesive_traction(const CohesiveParams& p, CohesiveState& s, const double d[3], double T[3]) {
   const double deff = cohesive_effective_opening(p, d);
   if (deff > s.delta_max) {
     s.delta_max = deff;
-    s.dissipated = 0.5 * s.sigma_c * (deff < s.delta_c ? deff : s.delta_c);
+    const double td = envelope(s, deff);
+    s.dissipated = envelope_work(s, deff) - 0.5 * slope(s, deff, td) * deff * deff;
   }
   if (!(deff > 0)) {
     // Zero effective opening: the traction at insertion while the face has not
@@ -50,8 +63,8 @@ double cohesive_traction(const CohesiveParams& p, CohesiveState& s, const double
     for (int k = 0; k < 3; ++k) T[k] = fresh ? s.t0[k] : 0.0;
     return fresh ? s.sigma_c : 0.0;
   }
-  // On the envelope when loading, on the line to the origin when below d_max.
-  const double t = deff >= s.delta_max ? envelope(s, deff) : envelope(s, s.delta_max) * deff / s.delta_max;
+  // On the envelope when loading, on the unloading branch when below d_max.
+  const double t = deff >= s.delta_max ? envelope(s, deff) : unloading(s, s.delta_max, envelope(s, s.delta_max), deff);
   const double r = t / deff, b2 = p.shear_weight * p.shear_weight;
   T[0] = d[0] > 0 ? r * d[0] : 0.0;
   T[1] = r * b2 * d[1];
@@ -63,7 +76,12 @@ double cohesive_stored_energy(const CohesiveParams& p, const CohesiveState& s, c
   if (!(s.delta_max > 0)) return 0;
   const double deff = cohesive_effective_opening(p, d);
   const double dm = deff > s.delta_max ? deff : s.delta_max;  // as if the traction call had seen this opening
-  return 0.5 * envelope(s, dm) * deff * deff / dm;
+  return 0.5 * slope(s, dm, envelope(s, dm)) * deff * deff;
+}
+
+double cohesive_unloading_slope(const CohesiveState& s) {
+  if (!(s.delta_max > 0)) return 0;
+  return slope(s, s.delta_max, envelope(s, s.delta_max));
 }
 
 ElasticConstants elastic_constants(double G, double rho, double c0) {

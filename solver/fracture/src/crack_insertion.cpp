@@ -15,8 +15,44 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
   if (broken.size() != nf || normal.size() != 3 * nf || factor.size() != nf || stress.size() != 6 * ne ||
       can_crack.size() != ne || t.face_of.size() != fpe * ne)
     throw Error(ExitCode::internal, "select_faces_to_break: array sizes do not match the face table and elements");
-  // (1)-(3) per face: the normal traction of an eligible face, else -1 (never the largest).
+  // Normal traction n . sigma_f n of every unbroken face with a normal (a
+  // zero normal gives 0: never preferred, never in tension).
   std::vector<double> tn(nf, -1.0);
+#pragma omp parallel for schedule(static) if (nf > 4096)
+  for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(nf); ++ii) {
+    const std::size_t i = static_cast<std::size_t>(ii);
+    if (broken[i]) continue;
+    const std::size_t a = static_cast<std::size_t>(t.elem[2 * i]), b = static_cast<std::size_t>(t.elem[2 * i + 1]);
+    const double* n = &normal[3 * i];
+    double s[6];
+    for (int k = 0; k < 6; ++k) s[k] = 0.5 * (stress[6 * a + static_cast<std::size_t>(k)] + stress[6 * b + static_cast<std::size_t>(k)]);
+    const double tx = s[0] * n[0] + s[3] * n[1] + s[5] * n[2];
+    const double ty = s[3] * n[0] + s[1] * n[1] + s[4] * n[2];
+    const double tz = s[5] * n[0] + s[4] * n[1] + s[2] * n[2];
+    tn[i] = tx * n[0] + ty * n[1] + tz * n[2];
+  }
+  // (0) (most_normal_only) per element: its unbroken face of largest tn (ties:
+  // the smaller face index), chosen before any flaw is looked at.
+  std::vector<std::int32_t> most(p.most_normal_only ? ne : 0, -1);
+  auto best_face = [&](std::size_t e, auto&& usable) {
+    std::int32_t bf = -1;
+    for (std::size_t f = 0; f < fpe; ++f) {
+      const std::int32_t i = t.face_of[fpe * e + f];
+      if (i < 0 || !usable(static_cast<std::size_t>(i))) continue;
+      if (bf < 0 || tn[static_cast<std::size_t>(i)] > tn[static_cast<std::size_t>(bf)] ||
+          (tn[static_cast<std::size_t>(i)] == tn[static_cast<std::size_t>(bf)] && i < bf))
+        bf = i;
+    }
+    return bf;
+  };
+  if (p.most_normal_only) {
+#pragma omp parallel for schedule(static) if (ne > 4096)
+    for (std::int64_t ee = 0; ee < static_cast<std::int64_t>(ne); ++ee) {
+      const auto e = static_cast<std::size_t>(ee);
+      if (can_crack[e]) most[e] = best_face(e, [&](std::size_t i) { return !broken[i]; });
+    }
+  }
+  // (1)-(3) per face.
   std::vector<std::uint8_t> ok(nf, 0);
 #pragma omp parallel for schedule(static) if (nf > 4096)
   for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(nf); ++ii) {
@@ -24,16 +60,9 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
     if (broken[i]) continue;
     const std::size_t a = static_cast<std::size_t>(t.elem[2 * i]), b = static_cast<std::size_t>(t.elem[2 * i + 1]);
     if (!can_crack[a] || !can_crack[b]) continue;
+    if (p.most_normal_only && most[a] != static_cast<std::int32_t>(i) && most[b] != static_cast<std::int32_t>(i)) continue;
     if (!(0.5 * (damage[a] + damage[b]) >= factor[i])) continue;
-    const double* n = &normal[3 * i];
-    double s[6];
-    for (int k = 0; k < 6; ++k) s[k] = 0.5 * (stress[6 * a + static_cast<std::size_t>(k)] + stress[6 * b + static_cast<std::size_t>(k)]);
-    const double tx = s[0] * n[0] + s[3] * n[1] + s[5] * n[2];
-    const double ty = s[3] * n[0] + s[1] * n[1] + s[4] * n[2];
-    const double tz = s[5] * n[0] + s[4] * n[1] + s[2] * n[2];
-    const double v = tx * n[0] + ty * n[1] + tz * n[2];
-    if (!(v > p.min_normal_traction) || !(v > 0)) continue;
-    tn[i] = v;
+    if (!(tn[i] > p.min_normal_traction) || !(tn[i] > 0)) continue;
     ok[i] = 1;
   }
   // (4) per element: its eligible face of largest tn (the first in face order on ties).
@@ -43,15 +72,7 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
 #pragma omp parallel for schedule(static) if (ne > 4096)
     for (std::int64_t ee = 0; ee < static_cast<std::int64_t>(ne); ++ee) {
       const std::size_t e = static_cast<std::size_t>(ee);
-      std::int32_t bf = -1;
-      for (std::size_t f = 0; f < fpe; ++f) {
-        const std::int32_t i = t.face_of[fpe * e + f];
-        if (i < 0 || !ok[static_cast<std::size_t>(i)]) continue;
-        if (bf < 0 || tn[static_cast<std::size_t>(i)] > tn[static_cast<std::size_t>(bf)] ||
-            (tn[static_cast<std::size_t>(i)] == tn[static_cast<std::size_t>(bf)] && i < bf))
-          bf = i;
-      }
-      best[e] = bf;
+      best[e] = best_face(e, [&](std::size_t i) { return ok[i] != 0; });
     }
     for (std::size_t i = 0; i < nf; ++i)
       if (ok[i]) {

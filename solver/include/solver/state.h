@@ -61,6 +61,7 @@ struct CrackParams {
   double shear_weight = 1;          // beta of the effective opening [-]
   double min_normal_traction = 0;   // least normal traction for a face to break [Pa]
   bool one_face_per_element = true; // each element opens at most one face per cycle
+  bool most_normal_only = true;     // only an element's face of largest normal traction may break
   bool require_plastic_flow = true; // a face opens only while both its elements flow plastically
   bool damage_per_crack = true;     // an element's damage opens one face; the next needs new damage
   double penalty_factor = 0.5;      // closing penalty k = factor m* / dt^2 per node pair [-] (stable below 4)

@@ -15,12 +15,20 @@
 //                       delta_c = 2 G_c / sigma_c (the triangle's area is G_c)
 //   traction            T = (t / d) (<dn>, beta^2 ds1, beta^2 ds2)
 //   loading (d >= d_max): t = t(d), d_max = d
-//   unloading / reloading (d < d_max): t = t(d_max) d / d_max (towards the origin)
+//   unloading / reloading (d < d_max): t = k d towards the origin, with the
+//       slope k = t(d_max) / d_max, bounded by k_max (> 0): k = min(t(d_max) / d_max, k_max)
 //
-// (Camacho and Ortiz 1996; Ortiz and Pandolfi 1999.) The traction derives
-// from the potential phi(d): T . d(delta) = t dd, so the work of a path is
-// the work t dd of the effective opening, whatever the mode mixity: a face
-// opened to d >= delta_c in any mode absorbs G_c per area.
+// Bounded unloading: just after insertion d_max is tiny and the slope to the
+// origin, t(d_max) / d_max, unbounded; an explicit step is stable on it only
+// while dt^2 A k (1/m_a + 1/m_b) < 4 for the pair. The caller bounds it with
+// k_max (crack_insert: m* / (A dt^2) at insertion, a quarter of the stable
+// limit). Where the bound acts (d_max < t(d_max) / k_max, a few microns: about
+// the elastic stretch of one element at the traction), the traction drops
+// from t(d_max) to k_max d_max when the face turns to close: the difference
+// is dissipated (the state functions below book it), never created, and the
+// traction stays continuous at the origin, where the closing contact takes
+// over. Once d_max is past t(d_max) / k_max the line to the origin is the
+// flatter one and the bound plays no part.
 //
 // Insertion (time continuity, Papoulia, Sam and Vavasis 2003): sigma_c is
 // the face's effective traction when it breaks, sqrt(tn^2 + |ts|^2 / beta^2)
@@ -30,9 +38,12 @@
 // Compression (dn < 0): no cohesive normal traction (the interpenetration is
 // the contact's to resist); the shear part acts through beta |ds|.
 //
-// Energy per area, exact state functions (no integration error):
-//   dissipated  D = sigma_c min(d_max, delta_c) / 2 = G_c min(d_max / delta_c, 1),
-//   stored      psi = t(d_max) d^2 / (2 d_max)   (given back on unloading),
+// Energy per area, exact state functions (no integration error): with
+// W(d_max) the work along the envelope, sigma_c d_max (1 - d_max / (2 delta_c))
+// (G_c beyond delta_c), and k the unloading slope,
+//   stored      psi = k d^2 / 2   (given back on unloading),
+//   dissipated  D = W(d_max) - k d_max^2 / 2   (sigma_c min(d_max, delta_c) / 2 where
+//               k = t(d_max) / d_max; G_c once d_max >= delta_c; non-decreasing in d_max),
 // and the work done on the face since insertion is D + psi.
 #include <cstdint>
 
@@ -50,6 +61,7 @@ struct CohesiveState {
   double delta_max = 0;         // largest effective opening reached [m]
   double dissipated = 0;        // dissipated energy per area, G_c min(delta_max / delta_c, 1) [J/m^2]
   double t0[3] = {0, 0, 0};     // traction at insertion in the face frame (n, s1, s2) [Pa]
+  double k_max = 0;             // largest unloading slope, traction per opening (0: unbounded) [Pa/m]
 };
 
 // State of a face that breaks with traction (tn, ts1, ts2) in the face frame
@@ -69,6 +81,9 @@ inline double cohesive_damage(const CohesiveState& s) {
 }
 // Energy the face gives back if unloaded from `opening` [J/m^2].
 double cohesive_stored_energy(const CohesiveParams& p, const CohesiveState& s, const double opening[3]);
+// Slope of the unloading branch at the present d_max, t(d_max) / d_max
+// bounded by k_max [Pa/m]; 0 before the face has opened.
+double cohesive_unloading_slope(const CohesiveState& s);
 
 // Elastic constants of a material from its shear modulus G [Pa], density rho
 // [kg/m^3] and bulk sound speed c0 [m/s] (K = rho c0^2, E = 9 K G / (3 K + G),

@@ -5,6 +5,14 @@
 // a cohesive state (cohesive.h) from the traction returned here.
 //
 // An interior face i between elements a and b breaks in a call when
+//   (0) (most_normal_only) it is, among the unbroken faces of a or among those
+//       of b, the one with the largest tn (defined in (3); ties: the smaller
+//       face id), whatever the faces' flaws: a tensile crack runs normal to
+//       the largest principal stress, and the flaws decide when, not which
+//       way. Without it, each face of an element has its own flaw and the
+//       weakest face in any tension opens first, so that a hoop-stressed
+//       ring opens faces normal to the radius and the axis as often as the
+//       ones normal to the hoop stress;
 //   (1) both elements may crack (material with damage, not converted: `can_crack`);
 //   (2) its damage reaches one: (D_a + D_b) / (2 f_i) >= 1, D the elements'
 //       Johnson-Cook damage accumulated with element factor 1, f_i the face's
@@ -49,6 +57,7 @@ namespace frag::fracture {
 struct InsertionParams {
   double min_normal_traction = 0;    // (3): least normal traction for a face to break [Pa]
   bool one_face_per_element = true;  // (4) on; off: every face that meets (1)-(3) breaks
+  bool most_normal_only = true;      // (0) on: only an element's face of largest tn may break (before the flaws)
   bool require_plastic_flow = true;  // crack_eligibility: only elements flowing plastically may crack
   bool damage_per_crack = true;      // crack_eligibility: damage counts from the element's last opened face
 };
@@ -60,7 +69,9 @@ struct BreakingFace {
 };
 
 // Per face (table order): unit normal (3 per face, face_geometry at the
-// current positions), flaw factor f_i; per face: broken flag. Per element:
+// current positions; with most_normal_only it must be given for every unbroken
+// face of an element that has a face meeting (2), a zero normal counting as
+// no tension), flaw factor f_i; per face: broken flag. Per element:
 // damage D [-], Cauchy stress (6 per element: xx yy zz xy yz zx, tension
 // positive: the deviator minus (p + q)) [Pa], can_crack (1 = yes).
 std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const FaceTable& t,
