@@ -50,6 +50,11 @@ SectionSpec spec_fracture() {
                "faces mode: penalty stiffness against closing crack faces, k = closing_penalty m* / dt^2 per node "
                "pair (m* the pair's reduced mass, dt the step at opening), capped at 2 m* / dt^2 (stable below 4)",
                Range::closed(0, 2)},
+              {"flaw_correlation_length", KeyKind::number, Dim::length, "\"2 mm\"",
+               "faces mode: correlation length of the flaw field: the faces' Weibull factors (weibull_shape, "
+               "weibull_scale, weibull_cutoff) are read from a random field with this physical length at the face "
+               "centroids, so that the flaws do not change with the mesh (0: one independent factor per face, "
+               "scaled with its area by face_reference_area)", Range::non_negative(10.0)},
               {"face_reference_area", KeyKind::number, Dim::area, "4.0e-6",
                "faces mode: A_ref of the per-face Weibull flaws, scale lambda (A_ref/A)^(1/k) (a face of the 2 mm "
                "cube); the factors use weibull_shape, weibull_scale, weibull_cutoff and are on when weibull is",

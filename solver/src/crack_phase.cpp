@@ -81,6 +81,7 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
   c.area0.assign(nf, 0.0);
   c.element_length.assign(nf, 0.0);
   c.factor.assign(nf, 1.0);
+  std::vector<double> centroid(3 * nf, 0.0);
   {
     std::int32_t ids[4];
     double xyz[12];
@@ -88,6 +89,8 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
       fr::face_nodes(c.table, el.conn, static_cast<std::int32_t>(i), 0, ids);
       gather(nodes, ids, npf, xyz);
       c.area0[i] = fr::face_geometry(c.type, c.domain, xyz).area;
+      for (int k = 0; k < npf; ++k)
+        for (int q = 0; q < 3; ++q) centroid[3 * i + static_cast<std::size_t>(q)] += xyz[3 * k + q] / npf;
       const auto a = static_cast<std::size_t>(c.table.elem[2 * i]), b = static_cast<std::size_t>(c.table.elem[2 * i + 1]);
       const double v = std::min(el.vol0[a], el.vol0[b]);
       c.element_length[i] = c.type == frag::ElementType::hex8 ? std::cbrt(v) : std::sqrt(v);  // plane strain: area x 1 m
@@ -95,7 +98,10 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
   }
   std::int64_t max_eid = 0;
   for (auto id : el.id) max_eid = std::max(max_eid, id);
-  if (fp.crack.face_weibull && nf > 0)
+  if (fp.crack.face_weibull && nf > 0 && fp.crack.flaw_correlation_length > 0)
+    fr::weibull_field_factors(fp.crack.face_weibull_params.weibull, weibull_seed, centroid,
+                              fp.crack.flaw_correlation_length, c.factor);
+  else if (fp.crack.face_weibull && nf > 0)
     fr::weibull_face_factors(fp.crack.face_weibull_params, weibull_seed, c.table.id, c.area0,
                              static_cast<std::int64_t>(c.table.fpe) * (max_eid + 1), c.factor);
   std::int64_t max_nid = -1;

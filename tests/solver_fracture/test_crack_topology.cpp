@@ -11,6 +11,7 @@
 #include <random>
 #include <set>
 
+#include "frag/error.h"
 #include "solver/crack_insertion.h"
 #include "solver/crack_topology.h"
 #include "solver/weibull.h"
@@ -615,6 +616,76 @@ TEST(CrackInsertion, FlawsDecideWhenNotWhichWay) {
   out = select_faces_to_break(p, t, broken, normal, factor, d2, stress, can);
   ASSERT_FALSE(out.empty());
   for (const auto& f : out) EXPECT_GT(std::abs(normal[3 * static_cast<std::size_t>(f.face)]), 0.9);  // normal to x
+}
+
+// The flaw field (weibull_field_factors): each point has exactly the
+// three-parameter Weibull distribution, points close together (0.05 ell)
+// nearly the same factor, points more than 2 ell apart independent; the
+// factor depends only on the position and the seed, not on the order.
+TEST(CrackFlaws, FieldHasTheWeibullMarginalAndAPhysicalCorrelationLength) {
+  WeibullParams w;  // k 4, lambda 0.5, f0 0.55
+  const double ell = 2e-3;
+  const std::size_t n = 4000;
+  std::mt19937_64 g(11);
+  std::uniform_real_distribution<double> u(0, ell);
+  // n points on a grid of pitch 3 ell (independent), each jittered in its cell;
+  // a partner of each at 0.05 ell, and one at 2.5 ell.
+  std::vector<double> p(3 * n), near(3 * n), far(3 * n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double base[3] = {3 * ell * static_cast<double>(i % 20), 3 * ell * static_cast<double>((i / 20) % 20),
+                            3 * ell * static_cast<double>(i / 400)};
+    for (int q = 0; q < 3; ++q) {
+      p[3 * i + q] = base[q] + u(g) - 0.3;  // negative coordinates too
+      near[3 * i + q] = p[3 * i + q] + (q == 0 ? 0.05 * ell : 0.0);
+      far[3 * i + q] = p[3 * i + q] + (q == 1 ? 2.5 * ell : 0.0);
+    }
+  }
+  std::vector<double> f(n), fn(n), ff(n);
+  weibull_field_factors(w, 5, p, ell, f);
+  weibull_field_factors(w, 5, near, ell, fn);
+  weibull_field_factors(w, 5, far, ell, ff);
+  // marginal: Kolmogorov-Smirnov distance to F below the 1% critical value 1.63 / sqrt(n)
+  std::vector<double> sorted = f;
+  std::sort(sorted.begin(), sorted.end());
+  double D = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double F = weibull_cdf(w, sorted[i]);
+    D = std::max({D, std::fabs(F - static_cast<double>(i) / n), std::fabs(F - static_cast<double>(i + 1) / n)});
+  }
+  EXPECT_LT(D, 1.63 / std::sqrt(static_cast<double>(n)));
+  for (double x : f) EXPECT_GE(x, w.cutoff);
+  auto corr = [&](const std::vector<double>& a, const std::vector<double>& b) {
+    const double ma = std::accumulate(a.begin(), a.end(), 0.0) / n, mb = std::accumulate(b.begin(), b.end(), 0.0) / n;
+    double sab = 0, saa = 0, sbb = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      sab += (a[i] - ma) * (b[i] - mb);
+      saa += (a[i] - ma) * (a[i] - ma);
+      sbb += (b[i] - mb) * (b[i] - mb);
+    }
+    return sab / std::sqrt(saa * sbb);
+  };
+  EXPECT_GT(corr(f, fn), 0.9);                 // one flaw over a tenth of its length
+  EXPECT_LT(std::fabs(corr(f, ff)), 0.06);     // independent beyond 2 ell (3.8 standard errors at n = 4000)
+  // order and repetition: a shuffled copy gives the same factor per point
+  std::vector<std::size_t> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  std::shuffle(perm.begin(), perm.end(), std::mt19937_64(3));
+  std::vector<double> q(3 * n), fq(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int c = 0; c < 3; ++c) q[3 * i + c] = p[3 * perm[i] + c];
+  weibull_field_factors(w, 5, q, ell, fq);
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(fq[i], f[perm[i]]);
+  // another seed, another field
+  std::vector<double> f2(n);
+  weibull_field_factors(w, 6, p, ell, f2);
+  EXPECT_LT(std::fabs(corr(f, f2)), 0.06);
+  // bad input names the key
+  try {
+    weibull_field_factors(w, 5, p, 0.0, f);
+    ADD_FAILURE() << "no error";
+  } catch (const frag::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("flaw_correlation_length"), std::string::npos);
+  }
 }
 
 TEST(CrackFlaws, FaceFactorsFollowTheFaceIdNotTheStorageOrder) {

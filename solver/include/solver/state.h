@@ -66,6 +66,7 @@ struct CrackParams {
   bool damage_per_crack = true;     // an element's damage opens one face; the next needs new damage
   double penalty_factor = 0.5;      // closing penalty k = factor m* / dt^2 per node pair [-] (stable below 4)
   bool face_weibull = true;         // per-face Weibull flaw factors (else 1)
+  double flaw_correlation_length = 2e-3;  // > 0: the factors from a random field of this length [m]; 0: i.i.d. per face
   frag::fracture::FaceWeibullParams face_weibull_params;
 };
 

@@ -63,4 +63,22 @@ double weibull_face_cdf(const FaceWeibullParams& p, double f, double area);
 void weibull_face_factors(const FaceWeibullParams& p, std::uint64_t seed, std::span<const std::int64_t> face_id,
                           std::span<const double> area, std::int64_t max_face_id, std::span<double> factor);
 
+// Factors from a random field with a physical correlation length ell [m]
+// (cracks along faces; README, "Flaws that do not change with the mesh"):
+// the factor at a point x (a face centroid on the initial mesh, 3 per point)
+// is F^-1(Phi(g(x))), F the three-parameter Weibull above (no size scaling),
+// Phi the standard normal distribution and g a Gaussian field of unit
+// variance: independent standard normals z_j on the nodes of a cubic lattice
+// of spacing ell, interpolated trilinearly and renormalised,
+//     g(x) = sum_j w_j(x) z_j / sqrt(sum_j w_j(x)^2),
+// so that every point has exactly the Weibull distribution, points in one
+// lattice cell are strongly correlated and points more than 2 ell apart
+// (no lattice node in common) are independent. The field depends only on
+// the position, the seed and ell: not on the mesh, its storage order, the
+// thread count or the partition; a finer mesh samples the same flaws more
+// densely. The lattice variates come from a counter-based hash of (seed,
+// lattice node), so that no sequence is drawn.
+void weibull_field_factors(const WeibullParams& p, std::uint64_t seed, std::span<const double> points,
+                           double correlation_length, std::span<double> factor);
+
 }  // namespace frag::fracture
