@@ -25,7 +25,9 @@
 #include <cmath>
 #include <cstdio>
 #include <ctime>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -205,7 +207,7 @@ int bench_models(const std::vector<std::string>& paths, double window) {
 }  // namespace
 
 namespace {
-int bench_box(int n, int nz, int cycles);
+int bench_box(int n, int nz, int cycles, bool one_thread);
 }
 
 int main(int argc, char** argv) {
@@ -213,26 +215,56 @@ int main(int argc, char** argv) {
     CLI::App app{"bench_solver: nanoseconds per element-cycle of the solver's cycle on 1 and 2 threads, and peak "
                  "memory per element (a benchmark: it prints its figures, asserts nothing).\n"
                  "  bench_solver [CELLS_X=48] [CELLS_Z=48] [CYCLES=20]     a box, iron on Composition B\n"
+                 "    (--one-thread: the box's 1-thread rounds only, as scripts/bench_vs_lulesh runs it)\n"
                  "  bench_solver MESH.h5 [ADVANCE_US=15] [CYCLES=10]       a mesher mesh with its scene\n"
                  "  bench_solver --models A.h5 B.h5 ... [--window US=5]     each mesh to its scene's end time"};
     std::vector<std::string> args, models;
     double window_us = 5;
+    bool one_thread = false;
     app.add_option("args", args, "CELLS_X CELLS_Z CYCLES, or MESH.h5 ADVANCE_US CYCLES")->expected(0, 3);
     app.add_option("--models", models, "meshes run to their scene's end time on one thread (issue #8)");
     app.add_option("--window", window_us, "us; averaging window of the probe velocity for --models")
         ->check(CLI::PositiveNumber);
+    app.add_flag("--one-thread", one_thread, "box: time the 1-thread rounds only (no 2-thread rounds)");
     frag::parse_command_line(app, argc, argv);
     if (!models.empty()) return bench_models(models, window_us * 1e-6);
     auto number = [&](std::size_t i, double dflt, const char* what) { return frag::positional_number(args, i, dflt, what); };
     if (!args.empty() && args[0].size() > 3 && args[0].ends_with(".h5"))
       return bench_mesh_file(args[0], number(1, 15, "ADVANCE_US") * 1e-6, static_cast<int>(number(2, 10, "CYCLES")));
     return bench_box(static_cast<int>(number(0, 48, "CELLS_X")), static_cast<int>(number(1, 48, "CELLS_Z")),
-                     static_cast<int>(number(2, 20, "CYCLES")));
+                     static_cast<int>(number(2, 20, "CYCLES")), one_thread);
   });
 }
 
 namespace {
-int bench_box(int n, int nz, int cycles) {
+// The box's state mix at the start of the timed rounds: the shares of the
+// iron that yields in the last step (eps_p_rate > 0), of the charge that is
+// fully burnt (F = 1), and of the elements that have failed (D >= 1) or been
+// converted.
+void print_state_mix(const Simulation& sim) {
+  const auto& el = sim.elements();
+  const auto& h = sim.state().hist;
+  double metal = 0, yielding = 0, yielded = 0, charge = 0, burnt = 0, failed = 0;
+  for (std::size_t e = 0; e < el.size(); ++e) {
+    if (el.material[e] == 0) {
+      metal += 1;
+      yielding += h.eps_p_rate[e] > 0 ? 1 : 0;
+      yielded += h.eps_p[e] > 0 ? 1 : 0;
+    } else {
+      charge += 1;
+      burnt += h.burn_fraction[e] >= 1.0 ? 1 : 0;
+    }
+    failed += (el.status[e] != 0 || h.damage[e] >= 1.0) ? 1 : 0;
+  }
+  std::printf("state mix: iron %.0f%% of the elements, %.1f%% of it yielding (%.1f%% has yielded, eps_p > 0); "
+              "Composition B %.0f%%, %.1f%% of it burnt (F = 1); failed or converted %.1f%% (damage is off in the "
+              "box)\n",
+              100 * metal / el.size(), 100 * yielding / std::max(metal, 1.0), 100 * yielded / std::max(metal, 1.0),
+              100 * charge / el.size(),
+              100 * burnt / std::max(charge, 1.0), 100 * failed / el.size());
+}
+
+int bench_box(int n, int nz, int cycles, bool one_thread) {
   const double h = 1e-3;
   const long rss0 = peak_rss_kb();
   frag::Mesh mesh = box(n, nz, h, 0.4 * nz * h);
@@ -285,37 +317,75 @@ int bench_box(int n, int nz, int cycles) {
     (threads == 1 ? cpu1 : cpu2).push_back((cpu_now() - c0) * k);
     return (omp_get_wtime() - t0) * k;
   };
+  print_state_mix(sim);
   round(1);  // warm-up
   std::vector<double> one, two;
-  PhaseTimes p1{}, p2{};
+  // Each phase's median over the rounds.
+  std::vector<PhaseTimes> ph1, ph2;
   for (int r = 0; r < 5; ++r) {
     one.push_back(round(1));
-    if (r == 0) p1 = sim.phase_times();
+    ph1.push_back(sim.phase_times());
   }
-  for (int r = 0; r < 5; ++r) {
+  for (int r = 0; r < (one_thread ? 0 : 5); ++r) {
     two.push_back(round(2));
-    if (r == 0) p2 = sim.phase_times();
+    ph2.push_back(sim.phase_times());
   }
+  auto median_phases = [](std::vector<PhaseTimes> v) {
+    PhaseTimes m{};
+    if (v.empty()) return m;
+    for (double PhaseTimes::*f : {&PhaseTimes::forces, &PhaseTimes::assemble, &PhaseTimes::nodes,
+                                  &PhaseTimes::kinematics, &PhaseTimes::materials, &PhaseTimes::dt,
+                                  &PhaseTimes::energy}) {
+      std::vector<double> x;
+      for (const auto& p : v) x.push_back(p.*f);
+      std::sort(x.begin(), x.end());
+      m.*f = x[x.size() / 2];
+    }
+    return m;
+  };
+  const PhaseTimes p1 = median_phases(ph1), p2 = median_phases(ph2);
   std::sort(cpu1.begin(), cpu1.end());
   std::sort(cpu2.begin(), cpu2.end());
   std::sort(one.begin(), one.end());
   std::sort(two.begin(), two.end());
   std::printf("1 thread : median %.0f ns, best %.0f ns per element-cycle (5 rounds of %d cycles)\n", one[2], one[0],
               cycles);
-  std::printf("2 threads: median %.0f ns, best %.0f ns per element-cycle; speed-up best %.2f, median %.2f\n", two[2],
-              two[0], one[0] / two[0], one[2] / two[2]);
-  std::printf("CPU time  : 1 thread median %.0f, best %.0f ns; 2 threads (both summed) median %.0f, best %.0f ns "
-              "per element-cycle\n",
-              cpu1[cpu1.size() / 2], cpu1[0], cpu2[cpu2.size() / 2], cpu2[0]);
+  if (one_thread) {
+    std::printf("CPU time  : 1 thread median %.0f, best %.0f ns per element-cycle\n", cpu1[cpu1.size() / 2], cpu1[0]);
+  } else {
+    std::printf("2 threads: median %.0f ns, best %.0f ns per element-cycle; speed-up best %.2f, median %.2f\n",
+                two[2], two[0], one[0] / two[0], one[2] / two[2]);
+    std::printf("CPU time  : 1 thread median %.0f, best %.0f ns; 2 threads (both summed) median %.0f, best %.0f ns "
+                "per element-cycle\n",
+                cpu1[cpu1.size() / 2], cpu1[0], cpu2[cpu2.size() / 2], cpu2[0]);
+  }
   auto phases = [&](const char* label, const PhaseTimes& p) {
     const double k = 1e9 / (static_cast<double>(cycles) * ne);
-    std::printf("  phases %s (ns/element-cycle): forces %.0f, assemble %.0f, nodes %.0f, kinematics %.0f, "
+    std::printf("  phases %s (ns/element-cycle, medians over the rounds): forces %.0f, assemble %.0f, nodes %.0f, kinematics %.0f, "
                 "materials %.0f, dt %.0f, energy %.0f\n",
                 label, p.forces * k, p.assemble * k, p.nodes * k, p.kinematics * k, p.materials * k, p.dt * k,
                 p.energy * k);
   };
   phases("1 thread ", p1);
-  phases("2 threads", p2);
+  if (!one_thread) phases("2 threads", p2);
+  // A hash of the state after the timed rounds (positions, velocities, stress,
+  // pressure, energy; FNV-1a over the bits): equal between two builds that
+  // compute the same results bit for bit, with --one-thread (the 2-thread
+  // rounds are deterministic too, but start from another cycle count).
+  std::uint64_t hash = 1469598103934665603ull;
+  auto mix = [&](const std::vector<double>& v) {
+    for (double x : v) {
+      std::uint64_t b;
+      std::memcpy(&b, &x, sizeof b);
+      hash = (hash ^ b) * 1099511628211ull;
+    }
+  };
+  mix(sim.nodes().x);
+  mix(sim.nodes().v);
+  mix(sim.state().s);
+  mix(sim.state().p);
+  mix(sim.state().e);
+  std::printf("state hash after %lld cycles: %016llx\n", sim.cycle(), static_cast<unsigned long long>(hash));
   std::printf("peak memory: %.0f bytes per element for the solver's state (%.0f with the input mesh; peak RSS %ld kB)\n",
               1024.0 * (rss_sim - rss_mesh) / ne, 1024.0 * (rss_sim - rss0) / ne, peak_rss_kb());
   std::printf("timings on a shared machine are noisy: compare medians, and rerun on an idle machine\n");
