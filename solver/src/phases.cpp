@@ -6,12 +6,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <string>
 
 #include "frag/error.h"
 
 #include "solver/hex8.h"
+#include "solver/lanes.h"
 #include "solver/materials.h"
 #include "solver/quad4.h"
 #include "solver/tensor6.h"
@@ -294,102 +297,249 @@ void compute_gradients(const Nodes& nodes, Elements& el) {
   }
 }
 
+namespace {
+
+// The hex8 corner forces of one element (T = double) or of one element per
+// lane (T = Lanes2, Lanes4), the same operations in the same order on every lane:
+// f_a = -sigma b_a (b at x^n, vol = sum x_a bx_a) minus the Flanagan-
+// Belytschko hourglass forces; returns the hourglass power. s: the deviatoric
+// stress (6), pq = p + q; v, c, qo, qn are read (written) only when chg > 0
+// (qo, qn: the stiffness form's generalised forces, 12 values).
+template <class T>
+FRAG_LANES_INLINE void hex8_corner_forces(const T* x, const T* y, const T* z, const T* bx, const T* by, const T* bz,
+                                          const T* s, const T& pq, const T& mass, const T& c, const T* vx, const T* vy,
+                                          const T* vz, double chg, bool stiffness, const T* qo, T* qn, double dt_prev,
+                                          T* fc, T& power) {
+  T vol{};
+  for (int a = 0; a < 8; ++a) vol += x[a] * bx[a];
+  // Cauchy stress sigma = s - (p + q) I.
+  const T sxx = s[0] - pq, syy = s[1] - pq, szz = s[2] - pq, sxy = s[3], syz = s[4], szx = s[5];
+  for (int a = 0; a < 8; ++a) {
+    fc[3 * a + 0] = -(sxx * bx[a] + sxy * by[a] + szx * bz[a]);
+    fc[3 * a + 1] = -(sxy * bx[a] + syy * by[a] + syz * bz[a]);
+    fc[3 * a + 2] = -(szx * bx[a] + syz * by[a] + szz * bz[a]);
+  }
+  power = T{};
+  if (chg <= 0) return;
+  // Flanagan-Belytschko hourglass control: generalised hourglass rates
+  // qh_alpha = sum_a v_a gamma_alpha,a and forces -sum_alpha Q_alpha gamma_alpha,a.
+  T gam[4][8];
+  hex8::hourglass_shapes(x, y, z, bx, by, bz, vol, gam);
+  const T rho = mass / vol;
+  const T h = lanes::cbrt(vol);
+  T Q[4][3];
+  if (!stiffness) {
+    // Viscous form: Q = C rho c V^(2/3) / 4 qh.
+    const T coef = 0.25 * chg * rho * c * h * h;
+    for (int k = 0; k < 4; ++k) {
+      T qx{}, qy{}, qz{};
+      for (int a = 0; a < 8; ++a) {
+        qx += vx[a] * gam[k][a];
+        qy += vy[a] * gam[k][a];
+        qz += vz[a] * gam[k][a];
+      }
+      Q[k][0] = coef * qx;
+      Q[k][1] = coef * qy;
+      Q[k][2] = coef * qz;
+      power += Q[k][0] * qx + Q[k][1] * qy + Q[k][2] * qz;
+    }
+  } else {
+    // Stiffness form: Q^n = Q^(n-1) + k dt qh, k = C rho c^2 V^(1/3) / 4.
+    const T k_hg = 0.25 * chg * rho * c * c * h;
+    for (int k = 0; k < 4; ++k) {
+      T qx{}, qy{}, qz{};
+      for (int a = 0; a < 8; ++a) {
+        qx += vx[a] * gam[k][a];
+        qy += vy[a] * gam[k][a];
+        qz += vz[a] * gam[k][a];
+      }
+      Q[k][0] = qo[3 * k + 0] + k_hg * dt_prev * qx;
+      Q[k][1] = qo[3 * k + 1] + k_hg * dt_prev * qy;
+      Q[k][2] = qo[3 * k + 2] + k_hg * dt_prev * qz;
+      qn[3 * k + 0] = Q[k][0];
+      qn[3 * k + 1] = Q[k][1];
+      qn[3 * k + 2] = Q[k][2];
+      power += Q[k][0] * qx + Q[k][1] * qy + Q[k][2] * qz;
+    }
+  }
+  for (int a = 0; a < 8; ++a) {
+    T fx{}, fy{}, fz{};
+    for (int k = 0; k < 4; ++k) {
+      fx += Q[k][0] * gam[k][a];
+      fy += Q[k][1] * gam[k][a];
+      fz += Q[k][2] * gam[k][a];
+    }
+    fc[3 * a + 0] -= fx;
+    fc[3 * a + 1] -= fy;
+    fc[3 * a + 2] -= fz;
+  }
+}
+
+// The lanes {p[0][k], p[1][k], ...}: one value of each of W = lanes::width<V>
+// records, built in registers.
+template <class V>
+FRAG_LANES_INLINE V make_lanes(const double* const* p, std::size_t k) {
+  if constexpr (lanes::width<V> == 2)
+    return V{p[0][k], p[1][k]};
+  else
+    return V{p[0][k], p[1][k], p[2][k], p[3][k]};
+}
+// Gathers a nodal vector field at the nodes of the W consecutive elements
+// from e0, one per lane.
+template <class V>
+FRAG_LANES_INLINE void gather_lanes(const std::vector<double>& f, const std::int32_t* conn, std::size_t e0, V* x,
+                                    V* y, V* z) {
+  constexpr int W = lanes::width<V>;
+  for (int a = 0; a < 8; ++a) {
+    const double* p[W];
+    for (int l = 0; l < W; ++l)
+      p[l] = &f[3 * static_cast<std::size_t>(conn[8 * (e0 + static_cast<std::size_t>(l)) + static_cast<std::size_t>(a)])];
+    x[a] = make_lanes<V>(p, 0);
+    y[a] = make_lanes<V>(p, 1);
+    z[a] = make_lanes<V>(p, 2);
+  }
+}
+// n values per element of a record of n per element, for the W elements from e0, and back.
+template <class V>
+FRAG_LANES_INLINE void load_lanes(const double* rec, int n, std::size_t e0, V* out) {
+  constexpr int W = lanes::width<V>;
+  const double* p[W];
+  for (int l = 0; l < W; ++l) p[l] = rec + static_cast<std::size_t>(n) * (e0 + static_cast<std::size_t>(l));
+  for (int k = 0; k < n; ++k) out[k] = make_lanes<V>(p, static_cast<std::size_t>(k));
+}
+template <class V>
+FRAG_LANES_INLINE void store_lanes(const V* in, int n, std::size_t e0, double* rec) {
+  for (int l = 0; l < lanes::width<V>; ++l) {
+    double* p = rec + static_cast<std::size_t>(n) * (e0 + static_cast<std::size_t>(l));
+    for (int k = 0; k < n; ++k) p[k] = in[k][l];
+  }
+}
+// W consecutive values from e0 (an unaligned load).
+template <class V>
+FRAG_LANES_INLINE V load1(const std::vector<double>& a, std::size_t e0) {
+  V v;
+  std::memcpy(&v, &a[e0], sizeof v);
+  return v;
+}
+// Elements from e0 on, one per lane of V: all there and active (else the
+// caller takes them one at a time).
+template <class V>
+FRAG_LANES_INLINE bool lanes_active(const Elements& el, std::size_t e0, std::size_t ne) {
+  if (e0 + lanes::width<V> > ne) return false;
+  bool ok = true;
+  for (int l = 0; l < lanes::width<V>; ++l) ok = ok && el.status[e0 + static_cast<std::size_t>(l)] == 0;
+  return ok;
+}
+
+// The elements' groups of lanes are taken in blocks of this many groups.
+constexpr I64 kGroupBlock = 32;
+
+// One active hex8 element's corner forces (the double form of the kernel).
+inline void hex8_element_forces(const Nodes& nodes, Elements& el, const ElementState& cur, ElementState& next,
+                                double chg, bool stiffness, double dt_prev, std::size_t e) {
+  double* fc = &el.fcorner[24 * e];
+  const std::int32_t* cn = &el.conn[8 * e];
+  double x[8], y[8], z[8], vx[8], vy[8], vz[8];
+  gather(nodes, cn, x, y, z);
+  gather_v(nodes, cn, vx, vy, vz);  // (used only with chg > 0)
+  double b[24];
+  for (int k = 0; k < 24; ++k) b[k] = fc[k];
+  hex8_corner_forces<double>(x, y, z, b, b + 8, b + 16, &cur.s[6 * e], cur.p[e] + cur.q[e], el.mass[e], cur.c[e], vx,
+                             vy, vz, chg, stiffness, stiffness ? &cur.hg[12 * e] : nullptr,
+                             stiffness ? &next.hg[12 * e] : nullptr, dt_prev, fc, el.hg_power[e]);
+}
+
+}  // namespace
+
+namespace {
+
+struct ForcesArgs {
+  const Nodes& nodes;
+  Elements& el;
+  const ElementState& cur;
+  ElementState& next;
+  double chg, dt_prev;
+  bool stiffness;
+};
+
+// Groups g0 .. g1 of lanes::width<V> elements: one element per lane where the
+// group's elements are all active, else one at a time.
+template <class V>
+FRAG_LANES_INLINE void hex8_forces_groups(const ForcesArgs& a, I64 g0, I64 g1) {
+  constexpr int W = lanes::width<V>;
+  const Nodes& nodes = a.nodes;
+  Elements& el = a.el;
+  const ElementState& cur = a.cur;
+  const std::size_t ne = el.size();
+  for (I64 g = g0; g < g1; ++g) {
+    const std::size_t e0 = static_cast<std::size_t>(g) * W;
+    if (!lanes_active<V>(el, e0, ne)) {
+      for (std::size_t e = e0; e < std::min(ne, e0 + W); ++e) {
+        if (el.status[e]) {  // converted: no longer part of the mesh
+          double* fc = &el.fcorner[24 * e];
+          for (int k = 0; k < 24; ++k) fc[k] = 0.0;
+          el.hg_power[e] = 0;
+          continue;
+        }
+        hex8_element_forces(nodes, el, cur, a.next, a.chg, a.stiffness, a.dt_prev, e);
+      }
+      continue;
+    }
+    V x[8], y[8], z[8], vx[8], vy[8], vz[8], b[24], s[6], qo[12], qn[12], f[24], power;
+    gather_lanes(nodes.x, el.conn.data(), e0, x, y, z);
+    gather_lanes(nodes.v, el.conn.data(), e0, vx, vy, vz);  // (used only with chg > 0)
+    load_lanes(el.fcorner.data(), 24, e0, b);
+    load_lanes(cur.s.data(), 6, e0, s);
+    if (a.stiffness) load_lanes(cur.hg.data(), 12, e0, qo);
+    const V pq = load1<V>(cur.p, e0) + load1<V>(cur.q, e0), mass = load1<V>(el.mass, e0), c = load1<V>(cur.c, e0);
+    hex8_corner_forces<V>(x, y, z, b, b + 8, b + 16, s, pq, mass, c, vx, vy, vz, a.chg, a.stiffness, qo, qn, a.dt_prev,
+                          f, power);
+    store_lanes(f, 24, e0, el.fcorner.data());
+    if (a.stiffness) store_lanes(qn, 12, e0, a.next.hg.data());
+    for (int l = 0; l < W; ++l) el.hg_power[e0 + l] = power[l];
+  }
+}
+void hex8_forces_groups2(const ForcesArgs& a, I64 g0, I64 g1) { hex8_forces_groups<Lanes2>(a, g0, g1); }
+#if FRAG_HAVE_AVX2_KERNELS
+FRAG_TARGET_AVX2 void hex8_forces_groups4(const ForcesArgs& a, I64 g0, I64 g1) {
+  hex8_forces_groups<Lanes4>(a, g0, g1);
+}
+#endif
+
+}  // namespace
+
+int simd_lanes() {
+  static const int w = [] {
+    const char* env = std::getenv("FRAG_LANES");
+    if (env && std::string(env) == "2") return 2;
+#if FRAG_HAVE_AVX2_KERNELS
+    __builtin_cpu_init();
+    if (__builtin_cpu_supports("avx2")) return 4;
+#endif
+    return 2;
+  }();
+  return w;
+}
+
 void compute_element_forces(const Params& prm, const Nodes& nodes, Elements& el, const ElementState& cur,
                             ElementState& next, double dt_prev) {
   if (el.kind != ElementKind::hex8) return quad4_element_forces(prm, nodes, el, cur, next, dt_prev);
   const I64 ne = static_cast<I64>(el.size());
-  const bool stiffness = prm.hourglass_form == HourglassForm::stiffness;
-  const double chg = prm.hourglass;
+  const ForcesArgs args{nodes, el, cur, next, prm.hourglass, dt_prev, prm.hourglass_form == HourglassForm::stiffness};
+  // W elements at a time, one per lane (a group with a converted element, and
+  // the last elements of the mesh, one at a time).
+  const I64 W = simd_lanes();
+  const I64 ngroups = (ne + W - 1) / W, nblocks = (ngroups + kGroupBlock - 1) / kGroupBlock;
 #pragma omp parallel for schedule(static) if (ne > kParallelMin)
-  for (I64 e = 0; e < ne; ++e) {
-    double* fc = &el.fcorner[24 * e];
-    if (el.status[e]) {  // converted: no longer part of the mesh
-      for (int k = 0; k < 24; ++k) fc[k] = 0.0;
-      el.hg_power[e] = 0;
+  for (I64 blk = 0; blk < nblocks; ++blk) {
+    const I64 g0 = blk * kGroupBlock, g1 = std::min(ngroups, g0 + kGroupBlock);
+#if FRAG_HAVE_AVX2_KERNELS
+    if (W == 4) {
+      hex8_forces_groups4(args, g0, g1);
       continue;
     }
-    const std::int32_t* cn = &el.conn[8 * e];
-    double x[8], y[8], z[8], bx[8], by[8], bz[8];
-    gather(nodes, cn, x, y, z);
-    double vol = 0;
-    for (int a = 0; a < 8; ++a) {
-      bx[a] = fc[a];
-      by[a] = fc[8 + a];
-      bz[a] = fc[16 + a];
-      vol += x[a] * bx[a];
-    }
-    // Cauchy stress sigma = s - (p + q) I.
-    const double* s = &cur.s[6 * e];
-    const double pq = cur.p[e] + cur.q[e];
-    const double sxx = s[0] - pq, syy = s[1] - pq, szz = s[2] - pq, sxy = s[3], syz = s[4], szx = s[5];
-    for (int a = 0; a < 8; ++a) {
-      fc[3 * a + 0] = -(sxx * bx[a] + sxy * by[a] + szx * bz[a]);
-      fc[3 * a + 1] = -(sxy * bx[a] + syy * by[a] + syz * bz[a]);
-      fc[3 * a + 2] = -(szx * bx[a] + syz * by[a] + szz * bz[a]);
-    }
-    if (chg <= 0) {
-      el.hg_power[e] = 0;
-      continue;
-    }
-    // Flanagan-Belytschko hourglass control: generalised hourglass rates
-    // qh_alpha = sum_a v_a gamma_alpha,a and forces -sum_alpha Q_alpha gamma_alpha,a.
-    double gam[4][8];
-    hex8::hourglass_shapes(x, y, z, bx, by, bz, vol, gam);
-    double vx[8], vy[8], vz[8];
-    gather_v(nodes, cn, vx, vy, vz);
-    const double rho = el.mass[e] / vol;
-    const double c = cur.c[e];
-    const double h = std::cbrt(vol);
-    double Q[4][3];
-    double power = 0;
-    if (!stiffness) {
-      // Viscous form: Q = C rho c V^(2/3) / 4 qh.
-      const double coef = 0.25 * chg * rho * c * h * h;
-      for (int k = 0; k < 4; ++k) {
-        double qx = 0, qy = 0, qz = 0;
-        for (int a = 0; a < 8; ++a) {
-          qx += vx[a] * gam[k][a];
-          qy += vy[a] * gam[k][a];
-          qz += vz[a] * gam[k][a];
-        }
-        Q[k][0] = coef * qx;
-        Q[k][1] = coef * qy;
-        Q[k][2] = coef * qz;
-        power += Q[k][0] * qx + Q[k][1] * qy + Q[k][2] * qz;
-      }
-    } else {
-      // Stiffness form: Q^n = Q^(n-1) + k dt qh, k = C rho c^2 V^(1/3) / 4.
-      const double k_hg = 0.25 * chg * rho * c * c * h;
-      const double* qo = &cur.hg[12 * e];
-      double* qn = &next.hg[12 * e];
-      for (int k = 0; k < 4; ++k) {
-        double qx = 0, qy = 0, qz = 0;
-        for (int a = 0; a < 8; ++a) {
-          qx += vx[a] * gam[k][a];
-          qy += vy[a] * gam[k][a];
-          qz += vz[a] * gam[k][a];
-        }
-        Q[k][0] = qo[3 * k + 0] + k_hg * dt_prev * qx;
-        Q[k][1] = qo[3 * k + 1] + k_hg * dt_prev * qy;
-        Q[k][2] = qo[3 * k + 2] + k_hg * dt_prev * qz;
-        qn[3 * k + 0] = Q[k][0];
-        qn[3 * k + 1] = Q[k][1];
-        qn[3 * k + 2] = Q[k][2];
-        power += Q[k][0] * qx + Q[k][1] * qy + Q[k][2] * qz;
-      }
-    }
-    for (int a = 0; a < 8; ++a) {
-      double fx = 0, fy = 0, fz = 0;
-      for (int k = 0; k < 4; ++k) {
-        fx += Q[k][0] * gam[k][a];
-        fy += Q[k][1] * gam[k][a];
-        fz += Q[k][2] * gam[k][a];
-      }
-      fc[3 * a + 0] -= fx;
-      fc[3 * a + 1] -= fy;
-      fc[3 * a + 2] -= fz;
-    }
-    el.hg_power[e] = power;
+#endif
+    hex8_forces_groups2(args, g0, g1);
   }
 }
 
@@ -576,63 +726,145 @@ void update_positions(Nodes& nodes, double dt) {
 }
 
 // ---------------------------------------------------------------------------
+namespace {
+
+// The hex8 kinematics of one element (T = double) or of one element per lane
+// (T = Lanes2, Lanes4), the same operations in the same order on every lane: from
+// x^(n+1) and v^(n+1/2), D and W at the mid-step geometry (uniform strain),
+// b(x^(n+1)) into b (bx[8] by[8] bz[8]), V^(n+1), the length, the smallest
+// corner Jacobian and the mid-step volume.
+template <class T>
+struct Hex8Kinematics {
+  T d[6], w[3], b[24];
+  T vol, len, jmin, vmid;
+};
+template <class T>
+FRAG_LANES_INLINE void hex8_kinematics(const T* x, const T* y, const T* z, const T* vx, const T* vy, const T* vz, double dt,
+                            Hex8Kinematics<T>& k) {
+  // Mid-step geometry x^(n+1/2) = x^(n+1) - dt/2 v^(n+1/2).
+  T xm[8], ym[8], zm[8], bx[8], by[8], bz[8];
+  for (int a = 0; a < 8; ++a) {
+    xm[a] = x[a] - 0.5 * dt * vx[a];
+    ym[a] = y[a] - 0.5 * dt * vy[a];
+    zm[a] = z[a] - 0.5 * dt * vz[a];
+  }
+  k.vmid = hex8::gradients(xm, ym, zm, bx, by, bz);
+  // Velocity gradient L_ij = (1/V) sum_a v_ai b_aj (uniform strain).
+  T L[3][3] = {};
+  for (int a = 0; a < 8; ++a) {
+    L[0][0] += vx[a] * bx[a];
+    L[0][1] += vx[a] * by[a];
+    L[0][2] += vx[a] * bz[a];
+    L[1][0] += vy[a] * bx[a];
+    L[1][1] += vy[a] * by[a];
+    L[1][2] += vy[a] * bz[a];
+    L[2][0] += vz[a] * bx[a];
+    L[2][1] += vz[a] * by[a];
+    L[2][2] += vz[a] * bz[a];
+  }
+  const T inv = 1.0 / k.vmid;
+  k.d[0] = L[0][0] * inv;
+  k.d[1] = L[1][1] * inv;
+  k.d[2] = L[2][2] * inv;
+  k.d[3] = 0.5 * (L[0][1] + L[1][0]) * inv;
+  k.d[4] = 0.5 * (L[1][2] + L[2][1]) * inv;
+  k.d[5] = 0.5 * (L[2][0] + L[0][2]) * inv;
+  k.w[0] = 0.5 * (L[0][1] - L[1][0]) * inv;
+  k.w[1] = 0.5 * (L[1][2] - L[2][1]) * inv;
+  k.w[2] = 0.5 * (L[2][0] - L[0][2]) * inv;
+  // End-of-step volume and length; b(x^(n+1)) kept for the next cycle's forces.
+  k.vol = hex8::gradients(x, y, z, k.b, k.b + 8, k.b + 16);
+  k.len = k.vol / hex8::max_face_area(x, y, z);
+  k.jmin = hex8::min_corner_jacobian(x, y, z);
+}
+
+// Stores element e's kinematics (lane l of k, or k itself for T = double) and checks it.
+template <class T>
+FRAG_LANES_INLINE void store_kinematics(const Hex8Kinematics<T>& k, int l, std::size_t e, Elements& el,
+                                        ElementState& next, FirstFailure& ff) {
+  double* d = &next.d[6 * e];
+  for (int j = 0; j < 6; ++j) d[j] = lanes::lane(k.d[j], l);
+  double* w = &el.w[3 * e];
+  for (int j = 0; j < 3; ++j) w[j] = lanes::lane(k.w[j], l);
+  double* bn = &el.fcorner[24 * e];
+  for (int j = 0; j < 24; ++j) bn[j] = lanes::lane(k.b[j], l);
+  const double vol = lanes::lane(k.vol, l);
+  next.vol[e] = vol;
+  next.len[e] = lanes::lane(k.len, l);
+  if (!(lanes::lane(k.jmin, l) > 0) || !(vol > 0) || !(lanes::lane(k.vmid, l) > 0))
+    ff.add(static_cast<I64>(e), Failure::jacobian);
+  else if (!finite6(d) || !std::isfinite(w[0] + w[1] + w[2]) || !std::isfinite(next.len[e]))
+    ff.add(static_cast<I64>(e), Failure::non_finite);
+}
+
+struct KinematicsArgs {
+  const Nodes& nodes;
+  Elements& el;
+  ElementState& next;
+  double dt;
+};
+
+// Groups g0 .. g1 of lanes::width<V> elements (as hex8_forces_groups).
+template <class V>
+FRAG_LANES_INLINE void hex8_kinematics_groups(const KinematicsArgs& a, I64 g0, I64 g1, FirstFailure& ff) {
+  constexpr int W = lanes::width<V>;
+  const Nodes& nodes = a.nodes;
+  Elements& el = a.el;
+  const std::size_t ne = el.size();
+  for (I64 g = g0; g < g1; ++g) {
+    const std::size_t e0 = static_cast<std::size_t>(g) * W;
+    if (!lanes_active<V>(el, e0, ne)) {
+      for (std::size_t e = e0; e < std::min(ne, e0 + W); ++e) {
+        if (el.status[e]) continue;  // converted
+        const std::int32_t* cn = &el.conn[8 * e];
+        double x[8], y[8], z[8], vx[8], vy[8], vz[8];
+        gather(nodes, cn, x, y, z);
+        gather_v(nodes, cn, vx, vy, vz);
+        Hex8Kinematics<double> k;
+        hex8_kinematics(x, y, z, vx, vy, vz, a.dt, k);
+        store_kinematics(k, 0, e, el, a.next, ff);
+      }
+      continue;
+    }
+    V x[8], y[8], z[8], vx[8], vy[8], vz[8];
+    gather_lanes(nodes.x, el.conn.data(), e0, x, y, z);
+    gather_lanes(nodes.v, el.conn.data(), e0, vx, vy, vz);
+    Hex8Kinematics<V> k;
+    hex8_kinematics(x, y, z, vx, vy, vz, a.dt, k);
+    for (int l = 0; l < W; ++l) store_kinematics(k, l, e0 + l, el, a.next, ff);
+  }
+}
+void hex8_kinematics_groups2(const KinematicsArgs& a, I64 g0, I64 g1, FirstFailure& ff) {
+  hex8_kinematics_groups<Lanes2>(a, g0, g1, ff);
+}
+#if FRAG_HAVE_AVX2_KERNELS
+FRAG_TARGET_AVX2 void hex8_kinematics_groups4(const KinematicsArgs& a, I64 g0, I64 g1, FirstFailure& ff) {
+  hex8_kinematics_groups<Lanes4>(a, g0, g1, ff);
+}
+#endif
+
+}  // namespace
+
 FailureInfo update_kinematics(const Nodes& nodes, Elements& el, ElementState& next, double dt) {
   if (el.kind != ElementKind::hex8) return quad4_kinematics(nodes, el, next, dt);
   const I64 ne = static_cast<I64>(el.size());
+  const KinematicsArgs args{nodes, el, next, dt};
+  const I64 W = simd_lanes();  // W elements at a time, one per lane (as compute_element_forces)
+  const I64 ngroups = (ne + W - 1) / W, nblocks = (ngroups + kGroupBlock - 1) / kGroupBlock;
   FirstFailure first;  // over all threads
 #pragma omp parallel if (ne > kParallelMin)
   {
     FirstFailure ff;
 #pragma omp for schedule(static)
-    for (I64 e = 0; e < ne; ++e) {
-      if (el.status[e]) continue;  // converted
-      const std::int32_t* cn = &el.conn[8 * e];
-      double x[8], y[8], z[8], vx[8], vy[8], vz[8], bx[8], by[8], bz[8];
-      gather(nodes, cn, x, y, z);
-      gather_v(nodes, cn, vx, vy, vz);
-      // Mid-step geometry x^(n+1/2) = x^(n+1) - dt/2 v^(n+1/2).
-      double xm[8], ym[8], zm[8];
-      for (int a = 0; a < 8; ++a) {
-        xm[a] = x[a] - 0.5 * dt * vx[a];
-        ym[a] = y[a] - 0.5 * dt * vy[a];
-        zm[a] = z[a] - 0.5 * dt * vz[a];
+    for (I64 blk = 0; blk < nblocks; ++blk) {
+      const I64 g0 = blk * kGroupBlock, g1 = std::min(ngroups, g0 + kGroupBlock);
+#if FRAG_HAVE_AVX2_KERNELS
+      if (W == 4) {
+        hex8_kinematics_groups4(args, g0, g1, ff);
+        continue;
       }
-      const double vmid = hex8::gradients(xm, ym, zm, bx, by, bz);
-      // Velocity gradient L_ij = (1/V) sum_a v_ai b_aj (uniform strain).
-      double L[3][3] = {};
-      for (int a = 0; a < 8; ++a) {
-        L[0][0] += vx[a] * bx[a];
-        L[0][1] += vx[a] * by[a];
-        L[0][2] += vx[a] * bz[a];
-        L[1][0] += vy[a] * bx[a];
-        L[1][1] += vy[a] * by[a];
-        L[1][2] += vy[a] * bz[a];
-        L[2][0] += vz[a] * bx[a];
-        L[2][1] += vz[a] * by[a];
-        L[2][2] += vz[a] * bz[a];
-      }
-      const double inv = 1.0 / vmid;
-      double* d = &next.d[6 * e];
-      d[0] = L[0][0] * inv;
-      d[1] = L[1][1] * inv;
-      d[2] = L[2][2] * inv;
-      d[3] = 0.5 * (L[0][1] + L[1][0]) * inv;
-      d[4] = 0.5 * (L[1][2] + L[2][1]) * inv;
-      d[5] = 0.5 * (L[2][0] + L[0][2]) * inv;
-      double* w = &el.w[3 * e];
-      w[0] = 0.5 * (L[0][1] - L[1][0]) * inv;
-      w[1] = 0.5 * (L[1][2] - L[2][1]) * inv;
-      w[2] = 0.5 * (L[2][0] - L[0][2]) * inv;
-      // End-of-step volume and length; b(x^(n+1)) kept for the next cycle's forces.
-      double* bn = &el.fcorner[24 * e];
-      const double vol = hex8::gradients(x, y, z, bn, bn + 8, bn + 16);
-      next.vol[e] = vol;
-      next.len[e] = vol / hex8::max_face_area(x, y, z);
-      const double jmin = hex8::min_corner_jacobian(x, y, z);
-      if (!(jmin > 0) || !(vol > 0) || !(vmid > 0))
-        ff.add(e, Failure::jacobian);
-      else if (!finite6(d) || !std::isfinite(w[0] + w[1] + w[2]) || !std::isfinite(next.len[e]))
-        ff.add(e, Failure::non_finite);
+#endif
+      hex8_kinematics_groups2(args, g0, g1, ff);
     }
 #pragma omp critical(solver_kinematics_failure)
     first.add(ff.element, ff.reason);

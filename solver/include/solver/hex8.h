@@ -7,11 +7,19 @@
 // Preconditions: coordinates of the 8 nodes as three arrays x[8], y[8], z[8]
 // (one element, gathered by the caller). No allocation, no state.
 //
+// The kernels the cycle runs for every element (gradients, hourglass shapes,
+// corner Jacobians, face areas) are templates on the number type T: double
+// for one element, or lanes.h's Lanes2 or Lanes4 (one element per lane; the same
+// IEEE operations in the same order on each lane, so the results are those of
+// the double version bit for bit).
+//
 // References: D.P. Flanagan, T. Belytschko, "A uniform strain hexahedron and
 // quadrilateral with orthogonal hourglass control", IJNME 17 (1981) 679-706
 // (FB below): the uniform-strain gradient B_aj = dV/dx_aj (their eq. 79), the
 // volume V = (1/3) sum_a x_a . b_a, and the hourglass shape vectors gamma (eq. 55).
 #include <cmath>
+
+#include "solver/lanes.h"
 
 namespace frag::solver::hex8 {
 
@@ -25,19 +33,19 @@ inline constexpr int kRole[8][8] = {
 // FB eq. (79) for node 0 with role permutation r: dV/dx_0 from the y and z
 // coordinates (the other components by cyclic exchange of x, y, z). The role
 // table is a template argument so that every index is a constant.
-template <int K>
-inline double fb_term(const double* y, const double* z) {
+template <int K, class T>
+FRAG_LANES_INLINE T fb_term(const T* y, const T* z) {
   constexpr int r1 = kRole[K][1], r2 = kRole[K][2], r3 = kRole[K][3], r4 = kRole[K][4], r5 = kRole[K][5],
                 r7 = kRole[K][7];
-  const double y1 = y[r1], y2 = y[r2], y3 = y[r3], y4 = y[r4], y5 = y[r5], y7 = y[r7];
-  const double z1 = z[r1], z2 = z[r2], z3 = z[r3], z4 = z[r4], z5 = z[r5], z7 = z[r7];
+  const T y1 = y[r1], y2 = y[r2], y3 = y[r3], y4 = y[r4], y5 = y[r5], y7 = y[r7];
+  const T z1 = z[r1], z2 = z[r2], z3 = z[r3], z4 = z[r4], z5 = z[r5], z7 = z[r7];
   return (y1 * ((z5 - z2) - (z3 - z4)) + y2 * (z1 - z3) + y3 * ((z2 - z7) - (z4 - z1)) +
           y4 * ((z7 - z5) - (z1 - z3)) + y5 * (z4 - z1) + y7 * (z3 - z4)) *
          (1.0 / 12.0);
 }
 
-template <int K>
-inline void fb_node(const double* x, const double* y, const double* z, double* bx, double* by, double* bz) {
+template <int K, class T>
+FRAG_LANES_INLINE void fb_node(const T* x, const T* y, const T* z, T* bx, T* by, T* bz) {
   bx[K] = fb_term<K>(y, z);
   by[K] = fb_term<K>(z, x);
   bz[K] = fb_term<K>(x, y);
@@ -45,17 +53,31 @@ inline void fb_node(const double* x, const double* y, const double* z, double* b
 
 // Uniform-strain gradients b_a = dV/dx_a (b = the integral of grad N_a over
 // the element) and the exact volume of the trilinear hexahedron. Returns V.
-inline double gradients(const double* x, const double* y, const double* z, double* bx, double* by, double* bz) {
-  fb_node<0>(x, y, z, bx, by, bz);
-  fb_node<1>(x, y, z, bx, by, bz);
-  fb_node<2>(x, y, z, bx, by, bz);
-  fb_node<3>(x, y, z, bx, by, bz);
-  fb_node<4>(x, y, z, bx, by, bz);
-  fb_node<5>(x, y, z, bx, by, bz);
-  fb_node<6>(x, y, z, bx, by, bz);
-  fb_node<7>(x, y, z, bx, by, bz);
-  double v = 0;  // V = sum_a x_a bx_a (V is homogeneous of degree one in the x coordinates)
-  for (int k = 0; k < 8; ++k) v += x[k] * bx[k];
+// The coordinates are copied first, so that the outputs may alias nothing
+// the compiler has to reload (they may be any memory, the inputs included).
+template <class T>
+FRAG_LANES_INLINE T gradients(const T* xi, const T* yi, const T* zi, T* bx, T* by, T* bz) {
+  T x[8], y[8], z[8], gx[8], gy[8], gz[8];
+  for (int k = 0; k < 8; ++k) {
+    x[k] = xi[k];
+    y[k] = yi[k];
+    z[k] = zi[k];
+  }
+  fb_node<0>(x, y, z, gx, gy, gz);
+  fb_node<1>(x, y, z, gx, gy, gz);
+  fb_node<2>(x, y, z, gx, gy, gz);
+  fb_node<3>(x, y, z, gx, gy, gz);
+  fb_node<4>(x, y, z, gx, gy, gz);
+  fb_node<5>(x, y, z, gx, gy, gz);
+  fb_node<6>(x, y, z, gx, gy, gz);
+  fb_node<7>(x, y, z, gx, gy, gz);
+  T v{};  // V = sum_a x_a bx_a (V is homogeneous of degree one in the x coordinates)
+  for (int k = 0; k < 8; ++k) v += x[k] * gx[k];
+  for (int k = 0; k < 8; ++k) {
+    bx[k] = gx[k];
+    by[k] = gy[k];
+    bz[k] = gz[k];
+  }
   return v;
 }
 
@@ -70,12 +92,13 @@ inline constexpr double kHourglassBase[4][8] = {
 // FB hourglass shape vectors gamma_alpha = h_alpha - (1/V) sum_j (h_alpha . x_j) b_j:
 // orthogonal to every linear velocity field, so the hourglass forces do no
 // work on a uniform strain rate or a rigid motion.
-inline void hourglass_shapes(const double* x, const double* y, const double* z, const double* bx, const double* by,
-                             const double* bz, double vol, double gamma[4][8]) {
-  const double inv = 1.0 / vol;
+template <class T>
+FRAG_LANES_INLINE void hourglass_shapes(const T* x, const T* y, const T* z, const T* bx, const T* by, const T* bz, T vol,
+                             T gamma[4][8]) {
+  const T inv = 1.0 / vol;
   for (int a = 0; a < 4; ++a) {
     const double* h = kHourglassBase[a];
-    double hx = 0, hy = 0, hz = 0;
+    T hx{}, hy{}, hz{};
     for (int k = 0; k < 8; ++k) {
       hx += h[k] * x[k];
       hy += h[k] * y[k];
@@ -96,16 +119,18 @@ inline constexpr double kCornerSign[8] = {1, -1, 1, -1, -1, 1, -1, 1};
 
 // The three edges at corner k (to its neighbours kCornerNb[k]) and their signed
 // triple product, positive for a valid element [m^3].
+template <class T = double>
 struct CornerEdges {
-  double a[3], b[3], c[3];
-  double det;
+  T a[3], b[3], c[3];
+  T det;
 };
-inline CornerEdges corner_edges(const double* x, const double* y, const double* z, int k) {
+template <class T>
+FRAG_LANES_INLINE CornerEdges<T> corner_edges(const T* x, const T* y, const T* z, int k) {
   const int ia = kCornerNb[k][0], ib = kCornerNb[k][1], ic = kCornerNb[k][2];
-  CornerEdges e{{x[ia] - x[k], y[ia] - y[k], z[ia] - z[k]},
-                {x[ib] - x[k], y[ib] - y[k], z[ib] - z[k]},
-                {x[ic] - x[k], y[ic] - y[k], z[ic] - z[k]},
-                0.0};
+  CornerEdges<T> e{{x[ia] - x[k], y[ia] - y[k], z[ia] - z[k]},
+                   {x[ib] - x[k], y[ib] - y[k], z[ib] - z[k]},
+                   {x[ic] - x[k], y[ic] - y[k], z[ic] - z[k]},
+                   T{}};
   e.det = kCornerSign[k] * (e.a[0] * (e.b[1] * e.c[2] - e.b[2] * e.c[1]) - e.a[1] * (e.b[0] * e.c[2] - e.b[2] * e.c[0]) +
                             e.a[2] * (e.b[0] * e.c[1] - e.b[1] * e.c[0]));
   return e;
@@ -113,11 +138,12 @@ inline CornerEdges corner_edges(const double* x, const double* y, const double* 
 
 // Smallest corner Jacobian (in units of volume: the triple product of the
 // three edges at the corner, positive for a valid element).
-inline double min_corner_jacobian(const double* x, const double* y, const double* z) {
-  double m = INFINITY;
+template <class T>
+FRAG_LANES_INLINE T min_corner_jacobian(const T* x, const T* y, const T* z) {
+  T m = lanes::splat<T>(INFINITY);
   for (int k = 0; k < 8; ++k) {
-    const double j = corner_edges(x, y, z, k).det;
-    m = j < m ? j : m;
+    const T j = corner_edges(x, y, z, k).det;
+    m = lanes::select_less(j, m);  // j < m ? j : m
   }
   return m;
 }
@@ -128,7 +154,7 @@ inline double min_corner_jacobian(const double* x, const double* y, const double
 inline double min_scaled_jacobian(const double* x, const double* y, const double* z) {
   double m = INFINITY;
   for (int k = 0; k < 8; ++k) {
-    const CornerEdges e = corner_edges(x, y, z, k);
+    const CornerEdges<double> e = corner_edges(x, y, z, k);
     auto n2 = [](const double* v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; };
     const double l = std::sqrt(n2(e.a) * n2(e.b) * n2(e.c));
     const double j = l > 0 ? e.det / l : -1.0;
@@ -157,16 +183,17 @@ inline constexpr int kFaces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 5, 4},
                                       {1, 2, 6, 5}, {2, 3, 7, 6}, {3, 0, 4, 7}};
 
 // Largest face area (half the cross product of the face diagonals).
-inline double max_face_area(const double* x, const double* y, const double* z) {
-  double m2 = 0;
+template <class T>
+FRAG_LANES_INLINE T max_face_area(const T* x, const T* y, const T* z) {
+  T m2{};
   for (const auto& f : kFaces) {
-    const double ax = x[f[2]] - x[f[0]], ay = y[f[2]] - y[f[0]], az = z[f[2]] - z[f[0]];
-    const double bx_ = x[f[3]] - x[f[1]], by_ = y[f[3]] - y[f[1]], bz_ = z[f[3]] - z[f[1]];
-    const double cx = ay * bz_ - az * by_, cy = az * bx_ - ax * bz_, cz = ax * by_ - ay * bx_;
-    const double a2 = cx * cx + cy * cy + cz * cz;
-    m2 = a2 > m2 ? a2 : m2;
+    const T ax = x[f[2]] - x[f[0]], ay = y[f[2]] - y[f[0]], az = z[f[2]] - z[f[0]];
+    const T bx_ = x[f[3]] - x[f[1]], by_ = y[f[3]] - y[f[1]], bz_ = z[f[3]] - z[f[1]];
+    const T cx = ay * bz_ - az * by_, cy = az * bx_ - ax * bz_, cz = ax * by_ - ay * bx_;
+    const T a2 = cx * cx + cy * cy + cz * cz;
+    m2 = lanes::select_greater(a2, m2);  // a2 > m2 ? a2 : m2
   }
-  return 0.5 * std::sqrt(m2);
+  return 0.5 * lanes::sqrt(m2);
 }
 
 }  // namespace frag::solver::hex8

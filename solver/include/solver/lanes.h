@@ -1,0 +1,96 @@
+#pragma once
+// Lanes: doubles that the element kernels process side by side, one element
+// per lane (GCC's vector extension): Lanes2 (SSE2, the baseline x86-64
+// target) and Lanes4 (AVX2, for the kernels compiled for it with
+// FRAG_TARGET_AVX2 and chosen at run time where the processor has it, see
+// simd_lanes()). Every operation is the IEEE operation of each lane, in the
+// order the source gives: a kernel written as a template on T gives for T =
+// Lanes2 or Lanes4, lane by lane, the results of T = double bit for bit
+// (neither target contracts a * b + c into a fused multiply-add: FMA is not
+// enabled).
+//
+// The helpers below are the operations that are not operators: for double
+// they are the expressions the scalar kernels always used. They, and the
+// kernels templated on T, are always inlined, so that a Lanes4 kernel is
+// compiled entirely for AVX2 inside its FRAG_TARGET_AVX2 caller.
+#include <cmath>
+#include <type_traits>
+
+#define FRAG_LANES_INLINE inline __attribute__((always_inline))
+// Lanes4 values passed to and returned from the always-inlined helpers never
+// cross a real call (no ABI is involved): GCC's note that the AVX vector ABI
+// differs without AVX is beside the point.
+#pragma GCC diagnostic ignored "-Wpsabi"
+#if defined(__x86_64__) || defined(__i386__)
+#define FRAG_TARGET_AVX2 __attribute__((target("avx2")))
+#define FRAG_HAVE_AVX2_KERNELS 1
+#else
+#define FRAG_TARGET_AVX2
+#define FRAG_HAVE_AVX2_KERNELS 0
+#endif
+
+namespace frag::solver {
+
+typedef double Lanes2 __attribute__((vector_size(2 * sizeof(double))));
+typedef double Lanes4 __attribute__((vector_size(4 * sizeof(double))));
+
+// The widest lanes this processor runs the element kernels on: 4 (AVX2) or 2.
+// FRAG_LANES=2 in the environment forces the 2-lane kernels (the results are
+// the same either way).
+int simd_lanes();
+
+namespace lanes {
+
+template <class T>
+inline constexpr int width = sizeof(T) / sizeof(double);
+
+template <class T>
+FRAG_LANES_INLINE T splat(double a) {
+  if constexpr (std::is_same_v<T, double>)
+    return a;
+  else
+    return T{} + a;
+}
+
+// a < b ? a : b and a > b ? a : b, lane by lane (NaN as the ternary does).
+template <class T>
+FRAG_LANES_INLINE T select_less(T a, T b) {
+  return a < b ? a : b;
+}
+template <class T>
+FRAG_LANES_INLINE T select_greater(T a, T b) {
+  return a > b ? a : b;
+}
+
+template <class T>
+FRAG_LANES_INLINE T sqrt(T a) {
+  if constexpr (std::is_same_v<T, double>) {
+    return std::sqrt(a);
+  } else {
+    T r = a;
+    for (int l = 0; l < width<T>; ++l) r[l] = std::sqrt(a[l]);
+    return r;
+  }
+}
+template <class T>
+FRAG_LANES_INLINE T cbrt(T a) {
+  if constexpr (std::is_same_v<T, double>) {
+    return std::cbrt(a);
+  } else {
+    T r = a;
+    for (int l = 0; l < width<T>; ++l) r[l] = std::cbrt(a[l]);
+    return r;
+  }
+}
+
+// Lane l of a (a itself for double).
+template <class T>
+FRAG_LANES_INLINE double lane(T a, int l) {
+  if constexpr (std::is_same_v<T, double>)
+    return a;
+  else
+    return a[l];
+}
+
+}  // namespace lanes
+}  // namespace frag::solver
