@@ -1,5 +1,7 @@
 // The phases of a solver cycle (see solver/phases.h for the order and the
 // time centring).
+// Lanes4 kernels are always inlined: no AVX vector crosses a call (lanes.h).
+#pragma GCC diagnostic ignored "-Wpsabi"
 #include "solver/phases.h"
 
 #include <omp.h>
@@ -778,8 +780,23 @@ FRAG_LANES_INLINE void hex8_kinematics(const T* x, const T* y, const T* z, const
   k.jmin = hex8::min_corner_jacobian(x, y, z);
 }
 
-// Stores element e's kinematics (lane l of k, or k itself for T = double) and checks it.
-template <class T>
+// Whether every lane passes store_kinematics's checks (x - x == 0: x finite),
+// so that the lanes can be stored without them.
+template <class V>
+FRAG_LANES_INLINE bool kinematics_valid(const Hex8Kinematics<V>& k) {
+  const V ws = k.w[0] + k.w[1] + k.w[2];
+  const auto m = (k.jmin > 0.0) & (k.vol > 0.0) & (k.vmid > 0.0) & ((k.d[0] - k.d[0]) == 0.0) &
+                 ((k.d[1] - k.d[1]) == 0.0) & ((k.d[2] - k.d[2]) == 0.0) & ((k.d[3] - k.d[3]) == 0.0) &
+                 ((k.d[4] - k.d[4]) == 0.0) & ((k.d[5] - k.d[5]) == 0.0) & ((ws - ws) == 0.0) &
+                 ((k.len - k.len) == 0.0);
+  bool ok = true;
+  for (int l = 0; l < lanes::width<V>; ++l) ok = ok && m[l] != 0;
+  return ok;
+}
+
+// Stores element e's kinematics (lane l of k, or k itself for T = double) and,
+// with `check`, checks it.
+template <class T, bool check = true>
 FRAG_LANES_INLINE void store_kinematics(const Hex8Kinematics<T>& k, int l, std::size_t e, Elements& el,
                                         ElementState& next, FirstFailure& ff) {
   double* d = &next.d[6 * e];
@@ -791,6 +808,7 @@ FRAG_LANES_INLINE void store_kinematics(const Hex8Kinematics<T>& k, int l, std::
   const double vol = lanes::lane(k.vol, l);
   next.vol[e] = vol;
   next.len[e] = lanes::lane(k.len, l);
+  if (!check) return;
   if (!(lanes::lane(k.jmin, l) > 0) || !(vol > 0) || !(lanes::lane(k.vmid, l) > 0))
     ff.add(static_cast<I64>(e), Failure::jacobian);
   else if (!finite6(d) || !std::isfinite(w[0] + w[1] + w[2]) || !std::isfinite(next.len[e]))
@@ -831,7 +849,10 @@ FRAG_LANES_INLINE void hex8_kinematics_groups(const KinematicsArgs& a, I64 g0, I
     gather_lanes(nodes.v, el.conn.data(), e0, vx, vy, vz);
     Hex8Kinematics<V> k;
     hex8_kinematics(x, y, z, vx, vy, vz, a.dt, k);
-    for (int l = 0; l < W; ++l) store_kinematics(k, l, e0 + l, el, a.next, ff);
+    if (kinematics_valid(k))
+      for (int l = 0; l < W; ++l) store_kinematics<V, false>(k, l, e0 + l, el, a.next, ff);
+    else
+      for (int l = 0; l < W; ++l) store_kinematics(k, l, e0 + l, el, a.next, ff);
   }
 }
 void hex8_kinematics_groups2(const KinematicsArgs& a, I64 g0, I64 g1, FirstFailure& ff) {
@@ -873,6 +894,66 @@ FailureInfo update_kinematics(const Nodes& nodes, Elements& el, ElementState& ne
 }
 
 // ---------------------------------------------------------------------------
+namespace {
+
+// The elastic trials (strength.h deviatoric_trial: Jaumann rotation and
+// trial stress) of the points list[j0 .. j1) into s_tr and s_rot (6 values
+// per point, from j0), lanes::width<V> points at a time, one per lane, the
+// last ones one at a time.
+struct TrialArgs {
+  const std::int32_t* list;
+  const Elements& el;
+  const ElementState& cur;
+  const ElementState& next;
+  double G, dt;
+};
+template <class V>
+FRAG_LANES_INLINE void deviatoric_trials(const TrialArgs& a, I64 j0, I64 j1, double* s_tr, double* s_rot) {
+  constexpr int W = lanes::width<V>;
+  I64 j = j0;
+  for (; j + W <= j1; j += W) {
+    const double *pd[W], *pw[W], *ps[W];
+    for (int l = 0; l < W; ++l) {
+      const std::size_t e = static_cast<std::size_t>(a.list[j + l]);
+      pd[l] = &a.next.d[6 * e];
+      pw[l] = &a.el.w[3 * e];
+      ps[l] = &a.cur.s[6 * e];
+    }
+    V d[6], w[3], st[6], sr[6];
+    for (int k = 0; k < 6; ++k) {
+      d[k] = make_lanes<V>(pd, static_cast<std::size_t>(k));
+      st[k] = make_lanes<V>(ps, static_cast<std::size_t>(k));
+    }
+    for (int k = 0; k < 3; ++k) w[k] = make_lanes<V>(pw, static_cast<std::size_t>(k));
+    frag::mat::deviatoric_trial(a.G, a.dt, d, w, st, sr);
+    for (int l = 0; l < W; ++l)
+      for (int k = 0; k < 6; ++k) {
+        s_tr[6 * (j - j0 + l) + k] = st[k][l];
+        s_rot[6 * (j - j0 + l) + k] = sr[k][l];
+      }
+  }
+  for (; j < j1; ++j) {
+    const std::size_t e = static_cast<std::size_t>(a.list[j]);
+    double* st = &s_tr[6 * (j - j0)];
+    for (int k = 0; k < 6; ++k) st[k] = a.cur.s[6 * e + k];
+    frag::mat::deviatoric_trial(a.G, a.dt, &a.next.d[6 * e], &a.el.w[3 * e], st, &s_rot[6 * (j - j0)]);
+  }
+}
+void deviatoric_trials2(const TrialArgs& a, I64 j0, I64 j1, double* s_tr, double* s_rot) {
+  deviatoric_trials<Lanes2>(a, j0, j1, s_tr, s_rot);
+}
+#if FRAG_HAVE_AVX2_KERNELS
+FRAG_TARGET_AVX2 void deviatoric_trials4(const TrialArgs& a, I64 j0, I64 j1, double* s_tr, double* s_rot) {
+  deviatoric_trials<Lanes4>(a, j0, j1, s_tr, s_rot);
+}
+#endif
+
+// Points of a material group per chunk of the material loop (its trials are
+// computed first, over the chunk).
+constexpr I64 kTrialChunk = 128;
+
+}  // namespace
+
 FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>& models,
                              const MaterialGroups& groups, Elements& el, const ElementState& cur,
                              ElementState& next, double t_new, double dt) {
@@ -886,11 +967,28 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
     const double G = strength ? mm.strength.shear_modulus : 0.0;
     const frag::mat::ViscosityParams vp{prm.q_linear, prm.q_quadratic};
     const bool damage_on = prm.fracture.enabled && mm.damage.enabled && strength;
+    // The elastic trials of the strength materials, a chunk at a time, one
+    // point per SIMD lane (exactly update_deviatoric_point's first steps).
+    const bool trials = strength && G > 0.0 && dt > 0.0;
+    const TrialArgs targs{list.data(), el, cur, next, G, dt};
+    const I64 nchunks = (n + kTrialChunk - 1) / kTrialChunk;
+    const int W = simd_lanes();
 #pragma omp parallel if (n > kParallelMin)
     {
       FirstFailure ff;
+      double s_tr[6 * kTrialChunk], s_rot[6 * kTrialChunk];
 #pragma omp for schedule(static)
-      for (I64 j = 0; j < n; ++j) {
+      for (I64 ch = 0; ch < nchunks; ++ch) {
+      const I64 j0 = ch * kTrialChunk, j1 = std::min(n, j0 + kTrialChunk);
+      if (trials) {
+#if FRAG_HAVE_AVX2_KERNELS
+        if (W == 4)
+          deviatoric_trials4(targs, j0, j1, s_tr, s_rot);
+        else
+#endif
+          deviatoric_trials2(targs, j0, j1, s_tr, s_rot);
+      }
+      for (I64 j = j0; j < j1; ++j) {
         const std::size_t e = static_cast<std::size_t>(list[static_cast<std::size_t>(j)]);
         if (el.status[e]) {  // converted: frozen at its conversion state
           el.release[e] = 0;
@@ -922,7 +1020,13 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
         const double* so = &cur.s[6 * e];
         double eps_p = cur.hist.eps_p[e], rate = 0, temp = cur.hist.temperature[e];
         double dev_work = 0;  // per unit volume [J/m^3]
-        if (strength) {
+        if (trials) {
+          const double* st = &s_tr[6 * (j - j0)];
+          for (int k = 0; k < 6; ++k) s[k] = st[k];
+          dev_work = frag::mat::deviatoric_return_point(mm.strength, dt, d, rho, &s_rot[6 * (j - j0)], s, eps_p,
+                                                        rate, temp)
+                         .dev_work;
+        } else if (strength) {
           for (int k = 0; k < 6; ++k) s[k] = so[k];
           dev_work = frag::mat::update_deviatoric_point(mm.strength, dt, d, &el.w[3 * e], rho, s, eps_p, rate,
                                                         temp)
@@ -960,6 +1064,7 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
         if (!std::isfinite(es.p) || !std::isfinite(en) || !std::isfinite(q) || !std::isfinite(next.c[e]) ||
             !finite6(s) || !std::isfinite(eps_p) || !std::isfinite(rate) || !std::isfinite(temp))
           ff.add(static_cast<I64>(e), Failure::non_finite);
+      }
       }
 #pragma omp critical(solver_materials_failure)
       first.add(ff.element, ff.reason);

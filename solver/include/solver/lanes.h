@@ -12,15 +12,14 @@
 // The helpers below are the operations that are not operators: for double
 // they are the expressions the scalar kernels always used. They, and the
 // kernels templated on T, are always inlined, so that a Lanes4 kernel is
-// compiled entirely for AVX2 inside its FRAG_TARGET_AVX2 caller.
+// compiled entirely for AVX2 inside its FRAG_TARGET_AVX2 caller. (Lanes4
+// values passed to and returned from them never cross a real call, so GCC's
+// -Wpsabi note that the AVX vector ABI differs without AVX is beside the
+// point: a file that uses Lanes4 turns it off before its includes.)
 #include <cmath>
 #include <type_traits>
 
 #define FRAG_LANES_INLINE inline __attribute__((always_inline))
-// Lanes4 values passed to and returned from the always-inlined helpers never
-// cross a real call (no ABI is involved): GCC's note that the AVX vector ABI
-// differs without AVX is beside the point.
-#pragma GCC diagnostic ignored "-Wpsabi"
 #if defined(__x86_64__) || defined(__i386__)
 #define FRAG_TARGET_AVX2 __attribute__((target("avx2")))
 #define FRAG_HAVE_AVX2_KERNELS 1

@@ -62,6 +62,15 @@ void jc_flow_stress(const StrengthParams& p, std::span<const double> eps_p, std:
 ReturnResult jc_radial_return(const StrengthParams& p, double q_tr, double eps_p, double T, double dt,
                               double rate_guess) {
   ReturnResult r;
+  // A point that has not yet flowed nor been heated (eps_p <= 0, T <= T_room,
+  // most of a casing before the shock reaches it) has theta = 1 and e0^n = 0
+  // below: sigma_0 = A exactly, checked without the homologous temperature's
+  // division (the same result as the general path, bit for bit).
+  if (p.rate_floor && eps_p <= 0.0 && T <= p.room_temperature && q_tr <= p.A &&
+      p.melt_temperature > p.room_temperature) {
+    r.sigma_y = q_tr;
+    return r;
+  }
   const double G3 = 3.0 * p.shear_modulus;
   // Thermal bracket, fixed over the step (temperature explicit). Powers are
   // taken as exp(n log x) (cheaper than std::pow, same accuracy to ~1e-15).
@@ -225,14 +234,16 @@ PointStepResult update_deviatoric_point(const StrengthParams& p, double dt, cons
     return out;
   }
   if (!(dt > 0.0)) return out;  // an empty step changes nothing
-  // 1. Jaumann rotation of the deviatoric stress.
-  jaumann_rotate6(s, w, dt);
+  // 1.-2. Jaumann rotation of the deviatoric stress and the elastic trial.
   double s_rot[6];
-  for (int k = 0; k < 6; ++k) s_rot[k] = s[k];
-  // 2. Elastic trial.
-  double dd[6];
-  deviator6(d, dd);
-  for (int k = 0; k < 6; ++k) s[k] += 2.0 * G * dt * dd[k];
+  deviatoric_trial(G, dt, d, w, s, s_rot);
+  return deviatoric_return_point(p, dt, d, rho, s_rot, s, eps_p, eps_p_rate, temperature);
+}
+
+PointStepResult deviatoric_return_point(const StrengthParams& p, double dt, const double* d, double rho,
+                                        const double* s_rot, double* s, double& eps_p, double& eps_p_rate,
+                                        double& temperature) {
+  PointStepResult out;
   // 3.-4. Yield check and radial return.
   const double rate_prev = eps_p_rate;
   eps_p_rate = 0.0;

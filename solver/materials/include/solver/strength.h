@@ -147,6 +147,27 @@ PointStepResult update_deviatoric_point(const StrengthParams& p, double dt, cons
                                         double rho, double* s, double& eps_p, double& eps_p_rate,
                                         double& temperature);
 
+// update_deviatoric_point in two parts, for a caller that runs the first over
+// several points at once (the solver: one point per SIMD lane) and the second
+// point by point; for G > 0 and dt > 0, update_deviatoric_point is exactly
+// deviatoric_trial followed by deviatoric_return_point.
+// Steps 1-2: s <- the rotated stress plus 2 G dev(D) dt (the trial), s_rot <-
+// the rotated stress. T: double, or a GCC vector of doubles (one point per
+// lane, the same operations on each).
+template <class T>
+inline __attribute__((always_inline)) void deviatoric_trial(double G, double dt, const T* d, const T* w, T* s,
+                                                            T* s_rot) {
+  jaumann_rotate6(s, w, dt);
+  for (int k = 0; k < 6; ++k) s_rot[k] = s[k];
+  T dd[6];
+  deviator6(d, dd);
+  for (int k = 0; k < 6; ++k) s[k] += 2.0 * G * dt * dd[k];
+}
+// Steps 3-5 from the trial s and the rotated s_rot.
+PointStepResult deviatoric_return_point(const StrengthParams& p, double dt, const double* d, double rho,
+                                        const double* s_rot, double* s, double& eps_p, double& eps_p_rate,
+                                        double& temperature);
+
 // A batch of n points of one material: d (6n), w (3n), rho (n), s (6n, in/out),
 // history (n), dev_work (n, out), plastic_work (n, out; may be empty).
 void update_deviatoric_stress(const StrengthParams& p, double dt, std::span<const double> d,

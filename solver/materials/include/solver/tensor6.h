@@ -8,11 +8,15 @@
 //                            w[0]=W_xy w[1]=W_yz w[2]=W_zx   (W_yx = -W_xy, ...)
 // A batch of n points is a span of 6n (or 3n) doubles, point i at offset 6i (3i).
 #include <cmath>
+#include <type_traits>
 
 namespace frag::mat {
 
 // Trace a_kk.
-inline double trace6(const double* a) { return a[0] + a[1] + a[2]; }
+template <class T>
+inline __attribute__((always_inline)) T trace6(const T* a) {
+  return a[0] + a[1] + a[2];
+}
 
 // Double contraction a:b of two symmetric tensors.
 inline double ddot6(const double* a, const double* b) {
@@ -23,8 +27,9 @@ inline double ddot6(const double* a, const double* b) {
 inline double von_mises6(const double* s) { return std::sqrt(1.5 * ddot6(s, s)); }
 
 // Deviatoric part of a symmetric tensor: out = a - (tr a / 3) I (out may alias a).
-inline void deviator6(const double* a, double* out) {
-  const double m = trace6(a) / 3.0;
+template <class T>
+inline __attribute__((always_inline)) void deviator6(const T* a, T* out) {
+  const T m = trace6(a) / 3.0;
   out[0] = a[0] - m;
   out[1] = a[1] - m;
   out[2] = a[2] - m;
@@ -40,19 +45,21 @@ inline double det6(const double* a) {
 }
 
 // a <- Q a Q^T for a symmetric tensor a (6 entries, the order above) and any
-// 3x3 matrix Q (a rotation, a reflection).
-inline void transform6(const double (&Q)[3][3], double* a) {
-  const double S[3][3] = {{a[0], a[3], a[5]}, {a[3], a[1], a[4]}, {a[5], a[4], a[2]}};
-  double QS[3][3];
+// 3x3 matrix Q (a rotation, a reflection). T: double, or a GCC vector of
+// doubles (one point per lane, the same operations on each: the solver's
+// element kernels).
+template <class T>
+inline __attribute__((always_inline)) void transform6(const T (&Q)[3][3], T* a) {
+  const T S[3][3] = {{a[0], a[3], a[5]}, {a[3], a[1], a[4]}, {a[5], a[4], a[2]}};
+  T QS[3][3];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) QS[i][j] = Q[i][0] * S[0][j] + Q[i][1] * S[1][j] + Q[i][2] * S[2][j];
-  auto r = [&](int i, int j) { return QS[i][0] * Q[j][0] + QS[i][1] * Q[j][1] + QS[i][2] * Q[j][2]; };
-  a[0] = r(0, 0);
-  a[1] = r(1, 1);
-  a[2] = r(2, 2);
-  a[3] = r(0, 1);
-  a[4] = r(1, 2);
-  a[5] = r(2, 0);
+  // (QS Q^T)_ij for the six entries, in the order of a.
+  constexpr int ii[6] = {0, 1, 2, 0, 1, 2}, jj[6] = {0, 1, 2, 1, 2, 0};
+  for (int k = 0; k < 6; ++k) {
+    const int i = ii[k], j = jj[k];
+    a[k] = QS[i][0] * Q[j][0] + QS[i][1] * Q[j][1] + QS[i][2] * Q[j][2];
+  }
 }
 
 // Rotates a symmetric tensor by the increment of the Jaumann rate over a step:
@@ -62,22 +69,34 @@ inline void transform6(const double (&Q)[3][3], double* a) {
 // are kept to round-off; to first order Q a Q^T = a + dt (W a - a W), the
 // rotation part of the Jaumann rate da/dt = C:D + W a - a W. Q rotates by the
 // angle 2 atan(|w| dt / 2) (second-order accurate in dt).
-inline void jaumann_rotate6(double* a, const double* w, double dt) {
+// T as transform6: lanes whose a2 is 0 keep a as it is, as the early
+// return does for one point.
+template <class T>
+inline __attribute__((always_inline)) void jaumann_rotate6(T* a, const T* w, double dt) {
   // Axial vector of A = dt/2 W, with A x = omega x x: W_xy = -omega_z,
   // W_yz = -omega_x, W_zx = -omega_y.
   const double h = 0.5 * dt;
-  const double ox = -h * w[1], oy = -h * w[2], oz = -h * w[0];
-  const double a2 = ox * ox + oy * oy + oz * oz;
-  if (a2 == 0.0) return;
+  const T ox = -h * w[1], oy = -h * w[2], oz = -h * w[0];
+  const T a2 = ox * ox + oy * oy + oz * oz;
+  if constexpr (std::is_same_v<T, double>) {
+    if (a2 == 0.0) return;
+  }
   // A (skew) and A^2 = omega omega^T - |omega|^2 I.
-  const double A[3][3] = {{0.0, -oz, oy}, {oz, 0.0, -ox}, {-oy, ox, 0.0}};
-  const double o[3] = {ox, oy, oz};
-  const double f = 2.0 / (1.0 + a2);
-  double Q[3][3];
+  const T zero{};
+  const T A[3][3] = {{zero, -oz, oy}, {oz, zero, -ox}, {-oy, ox, zero}};
+  const T o[3] = {ox, oy, oz};
+  const T f = 2.0 / (1.0 + a2);
+  T Q[3][3];
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
-      Q[i][j] = (i == j ? 1.0 : 0.0) + f * (A[i][j] + o[i] * o[j] - (i == j ? a2 : 0.0));
-  transform6(Q, a);
+      Q[i][j] = (i == j ? 1.0 : 0.0) + f * (A[i][j] + o[i] * o[j] - (i == j ? a2 : zero));
+  if constexpr (std::is_same_v<T, double>) {
+    transform6(Q, a);
+  } else {
+    T b[6] = {a[0], a[1], a[2], a[3], a[4], a[5]};
+    transform6(Q, b);
+    for (int k = 0; k < 6; ++k) a[k] = a2 == 0.0 ? a[k] : b[k];
+  }
 }
 
 }  // namespace frag::mat
