@@ -4,11 +4,25 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/materials/CMakeLists.txt)
   add_subdirectory(materials)
 endif()
 
-# solver_lib: the cycle's phases, the driver, set-up from a scene, run output.
+# solver_core: the cycle's phases (phases.h, crack_phase.h, particle_phase.h,
+# conversion_phase.h) over the state's arrays. No I/O: it links common_core,
+# not HDF5, as do solver_materials, solver_fracture and solver_sph.
+set(SOLVER_CORE_SOURCES
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/phases.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/crack_phase.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/particle_phase.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/conversion_phase.cpp)
+add_library(solver_core STATIC ${SOLVER_CORE_SOURCES})
+target_include_directories(solver_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(solver_core PUBLIC solver_materials solver_fracture solver_sph common_core OpenMP::OpenMP_CXX)
+
+# solver_lib: the simulation (set-up, cycle, retry, checkpoints), the field
+# table, the driver (scene set-up, run output): the rest of src/.
 file(GLOB SOLVER_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+list(REMOVE_ITEM SOLVER_LIB_SOURCES ${SOLVER_CORE_SOURCES})
 add_library(solver_lib STATIC ${SOLVER_LIB_SOURCES})
 target_include_directories(solver_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(solver_lib PUBLIC solver_materials solver_fracture solver_sph common OpenMP::OpenMP_CXX)
+target_link_libraries(solver_lib PUBLIC solver_core common OpenMP::OpenMP_CXX)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(solver main.cpp)

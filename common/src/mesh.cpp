@@ -9,17 +9,6 @@
 
 namespace frag {
 
-const char* to_string(ElementType t) { return t == ElementType::hex8 ? "hex8" : "quad4"; }
-const char* to_string(MeshDomain d) {
-  switch (d) {
-    case MeshDomain::full3d: return "full3d";
-    case MeshDomain::sector3d: return "sector3d";
-    case MeshDomain::axisymmetric: return "axisymmetric";
-    case MeshDomain::plane_strain: return "plane_strain";
-  }
-  return "?";
-}
-
 const NodeSet* Mesh::find_nodeset(const std::string& name) const {
   for (auto& s : nodesets)
     if (s.name == name) return &s;

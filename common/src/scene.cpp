@@ -19,26 +19,7 @@
 
 namespace frag {
 
-namespace detail {
-
-std::string toml_error_text(const toml::parse_error& e) {
-  std::ostringstream s;
-  s << "line " << e.source().begin.line << ", column " << e.source().begin.column << ": " << e.description();
-  return s.str();
-}
-
-double toml_number(const toml::node& v, units::Dim d, const std::string& where, bool allow_units) {
-  if (auto x = v.value_exact<double>()) return *x;
-  if (auto i = v.value_exact<int64_t>()) return static_cast<double>(*i);
-  if (allow_units) {
-    if (auto s = v.value_exact<std::string>()) return units::parse_quantity(*s, d, where);
-    throw input_error(where + ": expected a number (" + units::si_unit(d) + ") or a string with a unit, e.g. \"1 " +
-                      units::si_unit(d) + "\"");
-  }
-  throw input_error(where + ": expected a number");
-}
-
-}  // namespace detail
+// detail::toml_error_text, toml_number: toml_util.cpp (common_core).
 
 namespace {
 
@@ -169,9 +150,9 @@ std::array<double, 3> to3(const std::vector<double>& v) { return {v[0], v[1], v[
 // domain is an input error naming the file and the key: a third component in
 // 2D; a direction (a dimensionless vector: a normal) with no component in the
 // model's plane; in axisymmetry a point (a length vector) at r < 0.
-void resolve_vectors(Section& s, DomainKind domain, const std::string& domain_name, const SectionSpec& spec) {
-  const bool two_d = domain == DomainKind::axisymmetric || domain == DomainKind::plane_strain;
-  const std::string coords = domain == DomainKind::axisymmetric ? "(r, z)" : "(x, y)";
+void resolve_vectors(Section& s, MeshDomain domain, const std::string& domain_name, const SectionSpec& spec) {
+  const bool two_d = domain == MeshDomain::axisymmetric || domain == MeshDomain::plane_strain;
+  const std::string coords = domain == MeshDomain::axisymmetric ? "(r, z)" : "(x, y)";
   for (const auto& ks : spec.keys) {
     if (ks.kind != KeyKind::vector3) continue;
     auto it = s.values.find(ks.key);
@@ -190,7 +171,7 @@ void resolve_vectors(Section& s, DomainKind domain, const std::string& domain_na
     v.resize(3, 0.0);
     if (ks.dim == units::Dim::none && v[0] == 0.0 && v[1] == 0.0)
       throw input_error(w + ": no component in the model's plane " + coords + ":" + in2d);
-    if (ks.dim == units::Dim::length && domain == DomainKind::axisymmetric && v[0] < 0)
+    if (ks.dim == units::Dim::length && domain == MeshDomain::axisymmetric && v[0] < 0)
       throw input_error(w + ": r = " + fmt(v[0]) + " m is below 0, outside the r-z half-plane:" + in2d);
     it->second.text = "[" + fmt(v[0]) + ", " + fmt(v[1]) + ", " + fmt(v[2]) + "]";
   }
@@ -430,12 +411,12 @@ Scene Scene::parse(const std::string& text, const std::string& source) {
   // Domain.
   const Section& d = sc.section("domain");
   const std::string& kind = d.string("kind");
-  sc.domain_ = kind == "full3d" ? DomainKind::full3d
-               : kind == "sector" ? DomainKind::sector3d
-               : kind == "axisymmetric" ? DomainKind::axisymmetric
-                                        : DomainKind::plane_strain;
+  sc.domain_ = kind == "full3d" ? MeshDomain::full3d
+               : kind == "sector" ? MeshDomain::sector3d
+               : kind == "axisymmetric" ? MeshDomain::axisymmetric
+                                        : MeshDomain::plane_strain;
   sc.sector_angle_ = 2 * units::pi;
-  if (sc.domain_ == DomainKind::sector3d || sc.domain_ == DomainKind::plane_strain) {
+  if (sc.domain_ == MeshDomain::sector3d || sc.domain_ == MeshDomain::plane_strain) {
     double a = d.number("sector_angle");
     double k = 2 * units::pi / a;
     if (!(a > 0) || std::fabs(k - std::round(k)) > 1e-6)
@@ -443,7 +424,7 @@ Scene Scene::parse(const std::string& text, const std::string& source) {
                         " deg is not 360/k degrees for an integer k");
     sc.sector_angle_ = 2 * units::pi / std::round(k);
   }
-  if (sc.domain_ == DomainKind::plane_strain) {
+  if (sc.domain_ == MeshDomain::plane_strain) {
     if (!d.has("section_z")) throw input_error(d.where() + ": plane_strain needs 'section_z'");
     sc.section_z_ = d.number("section_z");
   }
@@ -556,8 +537,8 @@ Scene Scene::parse(const std::string& text, const std::string& source) {
       if (p.name == sc.explosive_part_) c = &p;
     // Default: on the axis at the charge's z_min face, in the domain's coordinates
     // (2D: (r, z) = (0, z_min) in axisymmetry, (x, y) = (0, 0) in the section).
-    const std::array<double, 3> on_axis = sc.domain_ == DomainKind::axisymmetric ? std::array<double, 3>{0, c->z_min, 0}
-                                          : sc.domain_ == DomainKind::plane_strain ? std::array<double, 3>{0, 0, 0}
+    const std::array<double, 3> on_axis = sc.domain_ == MeshDomain::axisymmetric ? std::array<double, 3>{0, c->z_min, 0}
+                                          : sc.domain_ == MeshDomain::plane_strain ? std::array<double, 3>{0, 0, 0}
                                                                                    : std::array<double, 3>{0, 0, c->z_min};
     sc.initiation_point_ = ex.has("initiation_point") ? ex.vector3("initiation_point") : on_axis;
   }

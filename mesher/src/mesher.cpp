@@ -298,7 +298,7 @@ Plan plan(const Scene& sc, const Options& o) {
   p.core_radial = L.has_core ? L.n_r : 0;
   p.elements_around = 2 * L.sub_sectors * L.n_c;
   const std::size_t nb = L.radii.size() - 1, ns = L.zs.size() - 1;
-  if (sc.domain() == DomainKind::axisymmetric) {
+  if (sc.domain() == MeshDomain::axisymmetric) {
     for (std::size_t b = 0; b < nb; ++b) {
       int nr = (b == 0 && L.has_core) ? L.n_core_axi : L.band_div[b];
       for (std::size_t s = 0; s < ns; ++s) {
@@ -310,7 +310,7 @@ Plan plan(const Scene& sc, const Options& o) {
   } else {
     for (std::size_t b = 0; b < nb; ++b) {
       std::size_t q = quads_in_band(L, b);
-      if (sc.domain() == DomainKind::plane_strain) {
+      if (sc.domain() == MeshDomain::plane_strain) {
         p.elements += q;
         bool kept = false;
         for (std::size_t s = 0; s < ns; ++s)
@@ -344,7 +344,7 @@ Mesh build_mesh(const Scene& sc, const Options& o, Plan* plan_out) {
                       fmt(P.memory_estimate / 1e9) + " GB, over the limit max_memory = " + fmt(o.max_memory / 1e9) +
                       " GB; coarsen 'size' or raise 'max_memory'");
   Layout L = make_layout(sc, o);
-  const bool is2d = sc.domain() == DomainKind::axisymmetric || sc.domain() == DomainKind::plane_strain;
+  const bool is2d = is_2d(sc.domain());
   const bool full = std::fabs(sc.sector_angle() - 2 * kPi) < 1e-12;
   const std::size_t nb = L.radii.size() - 1, ns = L.zs.size() - 1;
 
@@ -352,7 +352,7 @@ Mesh build_mesh(const Scene& sc, const Options& o, Plan* plan_out) {
   Builder B;
   // Each kept block: its gmsh entity (dim, tag) and its part.
   std::vector<std::tuple<int, int, int>> blocks;
-  if (sc.domain() == DomainKind::axisymmetric) {
+  if (sc.domain() == MeshDomain::axisymmetric) {
     // r-z rectangles on a grid of points (r_i, z_j); x = r, y = z.
     std::vector<std::vector<int>> pt(nb + 1, std::vector<int>(ns + 1));
     for (std::size_t i = 0; i <= nb; ++i)
@@ -368,7 +368,7 @@ Mesh build_mesh(const Scene& sc, const Options& o, Plan* plan_out) {
     }
     geo::synchronize();
     gmsh::model::mesh::generate(2);
-  } else if (sc.domain() == DomainKind::plane_strain) {
+  } else if (sc.domain() == MeshDomain::plane_strain) {
     Section2D xs = build_cross_section(B, L, 0.0, std::fabs(sc.sector_angle() - 2 * kPi) < 1e-12);
     for (std::size_t i = 0; i < xs.surfaces.size(); ++i) {
       int owner = -1;
@@ -413,11 +413,8 @@ Mesh build_mesh(const Scene& sc, const Options& o, Plan* plan_out) {
   nt.load();
   Mesh m;
   m.type = is2d ? ElementType::quad4 : ElementType::hex8;
-  m.domain = sc.domain() == DomainKind::full3d       ? MeshDomain::full3d
-             : sc.domain() == DomainKind::sector3d   ? MeshDomain::sector3d
-             : sc.domain() == DomainKind::axisymmetric ? MeshDomain::axisymmetric
-                                                     : MeshDomain::plane_strain;
-  m.sector_angle = sc.domain() == DomainKind::axisymmetric ? 2 * kPi : sc.sector_angle();
+  m.domain = sc.domain();
+  m.sector_angle = sc.domain() == MeshDomain::axisymmetric ? 2 * kPi : sc.sector_angle();
   const int npe = m.npe();
   const int gmsh_type = is2d ? 3 : 5;  // 4-node quadrangle, 8-node hexahedron
   std::vector<std::size_t> tags_conn;

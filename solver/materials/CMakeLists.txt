@@ -5,8 +5,8 @@
 file(GLOB SOLVER_MATERIALS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(solver_materials STATIC ${SOLVER_MATERIALS_SOURCES})
 target_include_directories(solver_materials PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(solver_materials PUBLIC common)
+target_link_libraries(solver_materials PUBLIC common_core OpenMP::OpenMP_CXX)
 
 # Benchmark of the kernels per point (prints figures; not a test).
 add_executable(bench_solver_materials bench/bench_solver_materials.cpp)
-target_link_libraries(bench_solver_materials PRIVATE solver_materials)
+target_link_libraries(bench_solver_materials PRIVATE solver_materials common)

@@ -156,15 +156,15 @@ RunPieces from_debris(const std::string& path, const Scene& scene, bool full, co
 
 MirrorGeometry mirror_geometry(const std::vector<PlaneInfo>& planes, const Scene& scene, const std::string& file) {
   MirrorGeometry g;
-  const DomainKind dom = scene.domain();
-  if (dom == DomainKind::sector3d) g.k = sectors_in_cylinder(scene.sector_angle());
+  const MeshDomain dom = scene.domain();
+  if (dom == MeshDomain::sector3d) g.k = sectors_in_cylinder(scene.sector_angle());
   for (std::size_t i = 0; i < planes.size() && i < 32; ++i) {
     const double* n = planes[i].normal;
     const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     if (!(len > 0)) throw input_error("file '" + file + "', symmetry plane '" + planes[i].name + "': zero normal");
     const double nz = std::abs(n[2]) / len;
     if (nz < 1e-6) {
-      if (dom != DomainKind::sector3d)
+      if (dom != MeshDomain::sector3d)
         throw input_error("file '" + file + "', symmetry plane '" + planes[i].name +
                           "' contains the axis, but the scene's domain is not a 3D sector");
       g.sector_planes |= 1u << i;
@@ -238,9 +238,9 @@ RunPieces load_run(const std::string& path, const Scene& scene, bool full_cylind
   else
     throw input_error("file '" + path + "': schema '" + schema + "'; expected " + fragments_schema + " or " +
                       debris_schema);
-  if (scene.domain() == DomainKind::plane_strain)
+  if (scene.domain() == MeshDomain::plane_strain)
     r.domain_note = "plane strain: masses are per metre of length, not a cylinder's fragments";
-  else if (scene.domain() == DomainKind::axisymmetric)
+  else if (scene.domain() == MeshDomain::axisymmetric)
     r.domain_note = "axisymmetric: every piece is a ring about the axis";
   return r;
 }

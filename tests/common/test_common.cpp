@@ -240,7 +240,7 @@ TEST(Scene, ParsesUnitsDefaultsAndOverrides) {
   EXPECT_EQ(s.section("mesh").integer("wall_elements"), 10);  // default
   EXPECT_EQ(s.materials().get("armco_iron").jc_A, 200e6);
   EXPECT_NE(s.materials().get("armco_iron").sources.at("jc_A").find("scene override"), std::string::npos);
-  EXPECT_EQ(s.domain(), DomainKind::full3d);
+  EXPECT_EQ(s.domain(), MeshDomain::full3d);
   EXPECT_TRUE(s.parts()[0].debris);
 }
 

@@ -15,16 +15,12 @@
 #include <vector>
 
 #include "frag/h5.h"
+#include "frag/vocabulary.h"
 
 namespace frag {
 
-enum class ElementType { hex8, quad4 };
-// The model the mesh is for (as the scene's [domain] says).
-enum class MeshDomain { full3d, sector3d, axisymmetric, plane_strain };
-
-const char* to_string(ElementType t);
-const char* to_string(MeshDomain d);
-inline int nodes_per_element(ElementType t) { return t == ElementType::hex8 ? 8 : 4; }
+// ElementType, MeshDomain (the model the mesh is for, as the scene's [domain] says),
+// nodes_per_element: frag/vocabulary.h.
 
 struct NodeSet {
   std::string name;                 // "symmetry_0", "outer_surface", "probe_<name>", "axis"

@@ -31,6 +31,7 @@
 
 #include "frag/h5.h"
 #include "frag/mesh.h"
+#include "frag/vocabulary.h"
 
 namespace frag {
 
@@ -39,12 +40,7 @@ struct RunRecord;
 inline constexpr const char* run_schema = "frag.run";
 inline constexpr int run_schema_version = 1;
 
-// Conversion criterion that turned an element into a particle (elements/criterion, particles/criterion).
-enum class Criterion : std::uint8_t {
-  none = 0, damage = 1, volume_ratio = 2, aspect_ratio = 3, skew = 4, time_step = 5, failure_pressure = 6
-};
-// Element status (elements/status).
-enum class ElementStatus : std::uint8_t { active = 0, converted = 1 };
+// Criterion, ElementStatus (the codes of elements/criterion, elements/status): frag/vocabulary.h.
 
 // SPH particles made from converted elements, one entry per particle.
 struct Particles {

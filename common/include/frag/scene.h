@@ -22,6 +22,7 @@
 #include "frag/materials.h"
 #include "frag/range.h"
 #include "frag/units.h"
+#include "frag/vocabulary.h"
 
 namespace frag {
 
@@ -109,9 +110,6 @@ class Section {
   std::string where_;
 };
 
-// Which domain is modelled.
-enum class DomainKind { full3d, sector3d, axisymmetric, plane_strain };
-
 // A cylinder part: hollow (inner_radius > 0) or solid (inner_radius == 0), coaxial with z.
 struct Part {
   std::string name;
@@ -150,7 +148,7 @@ class Scene {
   const std::vector<Part>& parts() const { return parts_; }
   const std::vector<Probe>& probes() const { return probes_; }
   const std::vector<Boundary>& boundaries() const { return boundaries_; }
-  DomainKind domain() const { return domain_; }
+  MeshDomain domain() const { return domain_; }  // which domain is modelled (frag/vocabulary.h)
   double sector_angle() const { return sector_angle_; }  // rad; 2 pi for full 3D
   double section_z() const { return section_z_; }        // m, plane strain only
   const std::string& explosive_part() const { return explosive_part_; }  // "" if none
@@ -167,7 +165,7 @@ class Scene {
   std::vector<Part> parts_;
   std::vector<Probe> probes_;
   std::vector<Boundary> boundaries_;
-  DomainKind domain_ = DomainKind::full3d;
+  MeshDomain domain_ = MeshDomain::full3d;
   double sector_angle_ = 2 * units::pi;
   double section_z_ = 0;
   std::string explosive_part_;

@@ -16,7 +16,7 @@
 #include <span>
 #include <vector>
 
-#include "frag/run_file.h"
+#include "frag/vocabulary.h"
 #include "solver/sph_particles.h"
 #include "solver/state.h"
 

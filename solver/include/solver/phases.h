@@ -21,7 +21,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "frag/mesh.h"
+#include "frag/vocabulary.h"
 #include "solver/state.h"
 
 namespace frag::solver {

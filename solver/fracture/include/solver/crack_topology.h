@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "frag/error.h"
-#include "frag/mesh.h"
+#include "frag/vocabulary.h"
 
 namespace frag::fracture {
 
