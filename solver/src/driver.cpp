@@ -27,6 +27,41 @@ namespace fs = std::filesystem;
 namespace frag::solver {
 
 // ---------------------------------------------------------------------------
+// One accepted cycle, as Laghos's time loop takes it: the simulation tries
+// the cycle with a step and says whether it failed; on a failure the driver
+// rewinds it to the start of the cycle and either converts the tangled
+// elements that a distortion criterion catches (the same step again, not
+// counted as a retry: a tangle stops the run only where no criterion catches
+// it) or halves the step, up to Params::max_retries times.
+void advance_cycle(Simulation& sim, double t_stop) {
+  const double dt_planned = sim.plan_step(t_stop);
+  if (!(dt_planned > 0)) return;
+  double dt = dt_planned;
+  FailureInfo retried;  // the first failure of this cycle that a halved step got past
+  for (int attempt = 0;;) {
+    const FailureInfo fi = sim.try_cycle(dt);
+    if (!fi.failed()) break;
+    if (fi.reason == Failure::jacobian) {
+      // Tangled elements that the geometric criteria catch become particles
+      // at the start-of-cycle state (found at the try's x^(n+1)).
+      const std::vector<std::int32_t> tangled = sim.tangled_to_convert(dt);
+      if (!tangled.empty()) {
+        sim.reject_cycle();
+        sim.convert_tangled(tangled);
+        continue;
+      }
+    }
+    sim.reject_cycle();
+    if (attempt >= sim.params().max_retries) sim.fail(fi, sim.time() + dt);
+    if (!retried.failed()) retried = fi;
+    dt *= 0.5;
+    ++attempt;
+    sim.count_retry();
+  }
+  sim.finish_cycle(t_stop, dt, dt_planned, retried);
+}
+
+// ---------------------------------------------------------------------------
 SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
   const frag::Section& s = scene.section("solver");
   SolverSetup su;
@@ -626,7 +661,7 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
   while (sim.time() < plan.end_time) {
     const double target = next_snap < plan.times.size() ? plan.times[next_snap] : plan.end_time;
     try {
-      sim.step(target);
+      advance_cycle(sim, target);
     } catch (const frag::Error& e) {
       if (e.code() != frag::ExitCode::numerical) throw;
       throw frag::Error(e.code(), std::string(e.what()) + "\n(the work folder '" + work +

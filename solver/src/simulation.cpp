@@ -17,6 +17,7 @@
 #include "frag/error.h"
 #include "solver/conversion.h"
 #include "solver/conversion_phase.h"
+#include "solver/driver.h"
 #include "solver/materials.h"
 
 namespace frag::solver {
@@ -432,90 +433,97 @@ void Simulation::fail(const FailureInfo& f, double t) const {
   throw numerical_error(m.str());
 }
 
-void Simulation::step(double t_stop) {
-  const Params& prm = setup_.params;
-  if (!(t_stop > t_)) return;
+double Simulation::plan_step(double t_stop) const {
+  if (!(t_stop > t_)) return 0.0;
   double dt = std::min(dt_next_, t_stop - t_);
   // Avoid a sliver of a step just before t_stop: split the remainder in two.
   if (t_stop - t_ - dt > 0 && t_stop - t_ - dt < 0.25 * dt) dt = 0.5 * (t_stop - t_);
-  const double dt_planned = dt;
+  return dt;
+}
 
-  double t0 = omp_get_wtime(), t1;
-  auto lap = [&](double& acc) {
-    t1 = omp_get_wtime();
-    acc += t1 - t0;
-    t0 = t1;
-  };
-  compute_element_forces(prm, nodes_, el_, cur_, next_, dt_prev_);
-  lap(times_.forces);
-  assemble_nodal_forces(nodes_, el_);
-  lap(times_.assemble);
-  contact_forces(dt);  // particles against the mesh at x^n
-  lap(times_.particles);
-  crack_forces(crack_, el_, nodes_, dt);  // cohesive tractions and closing penalty on the crack faces at x^n
-  lap(times_.cracks);
+void Simulation::lap(double& acc) {
+  const double t1 = omp_get_wtime();
+  acc += t1 - lap_t0_;
+  lap_t0_ = t1;
+}
+
+FailureInfo Simulation::try_cycle(double dt) {
+  const Params& prm = setup_.params;
+  lap_t0_ = omp_get_wtime();
+  // Forces at x^n: once per cycle. A try with a smaller step reuses them (the
+  // contact and cohesive forces keep the step of the cycle's first try); a
+  // conversion of tangled elements (convert_tangled) makes them stale.
+  if (!forces_current_) {
+    if (gradients_stale_) compute_gradients(nodes_, el_);  // the last try's kinematics were at its x^(n+1)
+    gradients_stale_ = false;
+    compute_element_forces(prm, nodes_, el_, cur_, next_, dt_prev_);
+    lap(times_.forces);
+    assemble_nodal_forces(nodes_, el_);
+    lap(times_.assemble);
+    contact_forces(dt);  // particles against the mesh at x^n
+    lap(times_.particles);
+    crack_forces(crack_, el_, nodes_, dt);  // cohesive tractions and closing penalty on the crack faces at x^n
+    lap(times_.cracks);
+    forces_current_ = true;
+  }
   std::swap(nodes_.x, nodes_.x_prev);  // x_prev = x^n
   std::swap(nodes_.v, nodes_.v_prev);  // v_prev = v^(n-1/2)
-  double dt_avg = 0, wb = 0, wf = 0;
-  FailureInfo retried;  // the first failure of this cycle that a halved step got past
-  for (int attempt = 0;; ++attempt) {
-    dt_avg = 0.5 * (dt_prev_ + dt);
-    update_velocities(nodes_, dt_avg);
-    wb = apply_boundary_conditions(nodes_, bc_, partial_);
-    const WallWork ww = apply_wall_contact(nodes_, walls_, dt, wall_partial_);
-    wb += ww.normal;
-    wf = ww.friction;
-    update_positions(nodes_, dt);
-    if (el_.kind == ElementKind::quad_axisymmetric) wb += apply_axis_contact(nodes_, dt, partial_);
-    lap(times_.nodes);
-    FailureInfo fi = update_kinematics(nodes_, el_, next_, dt);
-    lap(times_.kinematics);
-    if (fi.failed() && fi.reason == Failure::jacobian && prm.fracture.catches_tangled()) {
-      // Tangled elements that the geometric criteria catch become particles
-      // at the start-of-cycle state, and the cycle is repeated with the same
-      // step (not counted as a retry): a tangle stops the run only where no
-      // criterion catches it.
-      // Only those of a material whose distortion criteria are on (convert_distorted, convert_products).
-      std::vector<std::int32_t> tangled = tangled_elements(nodes_, el_, dt);
-      std::erase_if(tangled, [&](std::int32_t e) {
-        return !prm.fracture.catches_tangled(setup_.models[static_cast<std::size_t>(el_.material[e])].explosive);
-      });
-      if (!tangled.empty()) {
-        std::swap(nodes_.x, nodes_.x_prev);  // back to x^n, v^(n-1/2)
-        std::swap(nodes_.v, nodes_.v_prev);
-        ConversionList cl;
-        cl.element = tangled;
-        cl.criterion.assign(tangled.size(), prm.fracture.min_scaled_jacobian > 0 ? frag::Criterion::skew
-                                                                               : frag::Criterion::volume_ratio);
-        const std::size_t first = particles_.n;
-        convert_failed_elements(prm, setup_.models, cl, nodes_, el_, cur_, next_, active_per_node_, particles_, t_);
-        new_particles_limit(first);
-        contact_.dirty = contact_.changed = true;
-        compute_gradients(nodes_, el_);
-        compute_element_forces(prm, nodes_, el_, cur_, next_, dt_prev_);
-        assemble_nodal_forces(nodes_, el_);
-        contact_forces(dt);
-        crack_forces(crack_, el_, nodes_, dt);
-        std::swap(nodes_.x, nodes_.x_prev);
-        std::swap(nodes_.v, nodes_.v_prev);
-        lap(times_.conversion);
-        --attempt;
-        continue;
-      }
-    }
-    if (!fi.failed()) fi = update_materials(prm, setup_.models, groups_, el_, cur_, next_, t_ + dt, dt);
+  trial_ = Trial{};
+  trial_.dt_avg = 0.5 * (dt_prev_ + dt);
+  update_velocities(nodes_, trial_.dt_avg);
+  trial_.wb = apply_boundary_conditions(nodes_, bc_, partial_);
+  const WallWork ww = apply_wall_contact(nodes_, walls_, dt, wall_partial_);
+  trial_.wb += ww.normal;
+  trial_.wf = ww.friction;
+  update_positions(nodes_, dt);
+  if (el_.kind == ElementKind::quad_axisymmetric) trial_.wb += apply_axis_contact(nodes_, dt, partial_);
+  lap(times_.nodes);
+  FailureInfo fi = update_kinematics(nodes_, el_, next_, dt);
+  lap(times_.kinematics);
+  if (!fi.failed()) {
+    fi = update_materials(prm, setup_.models, groups_, el_, cur_, next_, t_ + dt, dt);
     lap(times_.materials);
-    if (!fi.failed()) break;
-    if (attempt >= prm.max_retries) {
-      std::swap(nodes_.x, nodes_.x_prev);
-      std::swap(nodes_.v, nodes_.v_prev);
-      fail(fi, t_ + dt);
-    }
-    if (!retried.failed()) retried = fi;
-    dt *= 0.5;
-    ++retries_;
   }
+  return fi;
+}
 
+void Simulation::reject_cycle() {
+  std::swap(nodes_.x, nodes_.x_prev);  // back to x^n, v^(n-1/2)
+  std::swap(nodes_.v, nodes_.v_prev);
+}
+
+std::vector<std::int32_t> Simulation::tangled_to_convert(double dt) const {
+  const Params& prm = setup_.params;
+  if (!prm.fracture.catches_tangled()) return {};
+  // Only those of a material whose distortion criteria are on (convert_distorted, convert_products).
+  std::vector<std::int32_t> tangled = tangled_elements(nodes_, el_, dt);
+  std::erase_if(tangled, [&](std::int32_t e) {
+    return !prm.fracture.catches_tangled(setup_.models[static_cast<std::size_t>(el_.material[e])].explosive);
+  });
+  return tangled;
+}
+
+void Simulation::convert_tangled(const std::vector<std::int32_t>& tangled) {
+  const Params& prm = setup_.params;
+  lap_t0_ = omp_get_wtime();
+  ConversionList cl;
+  cl.element = tangled;
+  cl.criterion.assign(tangled.size(), prm.fracture.min_scaled_jacobian > 0 ? frag::Criterion::skew
+                                                                         : frag::Criterion::volume_ratio);
+  const std::size_t first = particles_.n;
+  convert_failed_elements(prm, setup_.models, cl, nodes_, el_, cur_, next_, active_per_node_, particles_, t_);
+  new_particles_limit(first);
+  contact_.dirty = contact_.changed = true;
+  forces_current_ = false;
+  gradients_stale_ = true;
+  lap(times_.conversion);
+}
+
+void Simulation::finish_cycle(double t_stop, double dt, double dt_planned, const FailureInfo& retried) {
+  const Params& prm = setup_.params;
+  lap_t0_ = omp_get_wtime();
+  const double dt_avg = trial_.dt_avg, wb = trial_.wb, wf = trial_.wf;
+  forces_current_ = false;
   // Particles move from t^n to t^(n+1) (particle_phase.h: SPH or ballistic,
   // with the contact forces of t^n); then the elements that meet a conversion
   // criterion at t^(n+1) become particles.
@@ -572,6 +580,8 @@ void Simulation::step(double t_stop) {
     fail({Failure::energy, worst}, t_);
   }
 }
+
+void Simulation::step(double t_stop) { advance_cycle(*this, t_stop); }
 
 void Simulation::contact_forces(double dt) {
   if (contact_.across.empty() || particles_.n == 0) return;
@@ -667,7 +677,7 @@ void Simulation::crack_now(const std::vector<std::int32_t>& faces) {
 }
 
 void Simulation::run_to(double t_stop) {
-  while (t_ < t_stop) step(t_stop);
+  while (t_ < t_stop) advance_cycle(*this, t_stop);
 }
 
 // ---------------------------------------------------------------------------

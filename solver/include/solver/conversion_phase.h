@@ -8,7 +8,7 @@
 // element id, so the result does not depend on the thread count.
 //
 // A cycle in which an element tangles (non-positive Jacobian) is handled by
-// Simulation::step: when the geometric criteria are on, the tangled elements
+// the driver's retry loop (driver.h advance_cycle): when the geometric criteria are on, the tangled elements
 // are converted at the start-of-cycle state and the cycle is repeated; only
 // an element that no criterion catches leads to the halving retries and,
 // after them, the numerical-failure stop.

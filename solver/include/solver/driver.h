@@ -97,6 +97,16 @@ struct RunSummary {
   bool stopped = false;                // stopped by stop_after (no output written)
 };
 
+// Advances one cycle; the step is clamped so that sim.time() lands exactly on
+// `t_stop` (nothing when it is there already). A cycle that fails is
+// repeated from the same state with half the step, up to
+// Params::max_retries times, then frag::Error(numerical) naming the element
+// (global id), its part, the time and the reason; elements found tangled
+// that a distortion criterion catches are converted first and the cycle is
+// repeated with the same step. The retry policy lives here, the phases in
+// Simulation::try_cycle (each written once). Simulation::step calls this.
+void advance_cycle(Simulation& sim, double t_stop);
+
 // Runs the scene's solver stage on the mesh and writes the run file.
 // The mesh is taken over by the solver (give it with std::move to keep the
 // peak memory to the solver's own state; a copy is made otherwise).

@@ -5,7 +5,8 @@
 // or nodes in fixed blocks; every sum is taken block by block in a fixed
 // order, so the results do not depend on the thread count.
 //
-// One cycle (Simulation::step), with the points where an MPI domain
+// One cycle (Simulation::try_cycle and finish_cycle; the retry of a failed
+// try: driver.h advance_cycle), with the points where an MPI domain
 // decomposition would exchange halos:
 //   compute_element_forces     corner forces from sigma^n, x^n (+ hourglass)
 //   assemble_nodal_forces      gather corners -> nodes      [halo: sum forces on shared nodes]

@@ -1,7 +1,8 @@
 #pragma once
-// The solver's driver: set-up from a frag::Mesh, one cycle as a flat list of
-// phase calls (phases.h), the retry of a failed cycle with a smaller step, the
-// energy balance, and checkpoints. No file I/O besides the checkpoint group
+// The simulation: set-up from a frag::Mesh, one try of a cycle as a flat list
+// of phase calls (phases.h), each written once, its commit with the energy
+// balance, and checkpoints; the retry of a failed cycle with a smaller step
+// is the driver's (driver.h advance_cycle). No file I/O besides the checkpoint group
 // it is handed; the run file is written by the driver (driver.h, through frag/run_file.h).
 #include <array>
 #include <cstdint>
@@ -56,10 +57,9 @@ class Simulation {
   // `mesh` is left with its small parts only (parts, materials, node sets).
   Simulation(frag::Mesh&& mesh, SolverSetup setup);
 
-  // Advances one cycle; the step is clamped so that time() lands exactly on
-  // `t_stop`. A cycle that fails is repeated from the same state with half the
-  // step, up to Params::max_retries times; then frag::Error(numerical) naming
-  // the element (global id), its part, the time and the reason.
+  // Advances one accepted cycle (driver.h advance_cycle: the step clamped to
+  // land on `t_stop`, a failed cycle retried with half the step up to
+  // Params::max_retries times, then frag::Error(numerical)).
   void step(double t_stop);
   // Cycles until time() >= t_stop.
   void run_to(double t_stop);
@@ -86,6 +86,30 @@ class Simulation {
   const frag::sph::Particles& particles() const { return particles_; }
   std::size_t conversions() const { return particles_.n; }
 
+  // The pieces of one cycle, for the driver's retry loop (driver.h advance_cycle):
+  // The step towards t_stop (clamped to land on it, no sliver before it); 0 when there.
+  double plan_step(double t_stop) const;
+  // Tries the cycle with step dt: forces at x^n (once per cycle: a smaller
+  // step reuses them), then nodes, kinematics and materials at t^n + dt; the
+  // trial state is left in place. Returns the first failure, if any.
+  FailureInfo try_cycle(double dt);
+  // Back to x^n, v^(n-1/2) after a failed try.
+  void reject_cycle();
+  // After a Jacobian failure, at the try's x^(n+1): the tangled elements that a
+  // distortion criterion of their material catches (empty when none or when off).
+  std::vector<std::int32_t> tangled_to_convert(double dt) const;
+  // Converts them at the start-of-cycle state (after reject_cycle); the next
+  // try recomputes the gradients and forces at x^n.
+  void convert_tangled(const std::vector<std::int32_t>& tangled);
+  void count_retry() { ++retries_; }
+  // Commits the last successful try: particles, cracks, conversion, t^(n+1),
+  // the next stable step and the energy balance (fails on a collapsed step,
+  // the dt floor or a lost energy balance). `retried`: the first failure
+  // that a halved step got past (none if the cycle was not retried).
+  void finish_cycle(double t_stop, double dt, double dt_planned, const FailureInfo& retried);
+  // frag::Error(numerical) naming the element (global id), its part, the time and the reason.
+  [[noreturn]] void fail(const FailureInfo& f, double t) const;
+
   // Converts the listed elements (local indices) at the current state with
   // criterion c, as the conversion phase does, and refreshes the energy terms
   // that are states (kinetic, internal, particle terms). For tests and tools.
@@ -108,7 +132,7 @@ class Simulation {
  private:
   void build(frag::Mesh& mesh);  // takes the mesh's arrays over
   void initialize_state();
-  [[noreturn]] void fail(const FailureInfo& f, double t) const;
+  void lap(double& acc);  // adds the wall time since the last lap to acc
   void refresh_energy(double dt_avg, double wb, double wf, bool accumulate);
   void new_particles_limit(std::size_t first);
   void contact_forces(double dt);  // particle-mesh contact at x^n into nodes_.f and contact_ (particle_phase.h)
@@ -137,6 +161,15 @@ class Simulation {
   double dt_next_ = 0;           // stable step for the next cycle (safety factor applied) [s]
   std::int64_t dt_elem_ = -1;
   int retries_ = 0;
+  // The cycle in progress (try_cycle .. finish_cycle): not carried between
+  // cycles, so not in the checkpoint.
+  struct Trial {
+    double dt_avg = 0, wb = 0, wf = 0;  // mid-step, boundary work, friction work of the last try
+  };
+  Trial trial_;
+  bool forces_current_ = false;   // nodes_.f and the element forces are those of x^n for this cycle
+  bool gradients_stale_ = false;  // el_ gradients are not those of x^n (a try's kinematics overwrote them)
+  double lap_t0_ = 0;             // PhaseTimes: the last lap [s]
   frag::sph::Particles particles_;          // converted elements
   frag::sph::Params sph_params_;            // SPH parameters: materials, symmetry planes and walls acting on the particles
   frag::sph::axi::AxiWork sph_work_;        // SPH scratch and the accelerations carried between steps (the
