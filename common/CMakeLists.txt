@@ -1,6 +1,6 @@
 # Two libraries. common_core: what the solver's core (its phases and kernels)
 # needs, and no HDF5: errors, units, ranges, the materials library, the shared
-# vocabulary (frag/vocabulary.h). Its sources are listed; a header of theirs
+# vocabulary (frag/vocabulary.h), exact sums (frag/exact_sum.h). Its sources are listed; a header of theirs
 # that included HDF5 would not compile (no HDF5 include path here).
 # common: every program's I/O and set-up on top of it: HDF5 files and their
 # schemas, the mesh, scenes, the run record, atomic outputs, progress, options.
@@ -8,6 +8,7 @@
 # module (src/<name>_file.cpp) without editing this list.
 set(FRAG_COMMON_CORE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/vocabulary.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/exact_sum.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/units.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/range.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/materials.cpp

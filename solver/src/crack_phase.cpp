@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "frag/error.h"
+#include "frag/exact_sum.h"
 #include "solver/conversion.h"
 #include "solver/particle_phase.h"
 #include "solver/phases.h"
@@ -133,6 +134,8 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
   if (!c.on || c.pair_face.empty()) return;
   const int npf = c.table.npf;
   const std::size_t nfaces = c.pair_face.size() / static_cast<std::size_t>(npf);
+  // The energies exactly (frag/exact_sum.h): the same in any pair order.
+  frag::ExactSum stored, dissipated, penalty;
   // Pairs come npf at a time per broken face: face j's pairs are npf j .. npf j + npf - 1.
   for (std::size_t j = 0; j < nfaces; ++j) {
     const std::size_t p0 = static_cast<std::size_t>(npf) * j;
@@ -193,24 +196,27 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
         // bounded by the stable step of the pair's oscillator (k dt^2 / m* < 4)
         if (dt > 0) k_pen = std::min(k_pen, 2.0 * mstar / (dt * dt));
         for (int q = 0; q < 3; ++q) F[q] += k_pen * open[0] * n[q];
-        c.penalty += 0.5 * k_pen * open[0] * open[0];
+        penalty.add(0.5 * k_pen * open[0] * open[0]);
         c.max_penetration = std::max(c.max_penetration, -open[0] / c.element_length[static_cast<std::size_t>(c.pair_face[pk])]);
       }
       for (int q = 0; q < 3; ++q) {
         nodes.f[3 * a + q] += F[q];
         nodes.f[3 * b + q] -= F[q];
       }
-      c.dissipated += A * st.dissipated;
-      c.stored += A * fr::cohesive_stored_energy(c.cohesive, st, open);
+      dissipated.add(A * st.dissipated);
+      stored.add(A * fr::cohesive_stored_energy(c.cohesive, st, open));
     }
   }
+  c.stored = stored.value();
+  c.dissipated = dissipated.value();
+  c.penalty = penalty.value();
 }
 
 // ---------------------------------------------------------------------------
 std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models, Nodes& nodes, Elements& el,
                          const ElementState& st, NodeConstraints& bc, std::vector<BoundaryCondition>& boundaries,
                          std::vector<std::int32_t>& active_per_node, ParticleContact& contact,
-                         std::vector<double>& partial, double dt, const std::vector<std::int32_t>* forced) {
+                         double dt, const std::vector<std::int32_t>* forced) {
   if (!c.on) return 0;
   const std::size_t nf = c.table.size(), ne = el.size();
   const int npf = c.table.npf;
@@ -325,8 +331,6 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     }
     if (!contact.node_force.empty()) contact.node_force.resize(3 * nn, 0.0);
     contact.dirty = true;
-    const std::size_t need = std::max({4 * num_blocks(ne), num_blocks(nn), num_blocks(bc.node.size()), std::size_t{1}});
-    if (partial.size() < need) partial.resize(need, 0.0);
     c.nodes_added += r.size();
   }
 

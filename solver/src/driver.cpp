@@ -17,6 +17,7 @@
 #include <variant>
 
 #include "frag/error.h"
+#include "frag/exact_sum.h"
 #include "frag/h5.h"
 #include "frag/output.h"
 #include "frag/progress.h"
@@ -264,16 +265,16 @@ void History::record(const Simulation& sim) {
   const auto& x = sim.nodes().x;
   const auto& v = sim.nodes().v;
   for (const auto& p : probes_) {
-    double r = 0, vr = 0;
+    frag::ExactSum r, vr;  // the same in any node order (frag/exact_sum.h)
     for (auto i : p.nodes) {
       const double px = x[3 * i], py = p.axisymmetric ? 0.0 : x[3 * i + 1];  // axisymmetric: x is r
       const double ri = std::sqrt(px * px + py * py);
-      r += ri;
-      vr += ri > 0 ? (px * v[3 * i] + py * v[3 * i + 1]) / ri : 0.0;
+      r.add(ri);
+      vr.add(ri > 0 ? (px * v[3 * i] + py * v[3 * i + 1]) / ri : 0.0);
     }
     const double n = p.nodes.empty() ? 1.0 : static_cast<double>(p.nodes.size());
-    cols_[c++].values.push_back(r / n);
-    cols_[c++].values.push_back(vr / n);
+    cols_[c++].values.push_back(r.value() / n);
+    cols_[c++].values.push_back(vr.value() / n);
   }
   last_cycle_ = sim.cycle();
 }

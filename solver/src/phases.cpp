@@ -10,6 +10,7 @@
 #include <string>
 
 #include "frag/error.h"
+#include "frag/exact_sum.h"
 
 #include "solver/hex8.h"
 #include "solver/materials.h"
@@ -444,12 +445,15 @@ void update_velocities(Nodes& nodes, double dt_avg) {
   }
 }
 
-double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, std::vector<double>& partial) {
+double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc) {
   const std::size_t n = bc.node.size();
   const I64 nb = static_cast<I64>(num_blocks(n));
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (I64 b = 0; b < nb; ++b) {
-    double work = 0;
+  frag::ExactSum total;
+#pragma omp parallel if (n > kParallelMin)
+  {
+    frag::ExactSum work;
+#pragma omp for schedule(static) nowait
+    for (I64 b = 0; b < nb; ++b) {
     const std::size_t hi = std::min(n, static_cast<std::size_t>(b + 1) * kBlock);
     for (std::size_t j = static_cast<std::size_t>(b) * kBlock; j < hi; ++j) {
       const std::size_t i = static_cast<std::size_t>(bc.node[j]);
@@ -467,21 +471,24 @@ double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, std::v
       const double* vp = &nodes.v_prev[3 * i];
       double w = 0;
       for (int k = 0; k < 3; ++k) w += (v[k] - vf[k]) * 0.5 * (v[k] + vp[k]);
-      work += nodes.mass[i] * w;
+      work.add(nodes.mass[i] * w);
     }
-    partial[static_cast<std::size_t>(b)] = work;
+    }
+#pragma omp critical(solver_exact_sums)
+    total += work;
   }
-  double total = 0;
-  for (I64 b = 0; b < nb; ++b) total += partial[static_cast<std::size_t>(b)];
-  return total;
+  return total.value();
 }
 
-double apply_axis_contact(Nodes& nodes, double dt, std::vector<double>& partial) {
+double apply_axis_contact(Nodes& nodes, double dt) {
   const std::size_t n = nodes.size();
   const I64 nb = static_cast<I64>(num_blocks(n));
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (I64 b = 0; b < nb; ++b) {
-    double work = 0;
+  frag::ExactSum total;
+#pragma omp parallel if (n > kParallelMin)
+  {
+    frag::ExactSum work;
+#pragma omp for schedule(static) nowait
+    for (I64 b = 0; b < nb; ++b) {
     const std::size_t hi = std::min(n, static_cast<std::size_t>(b + 1) * kBlock);
     for (std::size_t i = static_cast<std::size_t>(b) * kBlock; i < hi; ++i) {
       const double r0 = nodes.x_prev[3 * i];
@@ -490,20 +497,20 @@ double apply_axis_contact(Nodes& nodes, double dt, std::vector<double>& partial)
       const double vf = vr;
       vr = r0 > 0 ? -r0 / dt : 0.0;
       nodes.x[3 * i] = 0.0;
-      work += nodes.mass[i] * (vr - vf) * 0.5 * (vr + nodes.v_prev[3 * i]);
+      work.add(nodes.mass[i] * (vr - vf) * 0.5 * (vr + nodes.v_prev[3 * i]));
     }
-    partial[static_cast<std::size_t>(b)] = work;
+    }
+#pragma omp critical(solver_exact_sums)
+    total += work;
   }
-  double total = 0;
-  for (I64 b = 0; b < nb; ++b) total += partial[static_cast<std::size_t>(b)];
-  return total;
+  return total.value();
 }
 
 namespace {
 // One node against one wall: the normal velocity change dvn (> 0, into the
 // body) and Coulomb friction with it; v is updated, the works are added.
-inline void wall_contact_node(double* v, const double* vp, double m, const RigidWall& w, double dvn, double& wn,
-                              double& wf) {
+inline void wall_contact_node(double* v, const double* vp, double m, const RigidWall& w, double dvn,
+                              frag::ExactSum& wn, frag::ExactSum& wf) {
   const double* n = w.normal.data();
   double va[3];
   for (int k = 0; k < 3; ++k) va[k] = v[k] - dvn * n[k];
@@ -518,16 +525,17 @@ inline void wall_contact_node(double* v, const double* vp, double m, const Rigid
   // Works over the step with the final velocity (their sum is the whole
   // reaction's m (v_final - v_free) . (v_final + v_prev) / 2).
   for (int k = 0; k < 3; ++k) {
-    wn += m * (va[k] - v[k]) * 0.5 * (vf[k] + vp[k]);
-    wf += m * (vf[k] - va[k]) * 0.5 * (vf[k] + vp[k]);
+    wn.add(m * (va[k] - v[k]) * 0.5 * (vf[k] + vp[k]));
+    wf.add(m * (vf[k] - va[k]) * 0.5 * (vf[k] + vp[k]));
   }
   for (int k = 0; k < 3; ++k) v[k] = vf[k];
 }
 }  // namespace
 
-WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, double dt, std::vector<double>& partial) {
+WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, double dt) {
   WallWork total;
   if (walls.empty()) return total;
+  frag::ExactSum normal, friction;
   if (dt == 0) {
     // Set-up: the wall's nodes that move into it.
     for (const auto& w : walls)
@@ -536,16 +544,19 @@ WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, d
         const double vn = v[0] * w.normal[0] + v[1] * w.normal[1] + v[2] * w.normal[2];
         if (vn > 0)
           wall_contact_node(v, &nodes.v_prev[3 * static_cast<std::size_t>(i)], nodes.mass[static_cast<std::size_t>(i)],
-                            w, vn, total.normal, total.friction);
+                            w, vn, normal, friction);
       }
+    total.normal = normal.value();
+    total.friction = friction.value();
     return total;
   }
   const std::size_t n = nodes.size();
   const I64 nb = static_cast<I64>(num_blocks(n));
-  if (partial.size() < 2 * static_cast<std::size_t>(nb)) partial.resize(2 * static_cast<std::size_t>(nb));
-#pragma omp parallel for schedule(static) if (n > kParallelMin)
-  for (I64 b = 0; b < nb; ++b) {
-    double wn = 0, wf = 0;
+#pragma omp parallel if (n > kParallelMin)
+  {
+    frag::ExactSum wn, wf;
+#pragma omp for schedule(static) nowait
+    for (I64 b = 0; b < nb; ++b) {
     const std::size_t hi = std::min(n, static_cast<std::size_t>(b + 1) * kBlock);
     for (std::size_t i = static_cast<std::size_t>(b) * kBlock; i < hi; ++i) {
       if (!(nodes.mass[i] > 0)) continue;  // a node with no element left
@@ -558,13 +569,15 @@ WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, d
         if (g > 0) wall_contact_node(v, &nodes.v_prev[3 * i], nodes.mass[i], w, g / dt, wn, wf);
       }
     }
-    partial[2 * static_cast<std::size_t>(b)] = wn;
-    partial[2 * static_cast<std::size_t>(b) + 1] = wf;
+    }
+#pragma omp critical(solver_exact_sums)
+    {
+      normal += wn;
+      friction += wf;
+    }
   }
-  for (I64 b = 0; b < nb; ++b) {
-    total.normal += partial[2 * static_cast<std::size_t>(b)];
-    total.friction += partial[2 * static_cast<std::size_t>(b) + 1];
-  }
+  total.normal = normal.value();
+  total.friction = friction.value();
   return total;
 }
 
@@ -773,50 +786,43 @@ StableDt compute_stable_dt(const Params& prm, const std::vector<MaterialModel>& 
 }
 
 // ---------------------------------------------------------------------------
-CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementState& st, double dt_avg,
-                       std::vector<double>& partial) {
-  CycleSums out;
-  // Elements: 4 sums per block.
-  const std::size_t ne = el.size();
-  const I64 nbe = static_cast<I64>(num_blocks(ne));
-#pragma omp parallel for schedule(static) if (ne > kParallelMin)
-  for (I64 b = 0; b < nbe; ++b) {
-    double ie = 0, hg = 0, qw = 0, rel = 0;
-    const std::size_t hi = std::min(ne, static_cast<std::size_t>(b + 1) * kBlock);
-    for (std::size_t e = static_cast<std::size_t>(b) * kBlock; e < hi; ++e) {
-      if (!el.status[e]) ie += el.mass[e] * st.e[e];  // a converted element's energy is its particle's
-      hg += el.hg_power[e];
-      qw += el.qwork[e];
-      rel += el.release[e];
+CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementState& st, double dt_avg) {
+  // Each term exactly (frag/exact_sum.h): the same for any thread count,
+  // block size or partition of the elements and nodes.
+  frag::ExactSum internal, hourglass, viscous, released, kinetic;
+  const std::size_t ne = el.size(), nn = nodes.size();
+  const I64 ne64 = static_cast<I64>(ne), nn64 = static_cast<I64>(nn);
+#pragma omp parallel if (ne + nn > kParallelMin)
+  {
+    frag::ExactSum ie, hg, qw, rel, ke;
+#pragma omp for schedule(static) nowait
+    for (I64 e = 0; e < ne64; ++e) {
+      if (!el.status[e]) ie.add(el.mass[e] * st.e[e]);  // a converted element's energy is its particle's
+      hg.add(el.hg_power[e]);
+      qw.add(el.qwork[e]);
+      rel.add(el.release[e]);
     }
-    double* p = &partial[4 * static_cast<std::size_t>(b)];
-    p[0] = ie;
-    p[1] = hg;
-    p[2] = qw;
-    p[3] = rel;
-  }
-  for (I64 b = 0; b < nbe; ++b) {
-    const double* p = &partial[4 * static_cast<std::size_t>(b)];
-    out.internal += p[0];
-    out.hourglass += p[1];
-    out.viscous += p[2];
-    out.released += p[3];
-  }
-  out.hourglass *= dt_avg;
-  const std::size_t nn = nodes.size();
-  const I64 nbn = static_cast<I64>(num_blocks(nn));
-#pragma omp parallel for schedule(static) if (nn > kParallelMin)
-  for (I64 b = 0; b < nbn; ++b) {
-    double ke = 0;
-    const std::size_t hi = std::min(nn, static_cast<std::size_t>(b + 1) * kBlock);
-    for (std::size_t i = static_cast<std::size_t>(b) * kBlock; i < hi; ++i) {
+#pragma omp for schedule(static) nowait
+    for (I64 i = 0; i < nn64; ++i) {
       const double* v = &nodes.v[3 * i];
-      ke += 0.5 * nodes.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+      ke.add(0.5 * nodes.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
     }
-    partial[static_cast<std::size_t>(b)] = ke;
+#pragma omp critical(solver_exact_sums)
+    {
+      internal += ie;
+      hourglass += hg;
+      viscous += qw;
+      released += rel;
+      kinetic += ke;
+    }
   }
-  for (I64 b = 0; b < nbn; ++b) out.kinetic += partial[static_cast<std::size_t>(b)];
-  // [halo] MPI: global sums of the energy terms here.
+  CycleSums out;
+  out.internal = internal.value();
+  out.hourglass = hourglass.value() * dt_avg;
+  out.viscous = viscous.value();
+  out.released = released.value();
+  out.kinetic = kinetic.value();
+  // [halo] MPI: global sums of the energy terms here (merge the ranks' ExactSum limbs, then value()).
   return out;
 }
 

@@ -305,9 +305,6 @@ void Simulation::build(frag::Mesh& mesh) {
   sph_dt_ = std::numeric_limits<double>::infinity();
   active_per_node_.assign(nn, 0);
   for (std::size_t k = 0; k < npe * ne; ++k) ++active_per_node_[static_cast<std::size_t>(el_.conn[k])];
-
-  partial_.assign(std::max({4 * num_blocks(ne), num_blocks(nn), num_blocks(bc_.node.size()), std::size_t{1}}),
-                  0.0);
 }
 
 // ---------------------------------------------------------------------------
@@ -375,8 +372,8 @@ void Simulation::initialize_state() {
   nodes_.v_prev = nodes_.v;
   // The constraints remove the initial velocity they forbid (a body that
   // starts on a rigid wall): that kinetic energy is boundary work, not lost.
-  const WallWork ww0 = apply_wall_contact(nodes_, walls_, 0.0, wall_partial_);
-  const double wb0 = apply_boundary_conditions(nodes_, bc_, partial_) + ww0.normal;
+  const WallWork ww0 = apply_wall_contact(nodes_, walls_, 0.0);
+  const double wb0 = apply_boundary_conditions(nodes_, bc_) + ww0.normal;
   nodes_.v_prev = nodes_.v;
 
   // First step and the initial energies.
@@ -384,7 +381,7 @@ void Simulation::initialize_state() {
   dt_next_ = prm.dt_factor * sd.dt;
   if (prm.dt_initial > 0) dt_next_ = std::min(dt_next_, prm.dt_initial);
   dt_elem_ = sd.element;
-  const CycleSums s = sum_energies(nodes_, el_, cur_, 0.0, partial_);
+  const CycleSums s = sum_energies(nodes_, el_, cur_, 0.0);
   energy_ = Energy{};
   energy_.kinetic = s.kinetic;
   energy_.internal = s.internal;
@@ -471,12 +468,12 @@ FailureInfo Simulation::try_cycle(double dt) {
   trial_ = Trial{};
   trial_.dt_avg = 0.5 * (dt_prev_ + dt);
   update_velocities(nodes_, trial_.dt_avg);
-  trial_.wb = apply_boundary_conditions(nodes_, bc_, partial_);
-  const WallWork ww = apply_wall_contact(nodes_, walls_, dt, wall_partial_);
+  trial_.wb = apply_boundary_conditions(nodes_, bc_);
+  const WallWork ww = apply_wall_contact(nodes_, walls_, dt);
   trial_.wb += ww.normal;
   trial_.wf = ww.friction;
   update_positions(nodes_, dt);
-  if (el_.kind == ElementKind::quad_axisymmetric) trial_.wb += apply_axis_contact(nodes_, dt, partial_);
+  if (el_.kind == ElementKind::quad_axisymmetric) trial_.wb += apply_axis_contact(nodes_, dt);
   lap(times_.nodes);
   FailureInfo fi = update_kinematics(nodes_, el_, next_, dt);
   lap(times_.kinematics);
@@ -533,8 +530,7 @@ void Simulation::finish_cycle(double t_stop, double dt, double dt_planned, const
   lap(times_.particles);
   // Faces mode: faces that break at t^(n+1) split their nodes (crack_phase.h).
   if (crack_.on)
-    crack_insert(crack_, setup_.models, nodes_, el_, next_, bc_, setup_.boundaries, active_per_node_, contact_,
-                 partial_, dt);
+    crack_insert(crack_, setup_.models, nodes_, el_, next_, bc_, setup_.boundaries, active_per_node_, contact_, dt);
   lap(times_.cracks);
   if (prm.fracture.converts()) {
     const ConversionList cl = find_failed_elements(prm, setup_.models, nodes_, el_, next_);
@@ -608,7 +604,7 @@ void Simulation::fail_particle(std::int64_t i, double t) const {
 }
 
 void Simulation::refresh_energy(double dt_avg, double wb, double wf, bool accumulate) {
-  const CycleSums s = sum_energies(nodes_, el_, cur_, dt_avg, partial_);
+  const CycleSums s = sum_energies(nodes_, el_, cur_, dt_avg);
   energy_.kinetic = s.kinetic;
   energy_.internal = s.internal;
   if (accumulate) {
@@ -671,7 +667,7 @@ void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Cr
 }
 
 void Simulation::crack_now(const std::vector<std::int32_t>& faces) {
-  crack_insert(crack_, setup_.models, nodes_, el_, cur_, bc_, setup_.boundaries, active_per_node_, contact_, partial_,
+  crack_insert(crack_, setup_.models, nodes_, el_, cur_, bc_, setup_.boundaries, active_per_node_, contact_,
                dt_prev_ > 0 ? dt_prev_ : dt_next_, &faces);
   refresh_energy(0.0, 0.0, 0.0, false);
 }
@@ -843,8 +839,6 @@ void Simulation::read_checkpoint(const h5::Group& g) {
     if (!nodes_.amass.empty()) nodes_.amass.assign(n, 0.0);
     build_node_element_map(nodes_, el_);
     if (!contact_.node_force.empty()) contact_.node_force.assign(3 * n, 0.0);
-    partial_.assign(std::max({4 * num_blocks(el_.size()), num_blocks(n), num_blocks(bc_.node.size()), std::size_t{1}}),
-                    0.0);
   }
   contact_.state.energy = energy_.contact;
   contact_.dirty = true;

@@ -146,13 +146,12 @@ TEST(RigidWall, BlockSlidesToRestUnderFriction) {
   w.friction = mu;
   w.nodes = {0};
   const std::vector<RigidWall> walls{w};
-  std::vector<double> partial;
   WallWork work;
   auto step = [&] {
     std::swap(n.x, n.x_prev);
     std::swap(n.v, n.v_prev);
     update_velocities(n, dt);
-    const WallWork ww = apply_wall_contact(n, walls, dt, partial);
+    const WallWork ww = apply_wall_contact(n, walls, dt);
     work.normal += ww.normal;
     work.friction += ww.friction;
     update_positions(n, dt);

@@ -90,7 +90,7 @@ struct ParticleContact;
 std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models, Nodes& nodes, Elements& el,
                          const ElementState& st, NodeConstraints& bc, std::vector<BoundaryCondition>& boundaries,
                          std::vector<std::int32_t>& active_per_node, ParticleContact& contact,
-                         std::vector<double>& partial, double dt, const std::vector<std::int32_t>* faces = nullptr);
+                         double dt, const std::vector<std::int32_t>* faces = nullptr);
 
 // The Cauchy stress of element e at state st, tension positive (deviator
 // minus p + q), 6 components (xx yy zz xy yz zx) [Pa].

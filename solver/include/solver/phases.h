@@ -2,8 +2,10 @@
 // The phases of one solver cycle, each a free function over the structures of
 // arrays in state.h and a const Params&. No I/O, no globals, no allocation:
 // every array they write was sized at set-up. OpenMP parallel over elements
-// or nodes in fixed blocks; every sum is taken block by block in a fixed
-// order, so the results do not depend on the thread count.
+// or nodes in fixed blocks; every sum that ends in output (the energy terms,
+// the works of the constraints) is exact (frag/exact_sum.h), so the results
+// depend neither on the thread count nor on how the elements and nodes are
+// split (blocks, threads, or the ranks of a partition).
 //
 // One cycle (Simulation::try_cycle and finish_cycle; the retry of a failed
 // try: driver.h advance_cycle), with the points where an MPI domain
@@ -92,8 +94,8 @@ void update_velocities(Nodes& nodes, double dt_avg);
 
 // Removes the constrained velocity components (symmetry, wall) or sets the
 // prescribed velocity. Returns the work of the reaction forces over the
-// step, sum m (v - v_free) . (v + v_prev)/2 [J]. `partial` is scratch.
-double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, std::vector<double>& partial);
+// step, sum m (v - v_free) . (v + v_prev)/2 [J], summed exactly.
+double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc);
 
 // Axisymmetric models, after update_positions: the axis r = 0 as a boundary
 // of every node, not only of the mesh's axis set (the r < 0 half-plane is
@@ -109,9 +111,8 @@ double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, std::v
 // (the position says which nodes are on the axis). Returns the work of the
 // constraint over the step as apply_boundary_conditions does,
 // sum m (v - v_free) . (v + v_prev)/2 [J] (the kinetic energy of the
-// arriving nodes, booked as boundary work). `partial` is scratch
-// (num_blocks(nodes) entries).
-double apply_axis_contact(Nodes& nodes, double dt, std::vector<double>& partial);
+// arriving nodes, booked as boundary work), summed exactly.
+double apply_axis_contact(Nodes& nodes, double dt);
 
 // Rigid walls, after apply_boundary_conditions and before update_positions:
 // unilateral contact with Coulomb friction, on every node (not only the
@@ -126,12 +127,11 @@ double apply_axis_contact(Nodes& nodes, double dt, std::vector<double>& partial)
 // the wall's nodes moving into it (v . n > 0) lose v . n (a body that starts
 // on a wall), with the same friction. Returns the work of the normal and of
 // the friction reactions over the step, each sum m dv . (v + v_prev)/2 [J]
-// (axisymmetric: ring masses, as apply_boundary_conditions). `partial` is
-// scratch (2 num_blocks(nodes) entries).
+// (axisymmetric: ring masses, as apply_boundary_conditions), summed exactly.
 struct WallWork {
   double normal = 0, friction = 0;
 };
-WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, double dt, std::vector<double>& partial);
+WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, double dt);
 
 // x = x_prev + dt v.
 void update_positions(Nodes& nodes, double dt);
@@ -169,11 +169,11 @@ StableDt compute_stable_dt(const Params& prm, const std::vector<MaterialModel>& 
 
 // Sums over elements and nodes for the energy balance: kinetic (nodes.v),
 // internal (st.e), and this cycle's hourglass work (el.hg_power * dt_avg),
-// viscous work and release. `partial` is scratch.
+// viscous work and release, each summed exactly (frag/exact_sum.h; the
+// hourglass power summed, then times dt_avg).
 struct CycleSums {
   double kinetic = 0, internal = 0, hourglass = 0, viscous = 0, released = 0;  // [J]
 };
-CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementState& st, double dt_avg,
-                       std::vector<double>& partial);
+CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementState& st, double dt_avg);
 
 }  // namespace frag::solver

@@ -147,11 +147,9 @@ class Simulation {
   ElementState cur_, next_;
   NodeConstraints bc_;           // symmetry planes and prescribed velocities, per node
   std::vector<RigidWall> walls_;  // rigid walls: unilateral contact with friction on every node
-  std::vector<double> wall_partial_;  // block partial sums of the walls' works (scratch)
   MaterialGroups groups_;
   std::vector<std::string> part_names_;
   std::vector<std::array<double, 3>> part_velocity_;  // initial velocity of each part [m/s]
-  std::vector<double> partial_;  // block partial sums (scratch, sized once)
   double energy_floor_ = 0;      // smallest scale of the energy error: 1e-6 of the run's energy budget [J]
   Energy energy_;
   PhaseTimes times_;

@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "frag/exact_sum.h"
+
 namespace frag::sph {
 
 namespace {
@@ -243,7 +245,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
   }
   // 2. forces, reactions added in particle order (thread-count independent)
   st.contacts = 0;
-  st.energy = 0;
+  frag::ExactSum energy;  // the springs' energy, the same in any particle order (frag/exact_sum.h)
   st.heat.assign(static_cast<std::size_t>(np), 0.0);
   const bool forgive = !p.gap_offset.empty();
   const bool springs = forgive && !p.stiffness.empty() && !p.side.empty();
@@ -349,13 +351,14 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       p.stiffness[i] = k;
     }
     const double fmag = -k * gap;
-    st.energy += 0.5 * k * gap * gap;
+    energy.add(0.5 * k * gap * gap);
     for (int c = 0; c < 3; ++c) {
       const double F = fmag * st.normal[3 * i + c];
       particle_force[3 * i + c] += F;
       for (int a = 0; a < npf; ++a) node_force[3 * f.face_nodes[npf * e + a] + c] -= F * st.weights[4 * i + a];
     }
   }
+  st.energy = energy.value();
 }
 
 }  // namespace frag::sph

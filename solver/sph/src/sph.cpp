@@ -11,6 +11,7 @@
 #endif
 
 #include "frag/error.h"
+#include "frag/exact_sum.h"
 #include "solver/sph_kernel.h"
 #include "solver/tensor6.h"
 #include "solver/viscosity.h"
@@ -730,17 +731,24 @@ double accelerations(const Params& prm, Particles& p, Work& w) {
 }
 
 Totals totals(const Particles& p) {
-  Totals t;
+  // Each sum exactly (frag/exact_sum.h): the same in any particle order.
+  frag::ExactSum mass, momentum[3], abs_momentum, kinetic, internal;
   for (std::size_t i = 0; i < p.n; ++i) {
     const double m = p.mass[i];
     const double* v = &p.velocity[3 * i];
-    t.mass += m;
-    for (int k = 0; k < 3; ++k) t.momentum[k] += m * v[k];
+    mass.add(m);
+    for (int k = 0; k < 3; ++k) momentum[k].add(m * v[k]);
     const double v2 = dot3(v, v);
-    t.abs_momentum += m * std::sqrt(v2);
-    t.kinetic += 0.5 * m * v2;
-    t.internal += m * p.internal_energy[i];
+    abs_momentum.add(m * std::sqrt(v2));
+    kinetic.add(0.5 * m * v2);
+    internal.add(m * p.internal_energy[i]);
   }
+  Totals t;
+  t.mass = mass.value();
+  for (int k = 0; k < 3; ++k) t.momentum[k] = momentum[k].value();
+  t.abs_momentum = abs_momentum.value();
+  t.kinetic = kinetic.value();
+  t.internal = internal.value();
   return t;
 }
 

@@ -258,7 +258,7 @@ struct Totals {
   double kinetic = 0;         // sum m |v|^2 / 2 [J]
   double internal = 0;        // sum m e [J]
 };
-// Over the real particles, in index order (the same on any thread count).
+// Over the real particles, each sum exact (frag/exact_sum.h): the same in any order.
 Totals totals(const Particles& p);
 
 // The first real particle with a non-finite position, velocity, density,
