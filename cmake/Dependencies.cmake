@@ -19,6 +19,16 @@ if(NOT TARGET gmsh::gmsh)
     INTERFACE_INCLUDE_DIRECTORIES "${GMSH_INCLUDE_DIR}")
 endif()
 
+# METIS (libmetis-dev), optional: solver/bench_partition (issue #18) is built when found.
+find_path(METIS_INCLUDE_DIR metis.h)
+find_library(METIS_LIBRARY NAMES metis)
+if(METIS_INCLUDE_DIR AND METIS_LIBRARY AND NOT TARGET metis::metis)
+  add_library(metis::metis UNKNOWN IMPORTED)
+  set_target_properties(metis::metis PROPERTIES
+    IMPORTED_LOCATION "${METIS_LIBRARY}"
+    INTERFACE_INCLUDE_DIRECTORIES "${METIS_INCLUDE_DIR}")
+endif()
+
 # Exodus II (libexodusii-dev): fragfind reads other codes' results and exports runs.
 find_path(EXODUS_INCLUDE_DIR exodusII.h REQUIRED)
 find_library(EXODUS_LIBRARY NAMES exoIIv2c exodus REQUIRED)

@@ -1,0 +1,255 @@
+// bench_partition: what a distributed-memory run (issue #18) would exchange.
+// Reads a mesh file of the mesher (or a run file's /mesh), builds the element dual graph (elements
+// sharing a face: 4 nodes for hexahedra, 2 for quadrilaterals), partitions
+// it with METIS into N parts (k-way, METIS's defaults, seed 1), and prints
+// for each rank, and the max and mean over ranks:
+//   owned      elements of the part
+//   ghost      one layer of ghost elements: elements of other parts sharing a
+//              node with an owned element (each node of an owned element then
+//              gathers its force from all its elements, as one process does;
+//              ghost elements are computed again, so no element state travels)
+//   halo       halo nodes: nodes of ghost elements that are on no owned
+//              element; their positions and velocities arrive each cycle from
+//              their owner (the lowest part among their elements)
+//   recv_bytes, send_bytes  halo bytes per cycle: 6 doubles (x, v) per halo node
+//   recv_msgs, send_msgs    messages per cycle: the neighbouring ranks
+// plus, for every rank, the collectives of a cycle: the global minimum of the
+// step (with the element's global id, 16 B) and the exact energy sums (frag/exact_sum.h:
+// kEnergyTerms accumulators of ExactSum::kLimbs 8-byte limbs).
+//
+// Usage: bench_partition mesh.h5 N [N ...] [--per-rank] [--csv file.csv]
+// Not a test: prints figures (docs/performance/).
+#include <metis.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "frag/error.h"
+#include "frag/exact_sum.h"
+#include "frag/h5.h"
+#include "frag/mesh.h"
+
+namespace {
+
+// Energy terms summed over the mesh each cycle (sum_energies: internal,
+// hourglass, viscous, released, kinetic; boundary, wall normal and friction work;
+// particle kinetic and internal; contact; cohesive stored, dissipated, penalty).
+constexpr int kEnergyTerms = 14;
+constexpr std::size_t kBytesPerHaloNode = 6 * sizeof(double);
+
+struct RankFigures {
+  std::int64_t owned = 0, ghost = 0, halo = 0, recv_bytes = 0, send_bytes = 0, recv_msgs = 0, send_msgs = 0;
+};
+
+struct Summary {
+  int parts = 0;
+  double seconds = 0;
+  std::int64_t edge_cut = 0;
+  std::vector<RankFigures> ranks;
+};
+
+Summary partition(const frag::Mesh& m, int nparts) {
+  const auto ne = static_cast<idx_t>(m.num_elements()), nn = static_cast<idx_t>(m.num_nodes());
+  const int npe = m.npe();
+  std::vector<idx_t> eptr(static_cast<std::size_t>(ne) + 1), eind(m.conn.size());
+  for (idx_t e = 0; e <= ne; ++e) eptr[static_cast<std::size_t>(e)] = e * npe;
+  for (std::size_t k = 0; k < m.conn.size(); ++k) eind[k] = static_cast<idx_t>(m.conn[k]);
+  Summary s;
+  s.parts = nparts;
+  const double t0 = omp_get_wtime();
+  std::vector<idx_t> part(static_cast<std::size_t>(ne), 0);
+  if (nparts > 1) {
+    idx_t ncommon = m.type == frag::ElementType::hex8 ? 4 : 2, numflag = 0;
+    idx_t *xadj = nullptr, *adjncy = nullptr;
+    if (METIS_MeshToDual(const_cast<idx_t*>(&ne), const_cast<idx_t*>(&nn), eptr.data(), eind.data(), &ncommon,
+                         &numflag, &xadj, &adjncy) != METIS_OK)
+      throw frag::Error(frag::ExitCode::internal, "METIS_MeshToDual failed");
+    idx_t ncon = 1, np = nparts, objval = 0;
+    idx_t options[METIS_NOPTIONS];
+    METIS_SetDefaultOptions(options);
+    options[METIS_OPTION_SEED] = 1;
+    idx_t nv = ne;
+    if (METIS_PartGraphKway(&nv, &ncon, xadj, adjncy, nullptr, nullptr, nullptr, &np, nullptr, nullptr, options,
+                            &objval, part.data()) != METIS_OK)
+      throw frag::Error(frag::ExitCode::internal, "METIS_PartGraphKway failed");
+    s.edge_cut = objval;
+    METIS_Free(xadj);
+    METIS_Free(adjncy);
+  }
+  s.seconds = omp_get_wtime() - t0;
+
+  // The parts at each node (sorted, distinct).
+  std::vector<std::int64_t> nptr(static_cast<std::size_t>(nn) + 1, 0);
+  for (auto c : m.conn) ++nptr[static_cast<std::size_t>(c) + 1];
+  std::partial_sum(nptr.begin(), nptr.end(), nptr.begin());
+  std::vector<idx_t> nparts_at(static_cast<std::size_t>(nptr.back()));
+  {
+    std::vector<std::int64_t> fill(nptr.begin(), nptr.end() - 1);
+    for (idx_t e = 0; e < ne; ++e)
+      for (int a = 0; a < npe; ++a) {
+        const auto n = static_cast<std::size_t>(m.conn[static_cast<std::size_t>(e) * npe + a]);
+        nparts_at[static_cast<std::size_t>(fill[n]++)] = part[static_cast<std::size_t>(e)];
+      }
+  }
+  std::vector<std::int64_t> pptr(static_cast<std::size_t>(nn) + 1, 0);  // distinct parts per node, compacted
+  std::vector<idx_t> pat;
+  pat.reserve(nparts_at.size());
+  for (idx_t n = 0; n < nn; ++n) {
+    auto b = nparts_at.begin() + nptr[static_cast<std::size_t>(n)], e = nparts_at.begin() + nptr[static_cast<std::size_t>(n) + 1];
+    std::sort(b, e);
+    e = std::unique(b, e);
+    pat.insert(pat.end(), b, e);
+    pptr[static_cast<std::size_t>(n) + 1] = static_cast<std::int64_t>(pat.size());
+  }
+  auto touches = [&](std::size_t n, idx_t r) {
+    return std::binary_search(pat.begin() + pptr[n], pat.begin() + pptr[n + 1], r);
+  };
+
+  s.ranks.assign(static_cast<std::size_t>(nparts), {});
+  for (idx_t e = 0; e < ne; ++e) ++s.ranks[static_cast<std::size_t>(part[static_cast<std::size_t>(e)])].owned;
+  // Ghosts: for each element, the other parts at its nodes; halo nodes: (rank, node) pairs.
+  std::vector<std::pair<idx_t, idx_t>> halo;
+  std::vector<idx_t> others;
+  for (idx_t e = 0; e < ne; ++e) {
+    const idx_t pe = part[static_cast<std::size_t>(e)];
+    others.clear();
+    for (int a = 0; a < npe; ++a) {
+      const auto n = static_cast<std::size_t>(m.conn[static_cast<std::size_t>(e) * npe + a]);
+      for (auto k = pptr[n]; k < pptr[n + 1]; ++k)
+        if (pat[static_cast<std::size_t>(k)] != pe) others.push_back(pat[static_cast<std::size_t>(k)]);
+    }
+    std::sort(others.begin(), others.end());
+    others.erase(std::unique(others.begin(), others.end()), others.end());
+    for (idx_t r : others) {
+      ++s.ranks[static_cast<std::size_t>(r)].ghost;
+      for (int a = 0; a < npe; ++a) {
+        const auto n = static_cast<std::size_t>(m.conn[static_cast<std::size_t>(e) * npe + a]);
+        if (!touches(n, r)) halo.emplace_back(r, static_cast<idx_t>(n));
+      }
+    }
+  }
+  std::sort(halo.begin(), halo.end());
+  halo.erase(std::unique(halo.begin(), halo.end()), halo.end());
+  // Messages: (receiver, owner) pairs.
+  std::vector<std::pair<idx_t, idx_t>> links;
+  for (const auto& [r, n] : halo) {
+    const idx_t owner = pat[static_cast<std::size_t>(pptr[static_cast<std::size_t>(n)])];  // lowest part at the node
+    auto& R = s.ranks[static_cast<std::size_t>(r)];
+    ++R.halo;
+    R.recv_bytes += kBytesPerHaloNode;
+    s.ranks[static_cast<std::size_t>(owner)].send_bytes += kBytesPerHaloNode;
+    links.emplace_back(r, owner);
+  }
+  std::sort(links.begin(), links.end());
+  links.erase(std::unique(links.begin(), links.end()), links.end());
+  for (const auto& [r, o] : links) {
+    ++s.ranks[static_cast<std::size_t>(r)].recv_msgs;
+    ++s.ranks[static_cast<std::size_t>(o)].send_msgs;
+  }
+  return s;
+}
+
+struct Stat {
+  double max = 0, mean = 0;
+};
+template <class F>
+Stat stat(const std::vector<RankFigures>& r, F f) {
+  Stat s;
+  for (const auto& x : r) {
+    const double v = static_cast<double>(f(x));
+    s.max = std::max(s.max, v);
+    s.mean += v;
+  }
+  s.mean /= static_cast<double>(r.size());
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    std::string path, csv;
+    std::vector<int> counts;
+    bool per_rank = false;
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--per-rank")
+        per_rank = true;
+      else if (a == "--csv" && i + 1 < argc)
+        csv = argv[++i];
+      else if (path.empty())
+        path = a;
+      else {
+        const int n = std::stoi(a);
+        if (n < 1) throw frag::usage_error("bench_partition: a part count must be at least 1");
+        counts.push_back(n);
+      }
+    }
+    if (path.empty() || counts.empty())
+      throw frag::usage_error("usage: bench_partition mesh.h5 N [N ...] [--per-rank] [--csv file.csv]");
+    // A mesh file (the mesher's: the mesh at the root) or a run file (under /mesh).
+    const auto f = frag::h5::File::open_read(path);
+    const frag::Mesh m = f.has("mesh") ? frag::read_mesh(f.open_group("mesh")) : frag::read_mesh(f);
+    std::printf("mesh %s: %zu %s elements, %zu nodes\n", path.c_str(), m.num_elements(), frag::to_string(m.type),
+                m.num_nodes());
+    const std::size_t collective_bytes = 16 + kEnergyTerms * frag::ExactSum::kLimbs * sizeof(std::int64_t);
+    std::printf("collectives per cycle, every rank: 2 allreduce (dt min 16 B; %d exact energy sums %zu B)\n",
+                kEnergyTerms, collective_bytes - 16);
+    std::ofstream out;
+    if (!csv.empty()) {
+      out.open(csv);
+      out << std::setprecision(10);
+      out << "parts,elements,partition_s,edge_cut,owned_max,owned_mean,imbalance_owned,work_max,work_mean,"
+             "imbalance_work,ghost_max,ghost_mean,halo_nodes_max,halo_nodes_mean,recv_bytes_max,recv_bytes_mean,"
+             "send_bytes_max,send_bytes_mean,recv_msgs_max,recv_msgs_mean,send_msgs_max,send_msgs_mean,"
+             "collective_bytes\n";
+    }
+    for (int np : counts) {
+      const Summary s = partition(m, np);
+      if (per_rank) {
+        std::printf("rank,owned,ghost,halo_nodes,recv_bytes,send_bytes,recv_msgs,send_msgs\n");
+        for (std::size_t r = 0; r < s.ranks.size(); ++r) {
+          const auto& x = s.ranks[r];
+          std::printf("%zu,%lld,%lld,%lld,%lld,%lld,%lld,%lld\n", r, (long long)x.owned, (long long)x.ghost,
+                      (long long)x.halo, (long long)x.recv_bytes, (long long)x.send_bytes, (long long)x.recv_msgs,
+                      (long long)x.send_msgs);
+        }
+      }
+      const Stat owned = stat(s.ranks, [](auto& x) { return x.owned; });
+      const Stat work = stat(s.ranks, [](auto& x) { return x.owned + x.ghost; });
+      const Stat ghost = stat(s.ranks, [](auto& x) { return x.ghost; });
+      const Stat halo = stat(s.ranks, [](auto& x) { return x.halo; });
+      const Stat rb = stat(s.ranks, [](auto& x) { return x.recv_bytes; });
+      const Stat sb = stat(s.ranks, [](auto& x) { return x.send_bytes; });
+      const Stat rm = stat(s.ranks, [](auto& x) { return x.recv_msgs; });
+      const Stat sm = stat(s.ranks, [](auto& x) { return x.send_msgs; });
+      std::printf(
+          "%d parts (METIS %.2f s, edge cut %lld): owned max %.0f mean %.1f (imbalance %.3f); owned+ghost max %.0f "
+          "mean %.1f (%.3f); ghost max %.0f mean %.1f; halo nodes max %.0f mean %.1f; halo bytes/cycle recv max %.0f "
+          "mean %.0f, send max %.0f mean %.0f; messages/cycle recv max %.0f mean %.2f, send max %.0f mean %.2f\n",
+          np, s.seconds, (long long)s.edge_cut, owned.max, owned.mean, owned.max / owned.mean, work.max, work.mean,
+          work.max / work.mean, ghost.max, ghost.mean, halo.max, halo.mean, rb.max, rb.mean, sb.max, sb.mean, rm.max,
+          rm.mean, sm.max, sm.mean);
+      if (out)
+        out << np << ',' << m.num_elements() << ',' << s.seconds << ',' << s.edge_cut << ',' << owned.max << ','
+            << owned.mean << ',' << owned.max / owned.mean << ',' << work.max << ',' << work.mean << ','
+            << work.max / work.mean << ',' << ghost.max << ',' << ghost.mean << ',' << halo.max << ',' << halo.mean
+            << ',' << rb.max << ',' << rb.mean << ',' << sb.max << ',' << sb.mean << ',' << rm.max << ',' << rm.mean
+            << ',' << sm.max << ',' << sm.mean << ',' << collective_bytes << '\n';
+    }
+    return 0;
+  } catch (const frag::Error& e) {
+    std::fprintf(stderr, "bench_partition: %s\n", e.what());
+    return static_cast<int>(e.code());
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench_partition: %s\n", e.what());
+    return 70;
+  }
+}
