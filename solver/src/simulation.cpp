@@ -17,6 +17,7 @@
 #include "frag/error.h"
 #include "solver/conversion.h"
 #include "solver/conversion_phase.h"
+#include "solver/driver.h"
 #include "solver/materials.h"
 
 namespace frag::solver {
@@ -304,9 +305,6 @@ void Simulation::build(frag::Mesh& mesh) {
   sph_dt_ = std::numeric_limits<double>::infinity();
   active_per_node_.assign(nn, 0);
   for (std::size_t k = 0; k < npe * ne; ++k) ++active_per_node_[static_cast<std::size_t>(el_.conn[k])];
-
-  partial_.assign(std::max({4 * num_blocks(ne), num_blocks(nn), num_blocks(bc_.node.size()), std::size_t{1}}),
-                  0.0);
 }
 
 // ---------------------------------------------------------------------------
@@ -374,8 +372,8 @@ void Simulation::initialize_state() {
   nodes_.v_prev = nodes_.v;
   // The constraints remove the initial velocity they forbid (a body that
   // starts on a rigid wall): that kinetic energy is boundary work, not lost.
-  const WallWork ww0 = apply_wall_contact(nodes_, walls_, 0.0, wall_partial_);
-  const double wb0 = apply_boundary_conditions(nodes_, bc_, partial_) + ww0.normal;
+  const WallWork ww0 = apply_wall_contact(nodes_, walls_, 0.0);
+  const double wb0 = apply_boundary_conditions(nodes_, bc_) + ww0.normal;
   nodes_.v_prev = nodes_.v;
 
   // First step and the initial energies.
@@ -383,7 +381,7 @@ void Simulation::initialize_state() {
   dt_next_ = prm.dt_factor * sd.dt;
   if (prm.dt_initial > 0) dt_next_ = std::min(dt_next_, prm.dt_initial);
   dt_elem_ = sd.element;
-  const CycleSums s = sum_energies(nodes_, el_, cur_, 0.0, partial_);
+  const CycleSums s = sum_energies(nodes_, el_, cur_, 0.0);
   energy_ = Energy{};
   energy_.kinetic = s.kinetic;
   energy_.internal = s.internal;
@@ -432,90 +430,97 @@ void Simulation::fail(const FailureInfo& f, double t) const {
   throw numerical_error(m.str());
 }
 
-void Simulation::step(double t_stop) {
-  const Params& prm = setup_.params;
-  if (!(t_stop > t_)) return;
+double Simulation::plan_step(double t_stop) const {
+  if (!(t_stop > t_)) return 0.0;
   double dt = std::min(dt_next_, t_stop - t_);
   // Avoid a sliver of a step just before t_stop: split the remainder in two.
   if (t_stop - t_ - dt > 0 && t_stop - t_ - dt < 0.25 * dt) dt = 0.5 * (t_stop - t_);
-  const double dt_planned = dt;
+  return dt;
+}
 
-  double t0 = omp_get_wtime(), t1;
-  auto lap = [&](double& acc) {
-    t1 = omp_get_wtime();
-    acc += t1 - t0;
-    t0 = t1;
-  };
-  compute_element_forces(prm, nodes_, el_, cur_, next_, dt_prev_);
-  lap(times_.forces);
-  assemble_nodal_forces(nodes_, el_);
-  lap(times_.assemble);
-  contact_forces(dt);  // particles against the mesh at x^n
-  lap(times_.particles);
-  crack_forces(crack_, el_, nodes_, dt);  // cohesive tractions and closing penalty on the crack faces at x^n
-  lap(times_.cracks);
+void Simulation::lap(double& acc) {
+  const double t1 = omp_get_wtime();
+  acc += t1 - lap_t0_;
+  lap_t0_ = t1;
+}
+
+FailureInfo Simulation::try_cycle(double dt) {
+  const Params& prm = setup_.params;
+  lap_t0_ = omp_get_wtime();
+  // Forces at x^n: once per cycle. A try with a smaller step reuses them (the
+  // contact and cohesive forces keep the step of the cycle's first try); a
+  // conversion of tangled elements (convert_tangled) makes them stale.
+  if (!forces_current_) {
+    if (gradients_stale_) compute_gradients(nodes_, el_);  // the last try's kinematics were at its x^(n+1)
+    gradients_stale_ = false;
+    compute_element_forces(prm, nodes_, el_, cur_, next_, dt_prev_);
+    lap(times_.forces);
+    assemble_nodal_forces(nodes_, el_);
+    lap(times_.assemble);
+    contact_forces(dt);  // particles against the mesh at x^n
+    lap(times_.particles);
+    crack_forces(crack_, el_, nodes_, dt);  // cohesive tractions and closing penalty on the crack faces at x^n
+    lap(times_.cracks);
+    forces_current_ = true;
+  }
   std::swap(nodes_.x, nodes_.x_prev);  // x_prev = x^n
   std::swap(nodes_.v, nodes_.v_prev);  // v_prev = v^(n-1/2)
-  double dt_avg = 0, wb = 0, wf = 0;
-  FailureInfo retried;  // the first failure of this cycle that a halved step got past
-  for (int attempt = 0;; ++attempt) {
-    dt_avg = 0.5 * (dt_prev_ + dt);
-    update_velocities(nodes_, dt_avg);
-    wb = apply_boundary_conditions(nodes_, bc_, partial_);
-    const WallWork ww = apply_wall_contact(nodes_, walls_, dt, wall_partial_);
-    wb += ww.normal;
-    wf = ww.friction;
-    update_positions(nodes_, dt);
-    if (el_.kind == ElementKind::quad_axisymmetric) wb += apply_axis_contact(nodes_, dt, partial_);
-    lap(times_.nodes);
-    FailureInfo fi = update_kinematics(nodes_, el_, next_, dt);
-    lap(times_.kinematics);
-    if (fi.failed() && fi.reason == Failure::jacobian && prm.fracture.catches_tangled()) {
-      // Tangled elements that the geometric criteria catch become particles
-      // at the start-of-cycle state, and the cycle is repeated with the same
-      // step (not counted as a retry): a tangle stops the run only where no
-      // criterion catches it.
-      // Only those of a material whose distortion criteria are on (convert_distorted, convert_products).
-      std::vector<std::int32_t> tangled = tangled_elements(nodes_, el_, dt);
-      std::erase_if(tangled, [&](std::int32_t e) {
-        return !prm.fracture.catches_tangled(setup_.models[static_cast<std::size_t>(el_.material[e])].explosive);
-      });
-      if (!tangled.empty()) {
-        std::swap(nodes_.x, nodes_.x_prev);  // back to x^n, v^(n-1/2)
-        std::swap(nodes_.v, nodes_.v_prev);
-        ConversionList cl;
-        cl.element = tangled;
-        cl.criterion.assign(tangled.size(), prm.fracture.min_scaled_jacobian > 0 ? frag::Criterion::skew
-                                                                               : frag::Criterion::volume_ratio);
-        const std::size_t first = particles_.n;
-        convert_failed_elements(prm, setup_.models, cl, nodes_, el_, cur_, next_, active_per_node_, particles_, t_);
-        new_particles_limit(first);
-        contact_.dirty = contact_.changed = true;
-        compute_gradients(nodes_, el_);
-        compute_element_forces(prm, nodes_, el_, cur_, next_, dt_prev_);
-        assemble_nodal_forces(nodes_, el_);
-        contact_forces(dt);
-        crack_forces(crack_, el_, nodes_, dt);
-        std::swap(nodes_.x, nodes_.x_prev);
-        std::swap(nodes_.v, nodes_.v_prev);
-        lap(times_.conversion);
-        --attempt;
-        continue;
-      }
-    }
-    if (!fi.failed()) fi = update_materials(prm, setup_.models, groups_, el_, cur_, next_, t_ + dt, dt);
+  trial_ = Trial{};
+  trial_.dt_avg = 0.5 * (dt_prev_ + dt);
+  update_velocities(nodes_, trial_.dt_avg);
+  trial_.wb = apply_boundary_conditions(nodes_, bc_);
+  const WallWork ww = apply_wall_contact(nodes_, walls_, dt);
+  trial_.wb += ww.normal;
+  trial_.wf = ww.friction;
+  update_positions(nodes_, dt);
+  if (el_.kind == ElementKind::quad_axisymmetric) trial_.wb += apply_axis_contact(nodes_, dt);
+  lap(times_.nodes);
+  FailureInfo fi = update_kinematics(nodes_, el_, next_, dt);
+  lap(times_.kinematics);
+  if (!fi.failed()) {
+    fi = update_materials(prm, setup_.models, groups_, el_, cur_, next_, t_ + dt, dt);
     lap(times_.materials);
-    if (!fi.failed()) break;
-    if (attempt >= prm.max_retries) {
-      std::swap(nodes_.x, nodes_.x_prev);
-      std::swap(nodes_.v, nodes_.v_prev);
-      fail(fi, t_ + dt);
-    }
-    if (!retried.failed()) retried = fi;
-    dt *= 0.5;
-    ++retries_;
   }
+  return fi;
+}
 
+void Simulation::reject_cycle() {
+  std::swap(nodes_.x, nodes_.x_prev);  // back to x^n, v^(n-1/2)
+  std::swap(nodes_.v, nodes_.v_prev);
+}
+
+std::vector<std::int32_t> Simulation::tangled_to_convert(double dt) const {
+  const Params& prm = setup_.params;
+  if (!prm.fracture.catches_tangled()) return {};
+  // Only those of a material whose distortion criteria are on (convert_distorted, convert_products).
+  std::vector<std::int32_t> tangled = tangled_elements(nodes_, el_, dt);
+  std::erase_if(tangled, [&](std::int32_t e) {
+    return !prm.fracture.catches_tangled(setup_.models[static_cast<std::size_t>(el_.material[e])].explosive);
+  });
+  return tangled;
+}
+
+void Simulation::convert_tangled(const std::vector<std::int32_t>& tangled) {
+  const Params& prm = setup_.params;
+  lap_t0_ = omp_get_wtime();
+  ConversionList cl;
+  cl.element = tangled;
+  cl.criterion.assign(tangled.size(), prm.fracture.min_scaled_jacobian > 0 ? frag::Criterion::skew
+                                                                         : frag::Criterion::volume_ratio);
+  const std::size_t first = particles_.n;
+  convert_failed_elements(prm, setup_.models, cl, nodes_, el_, cur_, next_, active_per_node_, particles_, t_);
+  new_particles_limit(first);
+  contact_.dirty = contact_.changed = true;
+  forces_current_ = false;
+  gradients_stale_ = true;
+  lap(times_.conversion);
+}
+
+void Simulation::finish_cycle(double t_stop, double dt, double dt_planned, const FailureInfo& retried) {
+  const Params& prm = setup_.params;
+  lap_t0_ = omp_get_wtime();
+  const double dt_avg = trial_.dt_avg, wb = trial_.wb, wf = trial_.wf;
+  forces_current_ = false;
   // Particles move from t^n to t^(n+1) (particle_phase.h: SPH or ballistic,
   // with the contact forces of t^n); then the elements that meet a conversion
   // criterion at t^(n+1) become particles.
@@ -525,8 +530,7 @@ void Simulation::step(double t_stop) {
   lap(times_.particles);
   // Faces mode: faces that break at t^(n+1) split their nodes (crack_phase.h).
   if (crack_.on)
-    crack_insert(crack_, setup_.models, nodes_, el_, next_, bc_, setup_.boundaries, active_per_node_, contact_,
-                 partial_, dt);
+    crack_insert(crack_, setup_.models, nodes_, el_, next_, bc_, setup_.boundaries, active_per_node_, contact_, dt);
   lap(times_.cracks);
   if (prm.fracture.converts()) {
     const ConversionList cl = find_failed_elements(prm, setup_.models, nodes_, el_, next_);
@@ -573,6 +577,8 @@ void Simulation::step(double t_stop) {
   }
 }
 
+void Simulation::step(double t_stop) { advance_cycle(*this, t_stop); }
+
 void Simulation::contact_forces(double dt) {
   if (contact_.across.empty() || particles_.n == 0) return;
   if (contact_.dirty) update_contact_faces(el_, contact_);
@@ -598,7 +604,7 @@ void Simulation::fail_particle(std::int64_t i, double t) const {
 }
 
 void Simulation::refresh_energy(double dt_avg, double wb, double wf, bool accumulate) {
-  const CycleSums s = sum_energies(nodes_, el_, cur_, dt_avg, partial_);
+  const CycleSums s = sum_energies(nodes_, el_, cur_, dt_avg);
   energy_.kinetic = s.kinetic;
   energy_.internal = s.internal;
   if (accumulate) {
@@ -661,13 +667,13 @@ void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Cr
 }
 
 void Simulation::crack_now(const std::vector<std::int32_t>& faces) {
-  crack_insert(crack_, setup_.models, nodes_, el_, cur_, bc_, setup_.boundaries, active_per_node_, contact_, partial_,
+  crack_insert(crack_, setup_.models, nodes_, el_, cur_, bc_, setup_.boundaries, active_per_node_, contact_,
                dt_prev_ > 0 ? dt_prev_ : dt_next_, &faces);
   refresh_energy(0.0, 0.0, 0.0, false);
 }
 
 void Simulation::run_to(double t_stop) {
-  while (t_ < t_stop) step(t_stop);
+  while (t_ < t_stop) advance_cycle(*this, t_stop);
 }
 
 // ---------------------------------------------------------------------------
@@ -833,8 +839,6 @@ void Simulation::read_checkpoint(const h5::Group& g) {
     if (!nodes_.amass.empty()) nodes_.amass.assign(n, 0.0);
     build_node_element_map(nodes_, el_);
     if (!contact_.node_force.empty()) contact_.node_force.assign(3 * n, 0.0);
-    partial_.assign(std::max({4 * num_blocks(el_.size()), num_blocks(n), num_blocks(bc_.node.size()), std::size_t{1}}),
-                    0.0);
   }
   contact_.state.energy = energy_.contact;
   contact_.dirty = true;
