@@ -330,41 +330,35 @@ FRAG_LANES_INLINE void hex8_corner_forces(const T* x, const T* y, const T* z, co
   hex8::hourglass_shapes(x, y, z, bx, by, bz, vol, gam);
   const T rho = mass / vol;
   const T h = lanes::cbrt(vol);
+  // generalised hourglass rates qh_alpha = sum_a v_a gamma_alpha,a
+  T qh[4][3];
+  for (int k = 0; k < 4; ++k) {
+    T qx{}, qy{}, qz{};
+    for (int a = 0; a < 8; ++a) {
+      qx += vx[a] * gam[k][a];
+      qy += vy[a] * gam[k][a];
+      qz += vz[a] * gam[k][a];
+    }
+    qh[k][0] = qx;
+    qh[k][1] = qy;
+    qh[k][2] = qz;
+  }
   T Q[4][3];
   if (!stiffness) {
     // Viscous form: Q = C rho c V^(2/3) / 4 qh.
     const T coef = 0.25 * chg * rho * c * h * h;
-    for (int k = 0; k < 4; ++k) {
-      T qx{}, qy{}, qz{};
-      for (int a = 0; a < 8; ++a) {
-        qx += vx[a] * gam[k][a];
-        qy += vy[a] * gam[k][a];
-        qz += vz[a] * gam[k][a];
-      }
-      Q[k][0] = coef * qx;
-      Q[k][1] = coef * qy;
-      Q[k][2] = coef * qz;
-      power += Q[k][0] * qx + Q[k][1] * qy + Q[k][2] * qz;
-    }
+    for (int k = 0; k < 4; ++k)
+      for (int q = 0; q < 3; ++q) Q[k][q] = coef * qh[k][q];
   } else {
     // Stiffness form: Q^n = Q^(n-1) + k dt qh, k = C rho c^2 V^(1/3) / 4.
     const T k_hg = 0.25 * chg * rho * c * c * h;
-    for (int k = 0; k < 4; ++k) {
-      T qx{}, qy{}, qz{};
-      for (int a = 0; a < 8; ++a) {
-        qx += vx[a] * gam[k][a];
-        qy += vy[a] * gam[k][a];
-        qz += vz[a] * gam[k][a];
+    for (int k = 0; k < 4; ++k)
+      for (int q = 0; q < 3; ++q) {
+        Q[k][q] = qo[3 * k + q] + k_hg * dt_prev * qh[k][q];
+        qn[3 * k + q] = Q[k][q];
       }
-      Q[k][0] = qo[3 * k + 0] + k_hg * dt_prev * qx;
-      Q[k][1] = qo[3 * k + 1] + k_hg * dt_prev * qy;
-      Q[k][2] = qo[3 * k + 2] + k_hg * dt_prev * qz;
-      qn[3 * k + 0] = Q[k][0];
-      qn[3 * k + 1] = Q[k][1];
-      qn[3 * k + 2] = Q[k][2];
-      power += Q[k][0] * qx + Q[k][1] * qy + Q[k][2] * qz;
-    }
   }
+  for (int k = 0; k < 4; ++k) power += Q[k][0] * qh[k][0] + Q[k][1] * qh[k][1] + Q[k][2] * qh[k][2];
   for (int a = 0; a < 8; ++a) {
     T fx{}, fy{}, fz{};
     for (int k = 0; k < 4; ++k) {
@@ -488,7 +482,8 @@ FRAG_LANES_INLINE void hex8_forces_groups(const ForcesArgs& a, I64 g0, I64 g1) {
       }
       continue;
     }
-    V x[8], y[8], z[8], vx[8], vy[8], vz[8], b[24], s[6], qo[12], qn[12], f[24], power;
+    V x[8], y[8], z[8], vx[8], vy[8], vz[8], b[24], s[6], qo[12], f[24], power;
+    V qn[12]{};  // written by the stiffness form only
     gather_lanes(nodes.x, el.conn.data(), e0, x, y, z);
     gather_lanes(nodes.v, el.conn.data(), e0, vx, vy, vz);  // (used only with chg > 0)
     load_lanes(el.fcorner.data(), 24, e0, b);

@@ -531,9 +531,8 @@ TEST(CrackSplit, QuadsAroundANodeGetFourCopies) {
   expect_groups_right(b, t, broken);
 }
 
-TEST(CrackInsertion, UniaxialTensionBreaksTheFacesNormalToIt) {
-  Block b(4, 4, 4, 6);
-  const FaceTable t = build_face_table(b.type, b.conn, b.elem_id);
+// Unit normals of the table's faces on a block's mesh (3 per face).
+static std::vector<double> face_normals(const Block& b, const FaceTable& t) {
   std::vector<double> normal(3 * t.size());
   std::vector<std::int32_t> na(4);
   for (std::size_t i = 0; i < t.size(); ++i) {
@@ -543,6 +542,13 @@ TEST(CrackInsertion, UniaxialTensionBreaksTheFacesNormalToIt) {
     const FaceGeometry g = face_geometry(b.type, MeshDomain::full3d, xf);
     for (int k = 0; k < 3; ++k) normal[3 * i + static_cast<std::size_t>(k)] = g.normal[k];
   }
+  return normal;
+}
+
+TEST(CrackInsertion, UniaxialTensionBreaksTheFacesNormalToIt) {
+  Block b(4, 4, 4, 6);
+  const FaceTable t = build_face_table(b.type, b.conn, b.elem_id);
+  const std::vector<double> normal = face_normals(b, t);
   std::vector<double> factor(t.size(), 1.0), damage(b.ne(), 1.2), stress(6 * b.ne(), 0.0);
   for (std::size_t e = 0; e < b.ne(); ++e) {
     stress[6 * e] = 1e9;      // sigma_xx, tension
@@ -589,16 +595,9 @@ TEST(CrackInsertion, UniaxialTensionBreaksTheFacesNormalToIt) {
 TEST(CrackInsertion, FlawsDecideWhenNotWhichWay) {
   Block b(4, 4, 4, 6);
   const FaceTable t = build_face_table(b.type, b.conn, b.elem_id);
-  std::vector<double> normal(3 * t.size()), factor(t.size());
-  std::vector<std::int32_t> na(4);
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    face_nodes(t, b.conn, static_cast<std::int32_t>(i), 0, na);
-    std::vector<double> xf;
-    for (auto n : na) xf.insert(xf.end(), {b.x[3 * static_cast<std::size_t>(n)], b.x[3 * static_cast<std::size_t>(n) + 1], b.x[3 * static_cast<std::size_t>(n) + 2]});
-    const FaceGeometry g = face_geometry(b.type, MeshDomain::full3d, xf);
-    for (int k = 0; k < 3; ++k) normal[3 * i + static_cast<std::size_t>(k)] = g.normal[k];
-    factor[i] = std::abs(g.normal[0]) > 0.9 ? 1.1 : 0.6;
-  }
+  const std::vector<double> normal = face_normals(b, t);
+  std::vector<double> factor(t.size());
+  for (std::size_t i = 0; i < t.size(); ++i) factor[i] = std::abs(normal[3 * i]) > 0.9 ? 1.1 : 0.6;
   std::vector<double> stress(6 * b.ne(), 0.0);
   for (std::size_t e = 0; e < b.ne(); ++e) {
     stress[6 * e] = 1e9;      // sigma_xx
