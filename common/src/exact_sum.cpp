@@ -10,6 +10,19 @@ void ExactSum::add_special(double x) {
   special_ = true;
 }
 
+void ExactSum::fold_fast() {
+  static_assert(kFastLo % kDigitBits == 0, "the fast window starts on a digit");
+  const bool neg = fast_ < 0;
+  auto u = static_cast<unsigned __int128>(neg ? -fast_ : fast_);  // |fast_| < 2^126: no overflow
+  for (int j = kFastLo / kDigitBits; u != 0; ++j, u >>= kDigitBits) {
+    const auto d = static_cast<std::int64_t>(static_cast<std::uint64_t>(u) & 0xffffffffu);
+    limb_[j] += neg ? -d : d;
+  }
+  fast_ = 0;
+  fast_pending_ = 0;
+  if (++pending_ == kMaxPending) normalize();
+}
+
 void ExactSum::normalize() {
   for (int i = 0; i + 1 < kLimbs; ++i) {
     const std::int64_t c = limb_[i] >> kDigitBits;  // floor division by 2^32
@@ -23,7 +36,9 @@ void ExactSum::merge(const ExactSum& o) {
   // Both sides normalised first: each limb then holds a digit below 2^32, so
   // the sum of two stays far from overflow.
   ExactSum b = o;
+  b.fold_fast();
   b.normalize();
+  fold_fast();
   normalize();
   for (int i = 0; i < kLimbs; ++i) limb_[i] += b.limb_[i];
   pending_ = 1;
@@ -33,6 +48,7 @@ void ExactSum::merge(const ExactSum& o) {
 double ExactSum::value() const {
   if (special_) return special_sum_;  // inf, -inf or NaN whatever the finite part
   ExactSum a = *this;
+  a.fold_fast();
   a.normalize();
   const bool negative = a.limb_[kLimbs - 1] < 0;
   if (negative) {

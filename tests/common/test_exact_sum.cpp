@@ -125,3 +125,30 @@ TEST(ExactSum, ManyLargeTerms) {
   for (int i = 0; i < (1 << 21); ++i) t.add(0.1);
   EXPECT_EQ(t.value(), 0.1 * (1 << 21));  // exact: 2^21 fl(0.1) is a double
 }
+
+// Terms of moderate size take a 128-bit fast path folded into the digits
+// every 4096 terms: sums across many folds, mixed with terms outside it
+// (1e20, 1e-12), and cancelling in any order, stay exact.
+TEST(ExactSum, FastWindowFoldsExactly) {
+  const int n = 3 * 4096 + 5;
+  const double x = 1.0 + std::ldexp(1.0, -52);  // in the window, full 53-bit mantissa
+  frag::ExactSum s;
+  for (int i = 0; i < n; ++i) s.add(x);
+  // exact sum n + n 2^-52, rounded once
+  EXPECT_EQ(s.value(), static_cast<double>(n) + std::ldexp(static_cast<double>(n), -52));
+  frag::ExactSum c;
+  for (int i = 0; i < n; ++i) {
+    c.add(x);
+    c.add(1e20);
+    c.add(1e-12);
+    c.add(-x);
+    c.add(-1e20);
+  }
+  EXPECT_EQ(c.value(), frag::exact_sum(std::vector<double>(static_cast<std::size_t>(n), 1e-12)));
+  frag::ExactSum a, b;  // partial sums over folds, merged
+  for (int i = 0; i < n; ++i) (i % 2 ? a : b).add(i % 3 ? 0.375 : -0.125);
+  a += b;
+  double expect = 0;
+  for (int i = 0; i < n; ++i) expect += i % 3 ? 0.375 : -0.125;  // exact in a double (multiples of 1/8, small)
+  EXPECT_EQ(a.value(), expect);
+}

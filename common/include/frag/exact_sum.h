@@ -42,6 +42,16 @@ class ExactSum {
     if (biased != 0) m |= std::uint64_t{1} << 52;
     // x = m 2^(pos - 1074), pos >= 0
     const int pos = biased == 0 ? 0 : biased - 1;
+    // Fast path: terms of magnitude about 2^-30 to 2^31 go into one 128-bit
+    // integer in units of 2^(kFastLo - 1074), folded into the limbs every
+    // kFastMax terms (exact as well; the limbs' path would do the same sum).
+    const auto off = static_cast<unsigned>(pos - kFastLo);
+    if (off < kFastWidth) {
+      const __int128 w = static_cast<__int128>(m) << off;  // < 2^114
+      fast_ += (bits >> 63) ? -w : w;
+      if (++fast_pending_ == kFastMax) fold_fast();
+      return;
+    }
     const int i = pos >> 5, s = pos & 31;
     const unsigned __int128 w = static_cast<unsigned __int128>(m) << s;  // < 2^84
     const auto d0 = static_cast<std::int64_t>(static_cast<std::uint64_t>(w) & 0xffffffffu);
@@ -74,10 +84,16 @@ class ExactSum {
 
  private:
   static constexpr std::uint32_t kMaxPending = std::uint32_t{1} << 30;  // limbs stay below 2^63
+  static constexpr int kFastLo = 992;          // pos of the fast window's unit, a multiple of 32 (limb 31)
+  static constexpr unsigned kFastWidth = 61;   // m 2^off < 2^114 for off < 61
+  static constexpr std::uint32_t kFastMax = std::uint32_t{1} << 12;  // |fast_| < 2^126
   void add_special(double x);
   void normalize();  // carries: digits in [0, 2^32), the top limb signed
+  void fold_fast();  // fast_ into the limbs, then 0
 
   std::array<std::int64_t, kLimbs> limb_{};
+  __int128 fast_ = 0;               // the fast window's terms, in units of 2^(kFastLo - 1074)
+  std::uint32_t fast_pending_ = 0;  // terms in fast_
   std::uint32_t pending_ = 0;  // terms (or merges) since the last normalisation
   bool special_ = false;       // a non-finite term was added
   double special_sum_ = 0;     // the non-finite terms, summed in floating point
