@@ -44,7 +44,7 @@ endif
 endif
 endif
 
-.PHONY: all demo run FORCE clean test2 test5 reprocess ensemble sensitivity validate-test5 pareto stability
+.PHONY: all demo run FORCE clean test1 test2 test5 reprocess ensemble sensitivity validate-test5 pareto stability
 .DELETE_ON_ERROR:
 .SECONDARY:
 
@@ -104,11 +104,22 @@ $(WORK)/stats/summary.txt: $(WORK)/debris.h5 $(WORK)/fragments.h5 $(WORK)/stats.
 # ---- Studies (see README.md)
 
 # The paper's experiments; RES=0.002 (m) sets the element size (default: the scene's, 2 mm).
+# MODE=faces runs the scene's variant in the faces fracture mode (cracks along element
+# faces): the same scene with [fracture] mode = "faces", written by scene_with.py into the
+# work folder work/<scene>-faces[-RES]; without MODE, the scene itself (the conversion
+# mode, the paper's method).
 MESH_ARGS := $(if $(RES),--size $(RES))
+PAPER_WORK = work/$(1)$(if $(MODE),-$(MODE))$(if $(RES),-$(RES))
+define paper_run
+	$(if $(MODE),@mkdir -p $(call PAPER_WORK,$(1)) && $(PY) scene_with.py ../scenes/$(1).toml 'fracture.mode="$(MODE)"' > $(call PAPER_WORK,$(1))/scene.new && { cmp -s $(call PAPER_WORK,$(1))/scene.new $(call PAPER_WORK,$(1))/scene.toml || mv $(call PAPER_WORK,$(1))/scene.new $(call PAPER_WORK,$(1))/scene.toml; } && rm -f $(call PAPER_WORK,$(1))/scene.new)
+	$(MAKE) run SCENE=$(if $(MODE),$(call PAPER_WORK,$(1))/scene.toml,../scenes/$(1).toml) MESH_ARGS="$(MESH_ARGS)" $(if $(or $(RES),$(MODE)),WORK=$(call PAPER_WORK,$(1)))
+endef
+test1:
+	$(call paper_run,mock_holt_test1)
 test2:
-	$(MAKE) run SCENE=../scenes/mock_holt_test2.toml MESH_ARGS="$(MESH_ARGS)" $(if $(RES),WORK=work/mock_holt_test2-$(RES))
+	$(call paper_run,mock_holt_test2)
 test5:
-	$(MAKE) run SCENE=../scenes/mock_holt_test5.toml MESH_ARGS="$(MESH_ARGS)" $(if $(RES),WORK=work/mock_holt_test5-$(RES))
+	$(call paper_run,mock_holt_test5)
 
 # An existing run with new fragfind or subgrid settings (SCENE, else the scene
 # recorded in the run): the solver is not run again.
