@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "frag/cli.h"
 #include "frag/error.h"
 #include "frag/exact_sum.h"
 #include "frag/h5.h"
@@ -174,26 +175,17 @@ Stat stat(const std::vector<RankFigures>& r, F f) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
+  return frag::run_tool("bench_partition", [&]() -> int {
     std::string path, csv;
     std::vector<int> counts;
     bool per_rank = false;
-    for (int i = 1; i < argc; ++i) {
-      const std::string a = argv[i];
-      if (a == "--per-rank")
-        per_rank = true;
-      else if (a == "--csv" && i + 1 < argc)
-        csv = argv[++i];
-      else if (path.empty())
-        path = a;
-      else {
-        const int n = std::stoi(a);
-        if (n < 1) throw frag::usage_error("bench_partition: a part count must be at least 1");
-        counts.push_back(n);
-      }
-    }
-    if (path.empty() || counts.empty())
-      throw frag::usage_error("usage: bench_partition mesh.h5 N [N ...] [--per-rank] [--csv file.csv]");
+    CLI::App app{"bench_partition: what one cycle of a distributed run would exchange, from METIS partitions of a "
+                 "mesh's element graph (a benchmark: it prints its figures, asserts nothing)"};
+    app.add_option("mesh", path, "mesh file (the mesher's) or run file")->required();
+    app.add_option("parts", counts, "part counts (ranks), each >= 1")->required()->check(CLI::PositiveNumber);
+    app.add_flag("--per-rank", per_rank, "also print one line per rank");
+    app.add_option("--csv", csv, "write the summary rows to this CSV file");
+    frag::parse_command_line(app, argc, argv);
     // A mesh file (the mesher's: the mesh at the root) or a run file (under /mesh).
     const auto f = frag::h5::File::open_read(path);
     const frag::Mesh m = f.has("mesh") ? frag::read_mesh(f.open_group("mesh")) : frag::read_mesh(f);
@@ -245,11 +237,5 @@ int main(int argc, char** argv) {
             << ',' << sm.max << ',' << sm.mean << ',' << collective_bytes << '\n';
     }
     return 0;
-  } catch (const frag::Error& e) {
-    std::fprintf(stderr, "bench_partition: %s\n", e.what());
-    return static_cast<int>(e.code());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_partition: %s\n", e.what());
-    return 70;
-  }
+  });
 }

@@ -18,3 +18,21 @@ foreach(d ${_test_dirs})
     add_subdirectory(${d})
   endif()
 endforeach()
+
+# Every executable (tools, benchmarks, checks) answers --help and --version (issue #17).
+set(_cli_programs)
+set(_cli_optional)
+foreach(t mesher solver fragfind subgrid stats bench_mesher bench_solver bench_solver_materials bench_sph
+          bench_fragfind bench_subgrid bench_stats bench_stream bench_partition check_axi_sector
+          check_fracture_run check_gurney check_ring_fragments)
+  if(TARGET ${t})
+    list(APPEND _cli_programs $<TARGET_FILE:${t}>)
+  else()
+    list(APPEND _cli_optional ${t})
+  endif()
+endforeach()
+add_test(NAME cli.EveryExecutableAnswersHelpAndVersion
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_help_version.sh ${CMAKE_SOURCE_DIR} ${_cli_programs})
+string(REPLACE ";" " " _cli_optional "${_cli_optional}")
+set_tests_properties(cli.EveryExecutableAnswersHelpAndVersion PROPERTIES LABELS "unit" TIMEOUT 120
+                     ENVIRONMENT "ALLOW_ABSENT=${_cli_optional}")

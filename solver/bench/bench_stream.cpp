@@ -14,39 +14,50 @@
 #include <cstdlib>
 #include <vector>
 
-int main(int argc, char** argv) {
-  const double mb = argc > 1 ? std::atof(argv[1]) : 256.0;
-  const int reps = argc > 2 ? std::atoi(argv[2]) : 10;
-  if (!(mb > 0) || reps < 1) {
-    std::fprintf(stderr, "usage: bench_stream [MB per array > 0] [repetitions >= 1]\n");
-    return 2;
-  }
-  const long n = static_cast<long>(mb * 1e6 / sizeof(double));
-  std::vector<double> a(n), b(n), c(n);
-  for (int threads : {1, 2}) {
-    omp_set_num_threads(threads);
+#include "frag/cli.h"
+
+int main(int argc, char **argv) {
+  return frag::run_tool("bench_stream", [&]() -> int {
+    double mb = 256.0;
+    int reps = 10;
+    CLI::App app{"bench_stream: the memory bandwidth by a STREAM-like triad a "
+                 "= b + s c on 1 and 2 threads (a "
+                 "benchmark: it prints its figures, asserts nothing)"};
+    app.add_option("mb", mb, "MB per array (default 256)")
+        ->check(CLI::PositiveNumber);
+    app.add_option("repetitions", reps, "timed repetitions (default 10)")
+        ->check(CLI::PositiveNumber);
+    frag::parse_command_line(app, argc, argv);
+    const long n = static_cast<long>(mb * 1e6 / sizeof(double));
+    std::vector<double> a(n), b(n), c(n);
+    for (int threads : {1, 2}) {
+      omp_set_num_threads(threads);
 #pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i) {  // first touch by the thread that streams it
-      a[i] = 0.0;
-      b[i] = 1.0 + 1e-9 * static_cast<double>(i);
-      c[i] = 2.0;
-    }
-    std::vector<double> t;
-    const double s = 3.0;
-    for (int r = 0; r < reps; ++r) {
-      const double t0 = omp_get_wtime();
+      for (long i = 0; i < n;
+           ++i) { // first touch by the thread that streams it
+        a[i] = 0.0;
+        b[i] = 1.0 + 1e-9 * static_cast<double>(i);
+        c[i] = 2.0;
+      }
+      std::vector<double> t;
+      const double s = 3.0;
+      for (int r = 0; r < reps; ++r) {
+        const double t0 = omp_get_wtime();
 #pragma omp parallel for schedule(static)
-      for (long i = 0; i < n; ++i) a[i] = b[i] + s * c[i];
-      t.push_back(omp_get_wtime() - t0);
+        for (long i = 0; i < n; ++i)
+          a[i] = b[i] + s * c[i];
+        t.push_back(omp_get_wtime() - t0);
+      }
+      std::sort(t.begin(), t.end());
+      const double best = t[0], med = t[t.size() / 2];
+      std::printf("triad, %d thread%s, 3 arrays of %.0f MB: best %.2f GB/s, "
+                  "median %.2f GB/s (24 B per element; "
+                  "%.2f / %.2f GB/s counting the write-allocate read, 32 B)\n",
+                  threads, threads == 1 ? " " : "s", mb, 24e-9 * n / best,
+                  24e-9 * n / med, 32e-9 * n / best, 32e-9 * n / med);
     }
-    std::sort(t.begin(), t.end());
-    const double best = t[0], med = t[t.size() / 2];
-    std::printf("triad, %d thread%s, 3 arrays of %.0f MB: best %.2f GB/s, median %.2f GB/s (24 B per element; "
-                "%.2f / %.2f GB/s counting the write-allocate read, 32 B)\n",
-                threads, threads == 1 ? " " : "s", mb, 24e-9 * n / best, 24e-9 * n / med, 32e-9 * n / best,
-                32e-9 * n / med);
-  }
-  volatile double sink = a[n / 2];
-  (void)sink;
-  return 0;
+    volatile double sink = a[n / 2];
+    (void)sink;
+    return 0;
+  });
 }

@@ -6,4 +6,4 @@
 add_library(solver_fracture STATIC src/weibull.cpp src/conversion.cpp src/crack_topology.cpp
                                    src/crack_insertion.cpp src/cohesive.cpp)
 target_include_directories(solver_fracture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(solver_fracture PUBLIC common_core PRIVATE GSL::gsl)
+target_link_libraries(solver_fracture PUBLIC common_core PRIVATE GSL::gsl OpenMP::OpenMP_CXX)
