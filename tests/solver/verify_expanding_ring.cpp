@@ -303,8 +303,3 @@ TEST(ExpandingRing, PlaneStrainCountNearGradyWithFewSingleElements) {
 // The study (label validation: about 15 min on two cores).
 TEST(ExpandingRingStudy, PlaneStrain) { full_study(false, {1e-3, 0.5e-3, 0.25e-3}); }
 TEST(ExpandingRingStudy, Thin3D) { full_study(true, {1e-3, 0.5e-3, 0.25e-3}); }
-TEST(ExpandingRingStudy, TmpProbe) {
-  const double h = std::atof(std::getenv("RINGH"));
-  const Cell c = study_cell(std::getenv("HEX") != nullptr, h, 2e4, 3);
-  std::printf("PROBE h %.3f mm: %.1f +- %.1f fragments, %.2f Grady, %.2f Mott, single %.3f\n", h * 1e3, c.mean, c.se, c.mean / c.grady, c.mean / c.mott, c.single_mass);
-}
