@@ -60,6 +60,16 @@ void gather(const Nodes& nodes, const std::int32_t* ids, int npf, double* xyz) {
     for (int c = 0; c < 3; ++c) xyz[3 * k + c] = nodes.x[3 * static_cast<std::size_t>(ids[k]) + c];
 }
 
+// Unit normal of face i at the current positions (side a's nodes).
+void face_normal(const CrackPhase& c, const Elements& el, const Nodes& nodes, std::int32_t i, double n[3]) {
+  std::int32_t ids[4];
+  double xyz[12];
+  fr::face_nodes(c.table, el.conn, i, 0, ids);
+  gather(nodes, ids, c.table.npf, xyz);
+  const fr::FaceGeometry g = fr::face_geometry(c.type, c.domain, xyz);
+  for (int q = 0; q < 3; ++q) n[q] = g.normal[q];
+}
+
 }  // namespace
 
 void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<MaterialModel>& models,
@@ -252,12 +262,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
           fr::effective_damage(c.insertion, D, c.damage_spent, a) + fr::effective_damage(c.insertion, D, c.damage_spent, b) <
               2 * c.factor[i])
         continue;
-      std::int32_t ids[4];
-      double xyz[12];
-      fr::face_nodes(c.table, el.conn, static_cast<std::int32_t>(i), 0, ids);
-      gather(nodes, ids, npf, xyz);
-      const fr::FaceGeometry g = fr::face_geometry(c.type, c.domain, xyz);
-      for (int q = 0; q < 3; ++q) n[q] = g.normal[q];
+      face_normal(c, el, nodes, static_cast<std::int32_t>(i), n);
       candidate = true;
     }
     if (!candidate) return 0;
@@ -275,12 +280,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
           if (i < 0 || c.broken[static_cast<std::size_t>(i)]) continue;
           double* n = &c.normal[3 * static_cast<std::size_t>(i)];
           if (n[0] != 0 || n[1] != 0 || n[2] != 0) continue;
-          std::int32_t ids[4];
-          double xyz[12];
-          fr::face_nodes(c.table, el.conn, i, 0, ids);
-          gather(nodes, ids, npf, xyz);
-          const fr::FaceGeometry g = fr::face_geometry(c.type, c.domain, xyz);
-          for (int q = 0; q < 3; ++q) n[q] = g.normal[q];
+          face_normal(c, el, nodes, i, n);
         }
       }
     }

@@ -61,25 +61,24 @@ FRAG_LANES_INLINE T select_greater(T a, T b) {
   return a > b ? a : b;
 }
 
-template <class T>
-FRAG_LANES_INLINE T sqrt(T a) {
+// f applied to each lane of a (to a itself for double).
+template <class T, class F>
+FRAG_LANES_INLINE T per_lane(T a, F f) {
   if constexpr (std::is_same_v<T, double>) {
-    return std::sqrt(a);
+    return f(a);
   } else {
     T r = a;
-    for (int l = 0; l < width<T>; ++l) r[l] = std::sqrt(a[l]);
+    for (int l = 0; l < width<T>; ++l) r[l] = f(a[l]);
     return r;
   }
 }
 template <class T>
+FRAG_LANES_INLINE T sqrt(T a) {
+  return per_lane(a, [](double x) { return std::sqrt(x); });
+}
+template <class T>
 FRAG_LANES_INLINE T cbrt(T a) {
-  if constexpr (std::is_same_v<T, double>) {
-    return std::cbrt(a);
-  } else {
-    T r = a;
-    for (int l = 0; l < width<T>; ++l) r[l] = std::cbrt(a[l]);
-    return r;
-  }
+  return per_lane(a, [](double x) { return std::cbrt(x); });
 }
 
 // Lane l of a (a itself for double).
