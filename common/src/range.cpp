@@ -2,6 +2,7 @@
 #include "frag/range.h"
 
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "frag/error.h"
@@ -18,6 +19,7 @@ std::string range_number(double v) {
 bool Range::allows(double v) const {
   if (!checked) return true;
   if (nan_allowed && std::isnan(v)) return true;
+  if (inf_allowed && v == std::numeric_limits<double>::infinity()) return true;
   if (!std::isfinite(v)) return false;
   if (min_open ? !(v > min) : !(v >= min)) return false;
   if (max_open ? !(v < max) : !(v <= max)) return false;
@@ -32,6 +34,7 @@ std::string Range::text() const {
   if (hi) t += std::string(lo ? " and " : "") + (max_open ? "< " : "<= ") + range_number(max);
   if (!lo && !hi) t = "finite";
   if (nan_allowed) t += ", or NaN";
+  if (inf_allowed) t += ", or +inf";
   return t;
 }
 

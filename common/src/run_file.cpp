@@ -358,7 +358,7 @@ Snapshot read_snapshot(const h5::Group& root, std::size_t k, const Mesh& mesh, c
   if (take("nodes/velocity")) s.v = read_rows<double>(g, "nodes/velocity", nns, 3, "m/s", Range::finite());
   if (g.has("cracks/face")) {
     s.crack_face = g.read<std::int64_t>("cracks/face", h5::Expect{{-1}, "index"});
-    s.crack_opening = read_rows<double>(g, "cracks/opening", s.crack_face.size(), 1, "1", Range::non_negative());
+    s.crack_opening = read_rows<double>(g, "cracks/opening", s.crack_face.size(), 1, "1", Range::non_negative().or_inf());
   }
   if (take("elements/status")) {
     s.status = read_rows<std::uint8_t>(g, "elements/status", ne, 1, "flag");

@@ -61,6 +61,11 @@ SectionSpec spec_fracture() {
                "none starts within it of a crack that has not yet come apart (by default the flaw field's "
                "correlation length: one crack per flaw; 0: off; docs/physics.md, \"Cracks along faces\")",
                Range::non_negative(10.0)},
+              {"compressive_growth", KeyKind::boolean, Dim::none, "false",
+               "faces mode: a face whose damage has reached its flaw factor and that extends a crack (shares a node "
+               "with a broken face) breaks even if it is not in tension; it has no cohesive zone and only the closing "
+               "penalty acts on it (failed material in compressive shear carries the crack on; docs/physics.md, "
+               "\"Cracks along faces\")"},
               {"face_reference_area", KeyKind::number, Dim::area, "4.0e-6",
                "faces mode: A_ref of the per-face Weibull flaws, scale lambda (A_ref/A)^(1/k) (a face of the 2 mm "
                "cube); the factors use weibull_shape, weibull_scale, weibull_cutoff and are on when weibull is",

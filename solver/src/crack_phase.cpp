@@ -146,6 +146,7 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
   c.insertion.require_plastic_flow = fp.crack.require_plastic_flow;
   c.insertion.damage_per_crack = fp.crack.damage_per_crack;
   c.insertion.nucleation_spacing = fp.crack.nucleation_spacing;
+  c.insertion.compressive_growth = fp.crack.compressive_growth;
   if (c.insertion.nucleation_spacing > 0) c.grid = fr::build_face_grid(c.centroid0, c.insertion.nucleation_spacing);
   c.penalty_factor = fp.crack.penalty_factor;
   (void)ne;
@@ -159,6 +160,29 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
   const std::size_t nfaces = c.pair_face.size() / static_cast<std::size_t>(npf);
   // The energies exactly (frag/exact_sum.h): the same in any pair order.
   frag::ExactSum stored, dissipated, penalty;
+  auto active_face = [&](std::size_t f) {
+    return !el.status[static_cast<std::size_t>(c.table.elem[2 * f])] && !el.status[static_cast<std::size_t>(c.table.elem[2 * f + 1])];
+  };
+  auto reduced_mass = [&](std::size_t a, std::size_t b) {
+    const double ma = nodes.mass[a], mb = nodes.mass[b];
+    return ma + mb > 0 ? ma * mb / (ma + mb) : 0.0;
+  };
+  // The closing penalty's stability is a node's, not a pair's: a node on a
+  // plane of broken faces carries one pair per face (four inside a hexahedral
+  // crack), and their springs add. Per node, the sum of the pairs' ratios
+  // k dt^2 / m* (each capped at 2) is held at 2, half the stable limit of 4:
+  // where it is larger, every pair on the node is scaled down alike.
+  std::vector<double> ratio_sum(dt > 0 ? nodes.size() : 0, 0.0);
+  if (dt > 0)
+    for (std::size_t pk = 0; pk < c.pair_face.size(); ++pk) {
+      if (!c.pair_open[pk] || !(c.pair_stiffness[pk] > 0) || !active_face(static_cast<std::size_t>(c.pair_face[pk]))) continue;
+      const auto a = static_cast<std::size_t>(c.pair_na[pk]), b = static_cast<std::size_t>(c.pair_nb[pk]);
+      const double mstar = reduced_mass(a, b);
+      if (!(mstar > 0)) continue;
+      const double r = std::min(c.pair_stiffness[pk] * dt * dt / mstar, 2.0);
+      ratio_sum[a] += r;
+      ratio_sum[b] += r;
+    }
   // Pairs come npf at a time per broken face: face j's pairs are npf j .. npf j + npf - 1.
   for (std::size_t j = 0; j < nfaces; ++j) {
     const std::size_t p0 = static_cast<std::size_t>(npf) * j;
@@ -167,8 +191,7 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
     if (!any) continue;
     // A face with a converted element (geometric criteria) carries nothing any more.
     const auto f = static_cast<std::size_t>(c.pair_face[p0]);
-    if (el.status[static_cast<std::size_t>(c.table.elem[2 * f])] || el.status[static_cast<std::size_t>(c.table.elem[2 * f + 1])])
-      continue;
+    if (!active_face(f)) continue;
     // The mid-surface of the two sides and its normal (from side a to side b).
     double mid[12];
     for (int k = 0; k < npf; ++k) {
@@ -215,10 +238,13 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       // Closing: a penalty on the normal interpenetration, equal and opposite.
       if (open[0] < 0 && c.pair_stiffness[pk] > 0) {
         double k_pen = c.pair_stiffness[pk];
-        const double ma = nodes.mass[a], mb = nodes.mass[b];
-        const double mstar = ma + mb > 0 ? ma * mb / (ma + mb) : 0.0;
-        // bounded by the stable step of the pair's oscillator (k dt^2 / m* < 4)
-        if (dt > 0) k_pen = std::min(k_pen, 2.0 * mstar / (dt * dt));
+        const double mstar = reduced_mass(a, b);
+        // bounded by the stable step of the pair's oscillator (k dt^2 / m* < 4), and of its nodes'
+        if (dt > 0) {
+          k_pen = std::min(k_pen, 2.0 * mstar / (dt * dt));
+          const double sum = std::max(ratio_sum[a], ratio_sum[b]);
+          if (sum > 2.0) k_pen *= 2.0 / sum;
+        }
         for (int q = 0; q < 3; ++q) F[q] += k_pen * open[0] * n[q];
         penalty.add(0.5 * k_pen * open[0] * open[0]);
         c.max_penetration = std::max(c.max_penetration, -open[0] / c.element_length[static_cast<std::size_t>(c.pair_face[pk])]);
@@ -304,7 +330,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     // broken faces have not come apart (a pair not yet apart or short of delta_c).
     std::vector<std::uint8_t> on_crack, cohesive;
     fr::NucleationInput nu;
-    if (c.insertion.nucleation_spacing > 0) {
+    if (c.insertion.nucleation_spacing > 0 || c.insertion.compressive_growth) {
       on_crack.assign(c.nodes0, 0);
       cohesive.assign(nf, 0);
       for (std::size_t pk = 0; pk < c.pair_face.size(); ++pk) {
@@ -320,7 +346,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
   std::vector<std::int32_t> faces;
   for (const auto& b : brk) {
     const auto f = static_cast<std::size_t>(b.face);
-    c.broken[f] = 1;
+    c.broken[f] = b.compressive ? 2 : 1;  // 2: no cohesive zone (crack_insertion.h, (3'))
     faces.push_back(b.face);
     for (int q = 0; q < 3; ++q) c.traction[3 * f + q] = b.tn * c.normal[3 * f + q] + b.ts[q];
     for (int k = 0; k < npf; ++k) {
@@ -405,6 +431,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     }
     const auto f = static_cast<std::size_t>(c.pair_face[pk]);
     const std::size_t p0 = pk - static_cast<std::size_t>(c.pair_k[pk]);
+    const bool released = c.broken[f] == 2;
     std::int32_t na[4];
     double xyz[12], area[4];
     for (int k = 0; k < npf; ++k) na[k] = c.pair_na[p0 + static_cast<std::size_t>(k)];
@@ -438,7 +465,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     const double tn = dot3(t, g.normal);
     double ts[3];
     for (int q = 0; q < 3; ++q) ts[q] = t[q] - tn * g.normal[q];
-    c.pair_state[pk] = fr::cohesive_insert(c.cohesive, tn, std::sqrt(dot3(ts, ts)), 0.0);
+    c.pair_state[pk] = released ? fr::cohesive_released() : fr::cohesive_insert(c.cohesive, tn, std::sqrt(dot3(ts, ts)), 0.0);
     for (int q = 0; q < 3; ++q) c.pair_t0[3 * pk + static_cast<std::size_t>(q)] = t[q];
     c.pair_area[pk] = area[c.pair_k[pk]];
     const double ma = nodes.mass[static_cast<std::size_t>(c.pair_na[pk])];
@@ -449,7 +476,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     if (dt > 0 && c.pair_area[pk] > 0) c.pair_state[pk].k_max = mstar / (c.pair_area[pk] * dt * dt);
     c.pair_open[pk] = 1;
     ++c.pairs_open;
-    if (c.first_sigma_c == 0) c.first_sigma_c = c.pair_state[pk].sigma_c;
+    if (c.first_sigma_c == 0 && !released) c.first_sigma_c = c.pair_state[pk].sigma_c;
   }
   c.waiting = std::move(still);
   return r.size();

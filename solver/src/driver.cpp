@@ -144,6 +144,7 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
       cp.face_weibull_params.reference_area = f.number("face_reference_area");
       cp.flaw_correlation_length = f.number("flaw_correlation_length");
       cp.nucleation_spacing = f.number("nucleation_spacing");
+      cp.compressive_growth = f.boolean("compressive_growth");
       su.weibull = false;
       if (!(cp.fracture_energy >= 0)) throw badf("fracture_energy", "must be >= 0 (0: from the fracture toughness)");
       if (!(cp.shear_weight >= 0)) throw badf("shear_weight", "must be >= 0");
@@ -374,8 +375,7 @@ frag::Snapshot make_snapshot(const Simulation& sim, const std::vector<std::strin
     for (std::size_t k = 0; k < cr.pair_face.size(); ++k)
       if (cr.pair_open[k]) {
         s.crack_face.push_back(cr.table.id[static_cast<std::size_t>(cr.pair_face[k])]);
-        s.crack_opening.push_back(cr.pair_state[k].delta_c > 0 ? cr.pair_state[k].delta_max / cr.pair_state[k].delta_c
-                                                                : 0.0);
+        s.crack_opening.push_back(frag::fracture::cohesive_opening_ratio(cr.pair_state[k]));
       }
   return s;
 }

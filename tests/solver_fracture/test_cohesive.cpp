@@ -127,6 +127,28 @@ TEST(Cohesive, CompressionCarriesNoNormalTraction) {
   EXPECT_THROW(cohesive_insert(CohesiveParams{0.0, 1.0}, 1e9, 0, 0), frag::Error);
 }
 
+// A face broken in compression (compressive_growth) has no cohesive zone:
+// no traction at any opening (sliding, opening or closed), nothing stored or
+// dissipated, fully released from the start (it binds no fragment), and the
+// snapshots' d_max / delta_c is +inf.
+TEST(Cohesive, AReleasedPairCarriesNothing) {
+  CohesiveParams p{5e4, 1.0};
+  CohesiveState s = cohesive_released();
+  EXPECT_EQ(cohesive_damage(s), 1.0);
+  EXPECT_TRUE(std::isinf(cohesive_opening_ratio(s)));
+  std::mt19937_64 g(3);
+  std::uniform_real_distribution<double> U(-1e-4, 1e-4);
+  for (int i = 0; i < 200; ++i) {
+    const double d[3] = {U(g), U(g), U(g)};
+    double T[3] = {1, 1, 1};
+    EXPECT_EQ(cohesive_traction(p, s, d, T), 0.0);
+    for (double t : T) EXPECT_EQ(t, 0.0);
+    EXPECT_EQ(cohesive_stored_energy(p, s, d), 0.0);
+    EXPECT_EQ(s.dissipated, 0.0);
+    EXPECT_EQ(cohesive_damage(s), 1.0);
+  }
+}
+
 TEST(Cohesive, UnloadingAndReloadingBelowTheMaximumDissipateNothing) {
   CohesiveParams p{5e4, 1.0};
   Walker w(p, 1e9);

@@ -874,3 +874,86 @@ TEST(CrackInsertion, ANewCrackIsTheWeakestFaceOfItsNeighbourhood) {
   ASSERT_EQ(fourth.size(), 1u);
   EXPECT_NEAR(dist(fourth[0]), b.h, 1e-9);
 }
+
+// Rule (3'), compressive_growth: a wall in tension on one side and in
+// compression on the other (the inner layers of an expanding thick cylinder).
+// A crack through the tensile layers stops at the compressive ones unless the
+// rule is on; with it the crack runs on through the failed compressive layers
+// one face per call from its front, and a compressive face that touches no
+// crack never breaks.
+TEST(CrackInsertion, CompressiveGrowthCarriesACrackOnButStartsNone) {
+  Block b(8, 4, 1, 9);
+  for (auto& v : b.x) v = std::round(v / b.h) * b.h;
+  const FaceTable t = build_face_table(b.type, b.conn, b.elem_id);
+  const std::vector<double> normal = face_normals(b, t);
+  const std::size_t nf = t.size(), npf = static_cast<std::size_t>(t.npf);
+  std::vector<std::int32_t> fnode(npf * nf);
+  std::vector<double> cy(nf, 0.0), cx(nf, 0.0);
+  std::vector<std::int32_t> na(4);
+  for (std::size_t i = 0; i < nf; ++i) {
+    face_nodes(t, b.conn, static_cast<std::int32_t>(i), 0, na);
+    for (std::size_t k = 0; k < npf; ++k) {
+      fnode[npf * i + k] = na[k];
+      cx[i] += b.x[3 * static_cast<std::size_t>(na[k])] / 4;
+      cy[i] += b.x[3 * static_cast<std::size_t>(na[k]) + 1] / 4;
+    }
+  }
+  const double x0 = 4 * b.h;
+  auto on_column = [&](std::size_t i) { return std::fabs(normal[3 * i]) > 0.9 && std::fabs(cx[i] - x0) < 1e-9; };
+  // Flaws: only the column of faces normal to x at x0 can break (factor 0.8 < D = 1).
+  std::vector<double> factor(nf, 2.0), damage(b.ne(), 1.0), stress(6 * b.ne(), 0.0);
+  for (std::size_t i = 0; i < nf; ++i)
+    if (on_column(i)) factor[i] = 0.8;
+  for (std::size_t e = 0; e < b.ne(); ++e) {
+    const std::int64_t j = (b.elem_id[e] / 8) % 4;  // layer in y
+    if (j >= 2) {
+      stress[6 * e] = 5e8;  // outer layers: hoop tension
+    } else {
+      stress[6 * e] = -1e8;  // inner layers: compression, least along x (the face normal to x is the most normal)
+      stress[6 * e + 1] = stress[6 * e + 2] = -3e8;
+    }
+  }
+  std::vector<std::uint8_t> broken(nf, 0), can(b.ne(), 1), on(b.nn(), 0), cohesive(nf, 0);
+  NucleationInput nu{nullptr, {}, fnode, on, cohesive};
+  auto select = [&](const InsertionParams& p) {
+    std::fill(on.begin(), on.end(), 0);
+    for (std::size_t i = 0; i < nf; ++i)
+      if (broken[i])
+        for (std::size_t k = 0; k < npf; ++k) on[static_cast<std::size_t>(fnode[npf * i + k])] = 1;
+    return select_faces_to_break(p, t, broken, normal, factor, damage, stress, can, &nu);
+  };
+  InsertionParams off, cg;
+  cg.compressive_growth = true;
+  // 1. Nothing broken yet: only the two tensile faces break, with or without the rule.
+  for (const auto* p : {&off, &cg}) {
+    const auto first = select(*p);
+    ASSERT_EQ(first.size(), 2u);
+    for (const auto& f : first) {
+      EXPECT_TRUE(on_column(static_cast<std::size_t>(f.face)));
+      EXPECT_GT(cy[static_cast<std::size_t>(f.face)], 2 * b.h);
+      EXPECT_FALSE(f.compressive);
+    }
+  }
+  for (const auto& f : select(off)) broken[static_cast<std::size_t>(f.face)] = 1;
+  // 2. Without the rule the crack stops at the compressive layers.
+  EXPECT_TRUE(select(off).empty());
+  // 3. With it, the crack runs on through them from its front, one layer per call.
+  for (double y : {1.5 * b.h, 0.5 * b.h}) {
+    const auto next = select(cg);
+    ASSERT_EQ(next.size(), 1u);
+    const auto f = static_cast<std::size_t>(next[0].face);
+    EXPECT_TRUE(on_column(f));
+    EXPECT_NEAR(cy[f], y, 1e-9);
+    EXPECT_TRUE(next[0].compressive);
+    EXPECT_LT(next[0].tn, 0.0);
+    broken[f] = 2;
+  }
+  EXPECT_TRUE(select(cg).empty());
+  // 4. A compressive column that touches no crack does not break.
+  std::fill(broken.begin(), broken.end(), 0);
+  for (std::size_t e = 0; e < b.ne(); ++e)
+    if ((b.elem_id[e] / 8) % 4 >= 2) can[e] = 0;  // the tensile layers may not crack
+  EXPECT_TRUE(select(cg).empty());
+  // The rule needs the crack nodes.
+  EXPECT_THROW(select_faces_to_break(cg, t, broken, normal, factor, damage, stress, can), frag::Error);
+}

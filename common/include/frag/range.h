@@ -15,6 +15,7 @@ struct Range {
   bool min_open = false, max_open = false;
   bool checked = true;       // false: no check at all
   bool nan_allowed = false;  // NaN passes (it marks "none" in some datasets); infinities do not
+  bool inf_allowed = false;  // +inf passes (e.g. d_max / delta_c of a face with no cohesive zone)
 
   bool allows(double v) const;
   // "finite", "> 0", ">= 0 and <= 1", "> 0 and <= 100"; for integers the bounds as integers.
@@ -23,6 +24,7 @@ struct Range {
   void check(double v, const std::string& where) const;
 
   Range or_nan() const { Range r = *this; r.nan_allowed = true; return r; }
+  Range or_inf() const { Range r = *this; r.inf_allowed = true; return r; }
   static Range finite() { return {}; }
   static Range any() { Range r; r.checked = false; return r; }
   static Range at_least(double a, double b = std::numeric_limits<double>::infinity()) { return {a, b, false, false}; }

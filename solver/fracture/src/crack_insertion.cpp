@@ -65,23 +65,34 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
     if (!can_crack[a] || !can_crack[b]) continue;
     if (p.most_normal_only && most[a] != static_cast<std::int32_t>(i) && most[b] != static_cast<std::int32_t>(i)) continue;
     if (!(0.5 * (damage[a] + damage[b]) >= factor[i])) continue;
-    if (!(tn[i] > p.min_normal_traction) || !(tn[i] > 0)) continue;
-    ok[i] = 1;
+    if (tn[i] > p.min_normal_traction && tn[i] > 0) ok[i] = 1;
+    else if (p.compressive_growth) ok[i] = 2;  // (3') only if it extends a crack (below)
+  }
+  // The faces that meet (0)-(2) and touch a crack (share a conforming node with a broken face).
+  const bool need_touch = p.nucleation_spacing > 0 || p.compressive_growth;
+  std::vector<std::uint8_t> touches(need_touch ? nf : 0, 0);
+  if (need_touch) {
+    const std::size_t npf = static_cast<std::size_t>(t.npf);
+    if (!nucleation || nucleation->face_node.size() != npf * nf)
+      throw Error(ExitCode::internal, "select_faces_to_break: nucleation_spacing or compressive_growth without the crack nodes");
+    const NucleationInput& nu = *nucleation;
+    for (std::size_t i = 0; i < nf; ++i)
+      if (ok[i])
+        for (std::size_t k = 0; k < npf; ++k)
+          if (nu.on_crack[static_cast<std::size_t>(nu.face_node[npf * i + k])]) touches[i] = 1;
+    // (3') a face not in tension breaks only where it carries a crack on.
+    for (std::size_t i = 0; i < nf; ++i)
+      if (ok[i] == 2) ok[i] = touches[i];
   }
   // (5) a new crack is the weakest face of its neighbourhood, and none starts
   // beside a crack that has not come apart.
   if (p.nucleation_spacing > 0) {
     const std::size_t npf = static_cast<std::size_t>(t.npf);
-    if (!nucleation || !nucleation->grid || nucleation->centroid.size() != 3 * nf ||
-        nucleation->face_node.size() != npf * nf || nucleation->cohesive.size() != nf)
+    if (!nucleation->grid || nucleation->centroid.size() != 3 * nf || nucleation->face_node.size() != npf * nf ||
+        nucleation->cohesive.size() != nf)
       throw Error(ExitCode::internal, "select_faces_to_break: nucleation_spacing without its per-face inputs");
     const NucleationInput& nu = *nucleation;
     // The faces that meet (1)-(3) and touch a crack grow it; the others would start one.
-    std::vector<std::uint8_t> touches(nf, 0);
-    for (std::size_t i = 0; i < nf; ++i)
-      if (ok[i])
-        for (std::size_t k = 0; k < npf; ++k)
-          if (nu.on_crack[static_cast<std::size_t>(nu.face_node[npf * i + k])]) touches[i] = 1;
     auto drive = [&](std::size_t i) {
       const std::size_t a = static_cast<std::size_t>(t.elem[2 * i]), b = static_cast<std::size_t>(t.elem[2 * i + 1]);
       return 0.5 * (damage[a] + damage[b]) / factor[i];
@@ -148,6 +159,7 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
     bf.face = static_cast<std::int32_t>(i);
     bf.tn = tn[i];
     for (int k = 0; k < 3; ++k) bf.ts[k] = tr[k] - tn[i] * n[k];
+    bf.compressive = !(tn[i] > p.min_normal_traction && tn[i] > 0);
     out.push_back(bf);
   }
   return out;

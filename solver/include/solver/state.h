@@ -68,6 +68,7 @@ struct CrackParams {
   bool face_weibull = true;         // per-face Weibull flaw factors (else 1)
   double flaw_correlation_length = 2e-3;  // > 0: the factors from a random field of this length [m]; 0: i.i.d. per face
   double nucleation_spacing = 2e-3; // > 0: a new crack is the weakest face within this distance, none beside an unopened crack [m]
+  bool compressive_growth = false;  // a face that extends a crack breaks without tension (no cohesive zone)
   frag::fracture::FaceWeibullParams face_weibull_params;
 };
 

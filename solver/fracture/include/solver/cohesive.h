@@ -46,6 +46,7 @@
 //               k = t(d_max) / d_max; G_c once d_max >= delta_c; non-decreasing in d_max),
 // and the work done on the face since insertion is D + psi.
 #include <cstdint>
+#include <limits>
 
 namespace frag::fracture {
 
@@ -76,9 +77,18 @@ double cohesive_traction(const CohesiveParams& p, CohesiveState& s, const double
 // Effective opening of (dn, ds1, ds2) [m].
 double cohesive_effective_opening(const CohesiveParams& p, const double opening[3]);
 // Damage d_max / delta_c clipped to 1 [-]; 1 = traction-free for good.
+// A pair with no cohesive zone (cohesive_released: delta_c = 0) is fully released.
 inline double cohesive_damage(const CohesiveState& s) {
-  return s.delta_c > 0 ? (s.delta_max < s.delta_c ? s.delta_max / s.delta_c : 1.0) : 0.0;
+  return s.delta_c > 0 ? (s.delta_max < s.delta_c ? s.delta_max / s.delta_c : 1.0) : 1.0;
 }
+// d_max / delta_c, the opening the snapshots carry: +inf for a released pair.
+inline double cohesive_opening_ratio(const CohesiveState& s) {
+  return s.delta_c > 0 ? s.delta_max / s.delta_c : std::numeric_limits<double>::infinity();
+}
+// The state of a face that broke in compression (crack_insertion.h, (3')):
+// no cohesive zone (sigma_c = delta_c = 0), no traction at any opening, nothing
+// stored or dissipated; only the closing penalty acts on it.
+inline CohesiveState cohesive_released() { return CohesiveState{}; }
 // Energy the face gives back if unloaded from `opening` [J/m^2].
 double cohesive_stored_energy(const CohesiveParams& p, const CohesiveState& s, const double opening[3]);
 // Slope of the unloading branch at the present d_max, t(d_max) / d_max

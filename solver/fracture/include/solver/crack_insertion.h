@@ -20,6 +20,15 @@
 //   (3) it is in tension: tn = n . sigma_f n > min_normal_traction, sigma_f =
 //       (sigma_a + sigma_b) / 2 the mean Cauchy stress of the two elements
 //       (tension positive), n the face's unit normal;
+//   (3') (compressive_growth) or, if it is not in tension, it extends a
+//       crack: it shares a node of the conforming mesh with a broken face.
+//       Material whose Johnson-Cook damage has reached its factor has failed
+//       whatever the sign of the normal stress (the Johnson-Cook fracture
+//       strain is a function of the triaxiality, and in compressive shear it
+//       is larger, not infinite); the crack that reaches it from a tensile
+//       region runs on through it. Such a face is held shut by the closing
+//       penalty and carries no cohesive traction: its fracture energy was the
+//       plastic work that took the damage to failure (crack_phase.h);
 //   (4) (one_face_per_element) it is, among the faces of a or of b that meet
 //       (1)-(3), the one with the largest tn (ties: the smaller face id): the
 //       face most normal to the largest principal stress, since n . sigma n
@@ -84,6 +93,7 @@ struct InsertionParams {
   bool require_plastic_flow = true;  // crack_eligibility: only elements flowing plastically may crack
   bool damage_per_crack = true;      // crack_eligibility: damage counts from the element's last opened face
   double nucleation_spacing = 0;     // (5): l [m]; 0 off
+  bool compressive_growth = false;   // (3'): a face that extends a crack breaks without tension
 };
 
 // Faces binned by their conforming centroid in cubes of side `cell`, for the
@@ -147,6 +157,7 @@ struct BreakingFace {
   std::int32_t face = -1;            // index in the face table [index]
   double tn = 0;                     // normal traction n . sigma_f n [Pa]
   double ts[3] = {0, 0, 0};          // tangential traction sigma_f n - tn n, global frame [Pa]
+  bool compressive = false;          // broken by (3'): not in tension, it extends a crack
 };
 
 // Per face (table order): unit normal (3 per face, face_geometry at the
