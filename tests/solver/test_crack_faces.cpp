@@ -181,6 +181,42 @@ TEST(CrackFaces, CrackThatClosesAgainPenetratesLessThanOnePercent) {
   for (const auto& st : cr.pair_state) EXPECT_LT(st.delta_max, st.delta_c);  // never separated
 }
 
+// The closing penalty is a node's: a crack through a bar of 2 x 2 elements
+// has four faces, and their four pairs share the middle node pair, so their
+// springs add. At the largest closing_penalty (2, each pair at half the
+// pair's stable limit) the middle pair's springs sum to twice that limit
+// without the node cap; with it, the halves pushed together stay finite,
+// penetrate a small part of the element size and gain no energy.
+TEST(CrackFaces, PenaltySpringsOfANodeStayStableTogether) {
+  const int n = 8;
+  const double h = 1e-3, u = 20.0;
+  frag::Mesh m = solver_test::make_box(n, 2, 2, n * h, 2 * h, 2 * h, {"armco_iron"});
+  Params prm = faces_params();
+  prm.fracture.crack.fracture_energy = 5e4;
+  prm.fracture.crack.penalty_factor = 2.0;
+  SolverSetup su = solver_test::setup_for(m, prm);
+  su.boundaries = solver_test::column_sides(m);
+  su.initial_velocity.assign(3 * m.num_nodes(), 0.0);
+  for (std::size_t i = 0; i < m.num_nodes(); ++i) {  // the halves pushed together
+    const double x = m.x[3 * i];
+    su.initial_velocity[3 * i] = x < n * h / 2 - 1e-9 ? u : (x > n * h / 2 + 1e-9 ? -u : 0.0);
+  }
+  Simulation sim(m, su);
+  sim.crack_now(faces_on_plane(sim, 0, n * h / 2));
+  ASSERT_EQ(sim.crack().nodes_added, 9u);
+  double worst = 0;
+  for (int i = 0; i < 2000 && sim.time() < 20e-6; ++i) {
+    sim.step(1.0);
+    worst = std::max(worst, sim.crack().max_penetration);
+  }
+  ASSERT_TRUE(all_finite(sim));
+  EXPECT_LT(worst, 0.05);
+  const Energy& e = sim.energy();
+  // Nothing works on the bar (symmetry planes), so its energy cannot grow;
+  // without the node cap it grows to 2.3 times the initial kinetic energy.
+  EXPECT_LT(e.total(), 1.01 * e.initial_total) << "initial " << e.initial_total << " penetration " << worst;
+}
+
 namespace {
 // A bar pulled hard with a damage that fails at 1% plastic strain: faces
 // break by the criterion of the cycle (not forced).
