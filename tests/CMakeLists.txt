@@ -23,7 +23,7 @@ endforeach()
 set(_cli_programs)
 set(_cli_optional)
 foreach(t mesher solver fragfind subgrid stats bench_mesher bench_solver bench_solver_materials bench_sph
-          bench_fragfind bench_subgrid bench_stats bench_stream bench_partition check_axi_sector
+          bench_fragfind bench_subgrid bench_stats bench_stream bench_flops bench_partition check_axi_sector
           check_fracture_run check_gurney check_ring_fragments)
   if(TARGET ${t})
     list(APPEND _cli_programs $<TARGET_FILE:${t}>)
