@@ -189,9 +189,13 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
     bool any = false;
     for (int k = 0; k < npf; ++k) any = any || c.pair_open[p0 + static_cast<std::size_t>(k)];
     if (!any) continue;
-    // A face with a converted element (geometric criteria) carries nothing any more.
+    // A face with a converted element (geometric criteria) carries nothing any
+    // more; what its pairs dissipated stays dissipated.
     const auto f = static_cast<std::size_t>(c.pair_face[p0]);
-    if (!active_face(f)) continue;
+    if (!active_face(f)) {
+      for (int k = 0; k < npf; ++k) dissipated.add(c.pair_dissipated[p0 + static_cast<std::size_t>(k)]);
+      continue;
+    }
     // The mid-surface of the two sides and its normal (from side a to side b).
     double mid[12];
     for (int k = 0; k < npf; ++k) {
@@ -201,6 +205,10 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
     }
     const fr::FaceGeometry g = fr::face_geometry(c.type, c.domain, mid);
     const double* n = g.normal;
+    // The pairs' nodal areas on the mid-surface now: the traction is a Cauchy
+    // traction, per area of the crack as it is (docs/physics.md, "Cohesive law").
+    double area_now[4];
+    fr::face_node_areas(c.type, c.domain, mid, area_now);
     for (int k = 0; k < npf; ++k) {
       const std::size_t pk = p0 + static_cast<std::size_t>(k);
       if (!c.pair_open[pk]) continue;
@@ -215,8 +223,10 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       st.t0[1] = std::max(0.0, dot3(&c.pair_t0[3 * pk], s1));
       st.t0[2] = 0.0;
       double T[3];
+      const double per_area_before = st.dissipated;
       const double teff = fr::cohesive_traction(c.cohesive, st, open, T);
-      const double A = c.pair_area[pk];
+      const double A = area_now[k];
+      c.pair_dissipated[pk] += A * (st.dissipated - per_area_before);  // the law's new dissipation, on this area
       {
         const double deff = fr::cohesive_effective_opening(c.cohesive, open);
         const double ma = nodes.mass[a], mb = nodes.mass[b];
@@ -253,7 +263,7 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
         nodes.f[3 * a + q] += F[q];
         nodes.f[3 * b + q] -= F[q];
       }
-      dissipated.add(A * st.dissipated);
+      dissipated.add(c.pair_dissipated[pk]);
       stored.add(A * fr::cohesive_stored_energy(c.cohesive, st, open));
     }
   }
@@ -356,6 +366,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
       c.pair_nb.push_back(-1);
       c.pair_open.push_back(0);
       c.pair_area.push_back(0.0);
+      c.pair_dissipated.push_back(0.0);
       for (int q = 0; q < 3; ++q) c.pair_t0.push_back(0.0);
       c.pair_stiffness.push_back(0.0);
       c.pair_state.emplace_back();

@@ -387,8 +387,10 @@ namespace {
 // tables of fields.h (version 1 packed the particles in one table of doubles).
 // Version 3: the node ids, the connectivity, the constraints, the boundary
 // node sets and the crack state too (faces mode: cracks change them).
+// Version 4: the cohesive state's k_max. Version 5: each pair's dissipated
+// energy (the law acts on the crack's current area).
 constexpr const char* kCheckpointSchema = "frag.solver_checkpoint";
-constexpr int kCheckpointVersion = 4;
+constexpr int kCheckpointVersion = 5;
 
 std::string snapshot_part(const std::string& work, std::size_t k) {
   char b[32];

@@ -213,6 +213,7 @@ constexpr std::array kCrackFields{
     F(CrackPhase, "pair_t0", pair_t0, 3, "Pa", CUR, HALO),
     F(CrackPhase, "pair_stiffness", pair_stiffness, 1, "N/m", CUR, HALO),
     F(CrackPhase, "pair_state", pair_state, 8, "1", CUR, HALO),  // sigma_c Pa, delta_c m, delta_max m, dissipated J/m^2, t0 Pa (3), k_max Pa/m
+    F(CrackPhase, "pair_dissipated", pair_dissipated, 1, "J", CUR, HALO),
     F(CrackPhase, "waiting", waiting, 1, "index", CUR, HALO),
 };
 

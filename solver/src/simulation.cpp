@@ -800,7 +800,7 @@ void Simulation::read_checkpoint(const h5::Group& g) {
     bool ok = c.broken.size() == nf && c.damage_spent.size() == (c.on ? el_.size() : 0) &&
               c.traction.size() == 3 * nf && P % npf == 0 && c.pair_k.size() == P &&
               c.pair_na.size() == P && c.pair_nb.size() == P && c.pair_open.size() == P && c.pair_area.size() == P &&
-              c.pair_t0.size() == 3 * P && c.pair_stiffness.size() == P && c.pair_state.size() == P &&
+              c.pair_t0.size() == 3 * P && c.pair_stiffness.size() == P && c.pair_state.size() == P && c.pair_dissipated.size() == P &&
               c.waiting.size() <= P;
     for (std::size_t k = 0; ok && k < P; ++k)
       ok = c.pair_face[k] >= 0 && static_cast<std::size_t>(c.pair_face[k]) < nf &&

@@ -60,10 +60,11 @@ struct CrackPhase {
   std::vector<std::uint8_t> pair_k;           // node k of the face (side a's winding) [0, npf)
   std::vector<std::int32_t> pair_na, pair_nb;  // current node on side a, side b (refreshed after each split) [index]
   std::vector<std::uint8_t> pair_open;        // 1 once its two nodes are distinct (state started) [flag]
-  std::vector<double> pair_area;              // nodal area of the pair, at insertion [m^2]
+  std::vector<double> pair_area;              // nodal area of the pair, at insertion (its unloading bound k_max) [m^2]
   std::vector<double> pair_t0;                // traction at insertion, global, 3 per pair [Pa]
   std::vector<double> pair_stiffness;         // closing penalty stiffness, fixed at insertion; 0 once the pair has come apart (crack_forces) [N/m]
   std::vector<frag::fracture::CohesiveState> pair_state;
+  std::vector<double> pair_dissipated;        // energy the pair's law has dissipated, on its area as it was at each step [J]
   std::vector<std::int32_t> waiting;          // pairs not yet open [index]
   // Energies at the last crack_forces (x^n) [J].
   double stored = 0, dissipated = 0, penalty = 0;
