@@ -29,6 +29,21 @@ if(METIS_INCLUDE_DIR AND METIS_LIBRARY AND NOT TARGET metis::metis)
     INTERFACE_INCLUDE_DIRECTORIES "${METIS_INCLUDE_DIR}")
 endif()
 
+# MPI (libopenmpi-dev, openmpi-bin), optional: FRAG_MPI builds the distributed
+# solver (issue #18; solver/README.md), which needs METIS too. ON by default
+# when both are found; OFF builds everything else as before.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND AND TARGET metis::metis)
+  set(_frag_mpi_default ON)
+else()
+  set(_frag_mpi_default OFF)
+endif()
+option(FRAG_MPI "distributed-memory solver (MPI and METIS)" ${_frag_mpi_default})
+if(FRAG_MPI AND NOT (MPI_CXX_FOUND AND TARGET metis::metis))
+  message(FATAL_ERROR "FRAG_MPI needs MPI (libopenmpi-dev) and METIS (libmetis-dev); configure with -DFRAG_MPI=OFF")
+endif()
+message(STATUS "FRAG_MPI: ${FRAG_MPI}")
+
 # Exodus II (libexodusii-dev): fragfind reads other codes' results and exports runs.
 find_path(EXODUS_INCLUDE_DIR exodusII.h REQUIRED)
 find_library(EXODUS_LIBRARY NAMES exoIIv2c exodus REQUIRED)
