@@ -24,14 +24,23 @@ add_library(solver_lib STATIC ${SOLVER_LIB_SOURCES})
 target_include_directories(solver_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(solver_lib PUBLIC solver_core common OpenMP::OpenMP_CXX)
 
+# solver_partition: METIS partitions of the element graph and the layout of
+# each part as a rank holds it (owned and ghost elements, halo nodes): the
+# distributed solver's and bench_partition's (issue #18).
+if(TARGET metis::metis)
+  add_library(solver_partition STATIC ${CMAKE_CURRENT_SOURCE_DIR}/src/mpi/partition.cpp)
+  target_include_directories(solver_partition PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(solver_partition PUBLIC common metis::metis OpenMP::OpenMP_CXX)
+endif()
+
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
   add_executable(solver main.cpp)
   target_link_libraries(solver PRIVATE solver_lib CLI11::CLI11)
 endif()
 # Halo sizes and messages of METIS partitions of a mesh (issue #18; docs/performance/).
-if(TARGET metis::metis AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_partition.cpp)
+if(TARGET solver_partition AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_partition.cpp)
   add_executable(bench_partition bench_partition.cpp)
-  target_link_libraries(bench_partition PRIVATE common metis::metis)
+  target_link_libraries(bench_partition PRIVATE solver_partition)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench_solver.cpp)
   add_executable(bench_solver bench_solver.cpp)

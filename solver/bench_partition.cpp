@@ -17,18 +17,19 @@
 // step (with the element's global id, 16 B) and the exact energy sums (frag/exact_sum.h:
 // kEnergyTerms accumulators of ExactSum::kLimbs 8-byte limbs).
 //
+// The partition and the layouts are the distributed solver's own
+// (solver/partition.h, library solver_partition: partition_elements,
+// rank_layouts), so these are the figures of a run under mpirun.
+//
 // Usage: bench_partition mesh.h5 N [N ...] [--per-rank] [--csv file.csv]
 // Not a test: prints figures (docs/performance/).
-#include <metis.h>
-#include <omp.h>
-
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
-#include <numeric>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "frag/cli.h"
@@ -36,6 +37,7 @@
 #include "frag/exact_sum.h"
 #include "frag/h5.h"
 #include "frag/mesh.h"
+#include "solver/partition.h"
 
 namespace {
 
@@ -56,97 +58,31 @@ struct Summary {
   std::vector<RankFigures> ranks;
 };
 
+// The partition and the layouts of its parts (solver/partition.h, the MPI
+// solver's own), and what each rank would exchange with them.
 Summary partition(const frag::Mesh& m, int nparts) {
-  const auto ne = static_cast<idx_t>(m.num_elements()), nn = static_cast<idx_t>(m.num_nodes());
-  const int npe = m.npe();
-  std::vector<idx_t> eptr(static_cast<std::size_t>(ne) + 1), eind(m.conn.size());
-  for (idx_t e = 0; e <= ne; ++e) eptr[static_cast<std::size_t>(e)] = e * npe;
-  for (std::size_t k = 0; k < m.conn.size(); ++k) eind[k] = static_cast<idx_t>(m.conn[k]);
   Summary s;
   s.parts = nparts;
-  const double t0 = omp_get_wtime();
-  std::vector<idx_t> part(static_cast<std::size_t>(ne), 0);
-  if (nparts > 1) {
-    idx_t ncommon = m.type == frag::ElementType::hex8 ? 4 : 2, numflag = 0;
-    idx_t *xadj = nullptr, *adjncy = nullptr;
-    if (METIS_MeshToDual(const_cast<idx_t*>(&ne), const_cast<idx_t*>(&nn), eptr.data(), eind.data(), &ncommon,
-                         &numflag, &xadj, &adjncy) != METIS_OK)
-      throw frag::Error(frag::ExitCode::internal, "METIS_MeshToDual failed");
-    idx_t ncon = 1, np = nparts, objval = 0;
-    idx_t options[METIS_NOPTIONS];
-    METIS_SetDefaultOptions(options);
-    options[METIS_OPTION_SEED] = 1;
-    idx_t nv = ne;
-    if (METIS_PartGraphKway(&nv, &ncon, xadj, adjncy, nullptr, nullptr, nullptr, &np, nullptr, nullptr, options,
-                            &objval, part.data()) != METIS_OK)
-      throw frag::Error(frag::ExitCode::internal, "METIS_PartGraphKway failed");
-    s.edge_cut = objval;
-    METIS_Free(xadj);
-    METIS_Free(adjncy);
-  }
-  s.seconds = omp_get_wtime() - t0;
-
-  // The parts at each node (sorted, distinct).
-  std::vector<std::int64_t> nptr(static_cast<std::size_t>(nn) + 1, 0);
-  for (auto c : m.conn) ++nptr[static_cast<std::size_t>(c) + 1];
-  std::partial_sum(nptr.begin(), nptr.end(), nptr.begin());
-  std::vector<idx_t> nparts_at(static_cast<std::size_t>(nptr.back()));
-  {
-    std::vector<std::int64_t> fill(nptr.begin(), nptr.end() - 1);
-    for (idx_t e = 0; e < ne; ++e)
-      for (int a = 0; a < npe; ++a) {
-        const auto n = static_cast<std::size_t>(m.conn[static_cast<std::size_t>(e) * npe + a]);
-        nparts_at[static_cast<std::size_t>(fill[n]++)] = part[static_cast<std::size_t>(e)];
-      }
-  }
-  std::vector<std::int64_t> pptr(static_cast<std::size_t>(nn) + 1, 0);  // distinct parts per node, compacted
-  std::vector<idx_t> pat;
-  pat.reserve(nparts_at.size());
-  for (idx_t n = 0; n < nn; ++n) {
-    auto b = nparts_at.begin() + nptr[static_cast<std::size_t>(n)], e = nparts_at.begin() + nptr[static_cast<std::size_t>(n) + 1];
-    std::sort(b, e);
-    e = std::unique(b, e);
-    pat.insert(pat.end(), b, e);
-    pptr[static_cast<std::size_t>(n) + 1] = static_cast<std::int64_t>(pat.size());
-  }
-  auto touches = [&](std::size_t n, idx_t r) {
-    return std::binary_search(pat.begin() + pptr[n], pat.begin() + pptr[n + 1], r);
-  };
-
+  frag::solver::PartitionInfo info;
+  const std::vector<std::int32_t> part = frag::solver::partition_elements(m, nparts, &info);
+  s.seconds = info.seconds;
+  s.edge_cut = info.edge_cut;
+  const auto layouts = frag::solver::rank_layouts(m, part, nparts);
   s.ranks.assign(static_cast<std::size_t>(nparts), {});
-  for (idx_t e = 0; e < ne; ++e) ++s.ranks[static_cast<std::size_t>(part[static_cast<std::size_t>(e)])].owned;
-  // Ghosts: for each element, the other parts at its nodes; halo nodes: (rank, node) pairs.
-  std::vector<std::pair<idx_t, idx_t>> halo;
-  std::vector<idx_t> others;
-  for (idx_t e = 0; e < ne; ++e) {
-    const idx_t pe = part[static_cast<std::size_t>(e)];
-    others.clear();
-    for (int a = 0; a < npe; ++a) {
-      const auto n = static_cast<std::size_t>(m.conn[static_cast<std::size_t>(e) * npe + a]);
-      for (auto k = pptr[n]; k < pptr[n + 1]; ++k)
-        if (pat[static_cast<std::size_t>(k)] != pe) others.push_back(pat[static_cast<std::size_t>(k)]);
-    }
-    std::sort(others.begin(), others.end());
-    others.erase(std::unique(others.begin(), others.end()), others.end());
-    for (idx_t r : others) {
-      ++s.ranks[static_cast<std::size_t>(r)].ghost;
-      for (int a = 0; a < npe; ++a) {
-        const auto n = static_cast<std::size_t>(m.conn[static_cast<std::size_t>(e) * npe + a]);
-        if (!touches(n, r)) halo.emplace_back(r, static_cast<idx_t>(n));
-      }
-    }
-  }
-  std::sort(halo.begin(), halo.end());
-  halo.erase(std::unique(halo.begin(), halo.end()), halo.end());
   // Messages: (receiver, owner) pairs.
-  std::vector<std::pair<idx_t, idx_t>> links;
-  for (const auto& [r, n] : halo) {
-    const idx_t owner = pat[static_cast<std::size_t>(pptr[static_cast<std::size_t>(n)])];  // lowest part at the node
+  std::vector<std::pair<std::int32_t, std::int32_t>> links;
+  for (int r = 0; r < nparts; ++r) {
+    const auto& L = layouts[static_cast<std::size_t>(r)];
     auto& R = s.ranks[static_cast<std::size_t>(r)];
-    ++R.halo;
-    R.recv_bytes += kBytesPerHaloNode;
-    s.ranks[static_cast<std::size_t>(owner)].send_bytes += kBytesPerHaloNode;
-    links.emplace_back(r, owner);
+    R.owned = L.owned;
+    R.ghost = L.ghost;
+    R.halo = L.halo;
+    for (auto owner : L.halo_owner) {
+      if (owner < 0) continue;
+      R.recv_bytes += kBytesPerHaloNode;
+      s.ranks[static_cast<std::size_t>(owner)].send_bytes += kBytesPerHaloNode;
+      links.emplace_back(r, owner);
+    }
   }
   std::sort(links.begin(), links.end());
   links.erase(std::unique(links.begin(), links.end()), links.end());
