@@ -1,6 +1,8 @@
 // solver: explicit Lagrangian dynamics of a mesh from the mesher.
 //
 //   solver mesh.h5 -o run.h5 [--scene scene.toml] [--restart] [--threads N] [--quiet] [--force]
+//   mpirun -np N solver mesh.h5 -o run.h5 ...   (built with FRAG_MPI: a distributed run, one
+//                                                METIS part per rank; solver/README.md)
 //
 // Reads the mesh (schema frag.mesh) and the scene's [solver] section (the
 // scene embedded in mesh.h5's provenance unless --scene is given), runs to
@@ -17,6 +19,9 @@
 #include "frag/record.h"
 #include "frag/scene.h"
 #include "solver/driver.h"
+#if FRAG_MPI
+#include "solver/mpi_domain.h"
+#endif
 
 namespace {
 // The mesh and the scene the solver runs it with must agree: every material of the
@@ -54,7 +59,14 @@ void check_mesh_against_scene(const frag::Mesh& mesh, const frag::Scene& scene, 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return frag::run_tool("solver", [&]() {
+#if FRAG_MPI
+  // Started by mpirun: a distributed run (MPI initialised); else nothing changes.
+  frag::solver::mpi::Session mpi(argc, argv);
+#endif
+  const int code = frag::run_tool("solver", [&]() {
+#if FRAG_MPI
+   try {
+#endif
     // 1. Options.
     CLI::App app{"solver: explicit Lagrangian dynamics (3D hexahedra, 2D axisymmetric or plane-strain "
                  "quadrilaterals; Johnson-Cook, Mie-Gruneisen, JWL programmed burn, SPH particles)"};
@@ -68,6 +80,12 @@ int main(int argc, char** argv) {
     frag::parse_command_line(app, argc, argv);
     frag::RunRecord rec = frag::RunRecord::start("solver", argc, argv);
     frag::apply_common_options(common, rec);
+#if FRAG_MPI
+    if (mpi.active()) {
+      if (mpi.rank() != 0) frag::set_quiet(true);  // rank 0 speaks for the run
+      rec.add_option("mpi_ranks", std::to_string(mpi.size()));
+    }
+#endif
 
     // 2. Inputs: the mesh and the scene.
     auto f = frag::h5::File::open_read(input);
@@ -91,6 +109,9 @@ int main(int argc, char** argv) {
     ro.force = common.force;
     ro.restart = restart;
     ro.quiet = common.quiet;
+#if FRAG_MPI
+    if (mpi.active()) ro.distribute = frag::solver::mpi::make_domain;
+#endif
     const auto s = [&] {
       try {
         return frag::solver::run(std::move(mesh), scene, rec, ro);  // the solver takes the mesh over
@@ -104,8 +125,22 @@ int main(int argc, char** argv) {
     }();
 
     // 4. Summary.
+#if FRAG_MPI
+    if (mpi.rank() != 0) return 0;
+#endif
     std::printf("solver: %lld cycles to t = %.6g us, %zu snapshots, energy error %.3e, %.1f s wall -> %s\n", s.cycles,
                 s.time * 1e6, s.snapshots, s.energy_error, s.wall_seconds, common.output.c_str());
     return 0;
+#if FRAG_MPI
+   } catch (...) {
+      mpi.pause_before_error();  // another rank than 0: rank 0 reports an error all ranks met, and ends them
+      throw;
+   }
+#endif
   });
+#if FRAG_MPI
+  return mpi.finish(code);
+#else
+  return code;
+#endif
 }

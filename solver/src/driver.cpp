@@ -12,6 +12,7 @@
 #include <limits>
 #include <memory>
 #include <map>
+#include <optional>
 #include <type_traits>
 #include <unordered_map>
 #include <variant>
@@ -21,6 +22,7 @@
 #include "frag/h5.h"
 #include "frag/output.h"
 #include "frag/progress.h"
+#include "solver/distributed.h"
 #include "solver/tensor6.h"
 
 namespace fs = std::filesystem;
@@ -250,7 +252,17 @@ std::vector<ProbeRing> probe_rings(const frag::Mesh& mesh) {
 // ---------------------------------------------------------------------------
 // Columns: time, dt, cycle, the energy terms that have a history column
 // (fields.h energy_terms, in its order), then the probes.
-History::History(std::vector<ProbeRing> probes) : probes_(std::move(probes)) {
+History::History(std::vector<ProbeRing> probes, const Domain* domain) : probes_(std::move(probes)), domain_(domain) {
+  for (auto& p : probes_) {
+    probe_count_.push_back(p.nodes.size());
+    if (!domain_) continue;
+    std::vector<std::int32_t> mine;  // this rank's owned nodes of the ring, local indices
+    for (auto row : p.nodes) {
+      const std::int64_t i = domain_->local_node(row);
+      if (i >= 0 && domain_->node_owned[static_cast<std::size_t>(i)]) mine.push_back(static_cast<std::int32_t>(i));
+    }
+    p.nodes = std::move(mine);
+  }
   for (const auto& [n, u] : {std::pair{"time", "s"}, {"dt", "s"}, {"cycle", "count"}}) cols_.push_back({n, u, {}});
   for (const auto& t : energy_terms())
     if (t.history) cols_.push_back({t.history, t.unit, {}});
@@ -268,17 +280,22 @@ void History::record(const Simulation& sim) {
     if (t.history) cols_[c++].values.push_back(e.*t.member);
   const auto& x = sim.nodes().x;
   const auto& v = sim.nodes().v;
-  for (const auto& p : probes_) {
-    frag::ExactSum r, vr;  // the same in any node order (frag/exact_sum.h)
+  std::vector<frag::ExactSum> sums(2 * probes_.size());  // radius and radial velocity of each ring
+  for (std::size_t k = 0; k < probes_.size(); ++k) {
+    const ProbeRing& p = probes_[k];
+    frag::ExactSum &r = sums[2 * k], &vr = sums[2 * k + 1];  // the same in any node order (frag/exact_sum.h)
     for (auto i : p.nodes) {
       const double px = x[3 * i], py = p.axisymmetric ? 0.0 : x[3 * i + 1];  // axisymmetric: x is r
       const double ri = std::sqrt(px * px + py * py);
       r.add(ri);
       vr.add(ri > 0 ? (px * v[3 * i] + py * v[3 * i + 1]) / ri : 0.0);
     }
-    const double n = p.nodes.empty() ? 1.0 : static_cast<double>(p.nodes.size());
-    cols_[c++].values.push_back(r.value() / n);
-    cols_[c++].values.push_back(vr.value() / n);
+  }
+  if (domain_ && !sums.empty()) domain_->sum(sums);
+  for (std::size_t k = 0; k < probes_.size(); ++k) {
+    const double n = probe_count_[k] == 0 ? 1.0 : static_cast<double>(probe_count_[k]);
+    cols_[c++].values.push_back(sums[2 * k].value() / n);
+    cols_[c++].values.push_back(sums[2 * k + 1].value() / n);
   }
   last_cycle_ = sim.cycle();
 }
@@ -550,28 +567,43 @@ const std::vector<std::string>& restart_changeable_keys() {
 RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord& rec, const RunOptions& opt) {
   const double wall0 = omp_get_wtime();
   const OutputPlan plan = output_plan(scene);
+  // A distributed run refuses what it does not do yet before any work.
+  if (opt.distribute) check_distributable(scene, mesh, opt.restart);
   // 1. The output is checked now (exists without --force, is the input) so
-  //    that a long run does not end in a refusal.
-  frag::AtomicOutput out(opt.output, opt.force, {opt.input});
-  frag::check_side_file(xdmf_path(opt.output), opt.output, opt.force || opt.restart, {opt.input});
+  //    that a long run does not end in a refusal. Distributed: rank 0 does
+  //    all file output, after the partition (a refusal there ends the run,
+  //    solver/main.cpp); the others only compute.
+  std::shared_ptr<const Domain> dom;
+  if (opt.distribute) dom = opt.distribute(mesh);
+  const bool io = !dom || dom->root();
+  std::optional<frag::AtomicOutput> out;
+  if (io) {
+    out.emplace(opt.output, opt.force, std::vector<std::string>{opt.input});
+    frag::check_side_file(xdmf_path(opt.output), opt.output, opt.force || opt.restart, {opt.input});
+  }
   const std::string work = frag::beside_path(opt.output, ".work");
   const std::string ckpt = (fs::path(work) / "checkpoint.h5").string();
-  const std::string input_sha = opt.input.empty() ? std::string() : frag::sha256_file(opt.input);
+  const std::string input_sha = opt.input.empty() || !io ? std::string() : frag::sha256_file(opt.input);
 
   // 2. Set-up (the mesh's header kept in the work folder, the mesh then handed
-  //    to the solver), or the state of the last checkpoint.
-  SolverSetup setup = setup_from_scene(scene, mesh);
-  History hist(probe_rings(mesh));
+  //    to the solver), or the state of the last checkpoint. Distributed: the
+  //    solver gets the rank's local mesh (distributed.h); the header and the
+  //    probes are the whole mesh's.
+  frag::Mesh local;
+  if (dom) local = local_mesh(mesh, *dom);
+  SolverSetup setup = setup_from_scene(scene, dom ? local : mesh);
+  setup.domain = dom;
+  History hist(probe_rings(mesh), dom.get());
   const MeshShape shape{mesh.num_nodes(), mesh.num_elements(), mesh.type};
   const std::string header = header_part(work);
   std::error_code ec;
-  if (opt.restart) {
+  if (io && opt.restart) {
     if (!fs::exists(ckpt, ec))
       throw input_error("--restart: no checkpoint '" + ckpt + "' (the scene's checkpoint_interval must be > 0)");
     auto f = frag::h5::File::open_read(ckpt);
     f.check_schema(kCheckpointSchema, kCheckpointVersion);
     check_restart_scene(f, ckpt, scene);  // before the set-up: a refused restart costs nothing
-  } else {
+  } else if (io) {
     if (fs::exists(work, ec)) {
       if (!opt.force) {
         std::string how;
@@ -598,17 +630,27 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
     fs::create_directories(work, ec);
     if (ec) throw output_error("cannot create the work folder '" + work + "': " + ec.message());
   }
-  write_header_part(header, mesh);
+  if (io) write_header_part(header, mesh);
+  if (dom) mesh = frag::Mesh{};  // the whole mesh is not needed any more
   // A mesh the solver refuses leaves no work folder behind (a fresh run only).
   const auto sim_ptr = [&] {
     try {
-      return std::make_unique<Simulation>(std::move(mesh), std::move(setup));
+      return std::make_unique<Simulation>(dom ? std::move(local) : std::move(mesh), std::move(setup));
     } catch (...) {
-      if (!opt.restart) fs::remove_all(work, ec);
+      if (io && !opt.restart) fs::remove_all(work, ec);
       throw;
     }
   }();
   Simulation& sim = *sim_ptr;
+  // A snapshot part: distributed, gathered to rank 0 (a collective), which writes it.
+  auto write_snapshot = [&](std::size_t k) {
+    if (!dom) {
+      write_snapshot_part(snapshot_part(work, k), header, make_snapshot(sim, plan.fields));
+      return;
+    }
+    const frag::Snapshot s = gather_snapshot(make_snapshot(sim, plan.fields), *dom);
+    if (io) write_snapshot_part(snapshot_part(work, k), header, s);
+  };
   if (sim.crack().on) {
     const CrackPhase& cr = sim.crack();
     char line[512];
@@ -654,14 +696,14 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
   } else {
     hist.record(sim);
     while (next_snap < plan.times.size() && plan.times[next_snap] <= sim.time()) {
-      write_snapshot_part(snapshot_part(work, next_snap), header, make_snapshot(sim, plan.fields));
+      write_snapshot(next_snap);
       ++next_snap;
     }
   }
 
   // 3. The run.
   RunSummary sum;
-  frag::Progress progress("solver", plan.end_time, opt.quiet);
+  frag::Progress progress("solver", plan.end_time, opt.quiet || !io);
   std::size_t kept_checkpoints = 0;  // RunOptions::keep_checkpoints
   while (sim.time() < plan.end_time) {
     const double target = next_snap < plan.times.size() ? plan.times[next_snap] : plan.end_time;
@@ -678,10 +720,10 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
     }
     if (sim.cycle() % plan.history_interval == 0) hist.record(sim);
     while (next_snap < plan.times.size() && plan.times[next_snap] <= sim.time()) {
-      write_snapshot_part(snapshot_part(work, next_snap), header, make_snapshot(sim, plan.fields));
+      write_snapshot(next_snap);
       ++next_snap;
     }
-    if (sim.time() >= next_ckpt && sim.time() < plan.end_time) {
+    if (sim.time() >= next_ckpt && sim.time() < plan.end_time) {  // never distributed (check_distributable)
       while (next_ckpt <= sim.time()) next_ckpt += plan.checkpoint_interval;
       write_checkpoint_file(ckpt, sim, hist, next_snap, next_ckpt, input_sha, scene);
       if (!opt.keep_checkpoints.empty()) {
@@ -722,12 +764,21 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
     frag::info(line);
   }
 
+  sum.cycles = sim.cycle();
+  sum.time = sim.time();
+  sum.snapshots = next_snap;
+  sum.energy_error = sim.energy().error;
+  if (!io) {
+    sum.wall_seconds = omp_get_wtime() - wall0;
+    return sum;
+  }
+
   // 4. The run file: header, the snapshots copied from their parts, histories.
   std::vector<frag::SnapshotInfo> infos;
   std::vector<long long> num_particles;  // per snapshot, for the XDMF
   std::vector<long long> split_nodes;    // per snapshot: its own node count (faces mode, split), else 0
   {
-    auto f = frag::h5::File::create(out.temp_path());
+    auto f = frag::h5::File::create(out->temp_path());
     frag::write_run_header(f, frag::h5::File::open_read(header), &rec);
     auto snaps = f.open_group("snapshots");
     for (std::size_t k = 0; k < next_snap; ++k) {
@@ -737,7 +788,7 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
       if (H5Ocopy(part.id(), (std::string("/snapshots/000000")).c_str(), snaps.id(), name, H5P_DEFAULT,
                   H5P_DEFAULT) < 0)
         throw output_error("cannot copy snapshot " + std::to_string(k) + " from '" + snapshot_part(work, k) +
-                           "' into '" + out.temp_path() + "'");
+                           "' into '" + out->temp_path() + "'");
     }
     snaps.set_attr("count", static_cast<long long>(next_snap));
     frag::write_run_history(f, hist.columns());
@@ -758,14 +809,10 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
                    xdmf_for(fs::path(opt.output).filename().string(), shape, infos, plan.fields, num_particles,
                             split_nodes),
                    xdmf_path(opt.output));
-  out.commit();
+  out->commit();
   side.commit();
   fs::remove_all(work, ec);
 
-  sum.cycles = sim.cycle();
-  sum.time = sim.time();
-  sum.snapshots = next_snap;
-  sum.energy_error = sim.energy().error;
   sum.wall_seconds = omp_get_wtime() - wall0;
   return sum;
 }

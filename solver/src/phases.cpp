@@ -577,7 +577,8 @@ void assemble_nodal_forces(Nodes& nodes, const Elements& el) {
     nodes.f[3 * i + 1] = fy;
     nodes.f[3 * i + 2] = fz;
   }
-  // [halo] MPI: sum nodes.f over the ranks sharing each boundary node here.
+  // [halo] MPI: no sum over ranks: with one layer of ghost elements every node of an owned
+  // element has all its elements here, in the order of one process (solver/domain.h).
 }
 
 void update_velocities(Nodes& nodes, double dt_avg) {
@@ -593,9 +594,15 @@ void update_velocities(Nodes& nodes, double dt_avg) {
 }
 
 double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc) {
+  frag::ExactSum total;
+  apply_boundary_conditions(nodes, bc, total, nullptr);
+  return total.value();
+}
+
+void apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, frag::ExactSum& total,
+                               const std::uint8_t* counted) {
   const std::size_t n = bc.node.size();
   const I64 nb = static_cast<I64>(num_blocks(n));
-  frag::ExactSum total;
 #pragma omp parallel if (n > kParallelMin)
   {
     frag::ExactSum work;
@@ -618,13 +625,12 @@ double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc) {
       const double* vp = &nodes.v_prev[3 * i];
       double w = 0;
       for (int k = 0; k < 3; ++k) w += (v[k] - vf[k]) * 0.5 * (v[k] + vp[k]);
-      work.add(nodes.mass[i] * w);
+      if (!counted || counted[i]) work.add(nodes.mass[i] * w);
     }
     }
 #pragma omp critical(solver_exact_sums)
     total += work;
   }
-  return total.value();
 }
 
 double apply_axis_contact(Nodes& nodes, double dt) {
@@ -732,7 +738,7 @@ void update_positions(Nodes& nodes, double dt) {
   const I64 n3 = static_cast<I64>(3 * nodes.size());
 #pragma omp parallel for schedule(static) if (n3 > 3 * kParallelMin)
   for (I64 k = 0; k < n3; ++k) nodes.x[k] = nodes.x_prev[k] + dt * nodes.v[k];
-  // [halo] MPI: exchange x and v of ghost nodes here, before the element phases.
+  // [halo] MPI: x and v of the halo nodes from their owners here, before the element phases (Simulation::try_cycle).
 }
 
 // ---------------------------------------------------------------------------
@@ -1214,12 +1220,13 @@ StableDt compute_stable_dt(const Params& prm, const std::vector<MaterialModel>& 
 #pragma omp critical(solver_stable_dt)
     if (mine.dt < best.dt || (mine.dt == best.dt && mine.element < best.element && mine.element >= 0)) best = mine;
   }
-  // [halo] MPI: global minimum of dt (with its element's global id) here.
+  // [halo] MPI: the global minimum of dt, with the element of lowest mesh row (Simulation::stable_dt).
   return best;
 }
 
 // ---------------------------------------------------------------------------
-CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementState& st, double dt_avg) {
+CycleAccumulators energy_accumulators(const Nodes& nodes, const Elements& el, const ElementState& st,
+                                      const std::uint8_t* nodes_counted, const std::uint8_t* elements_counted) {
   // Each term exactly (frag/exact_sum.h): the same for any thread count,
   // block size or partition of the elements and nodes.
   frag::ExactSum internal, hourglass, viscous, released, kinetic;
@@ -1230,6 +1237,7 @@ CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementStat
     frag::ExactSum ie, hg, qw, rel, ke;
 #pragma omp for schedule(static) nowait
     for (I64 e = 0; e < ne64; ++e) {
+      if (elements_counted && !elements_counted[e]) continue;  // a ghost: its owner counts it
       if (!el.status[e]) ie.add(el.mass[e] * st.e[e]);  // a converted element's energy is its particle's
       hg.add(el.hg_power[e]);
       qw.add(el.qwork[e]);
@@ -1237,6 +1245,7 @@ CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementStat
     }
 #pragma omp for schedule(static) nowait
     for (I64 i = 0; i < nn64; ++i) {
+      if (nodes_counted && !nodes_counted[i]) continue;
       const double* v = &nodes.v[3 * i];
       ke.add(0.5 * nodes.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
     }
@@ -1249,14 +1258,22 @@ CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementStat
       kinetic += ke;
     }
   }
+  return {internal, hourglass, viscous, released, kinetic};
+}
+
+CycleSums cycle_sums(const CycleAccumulators& a, double dt_avg) {
   CycleSums out;
-  out.internal = internal.value();
-  out.hourglass = hourglass.value() * dt_avg;
-  out.viscous = viscous.value();
-  out.released = released.value();
-  out.kinetic = kinetic.value();
-  // [halo] MPI: global sums of the energy terms here (merge the ranks' ExactSum limbs, then value()).
+  out.internal = a.internal.value();
+  out.hourglass = a.hourglass.value() * dt_avg;
+  out.viscous = a.viscous.value();
+  out.released = a.released.value();
+  out.kinetic = a.kinetic.value();
   return out;
+}
+
+CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementState& st, double dt_avg) {
+  // A distributed run merges the ranks' accumulators before cycle_sums (Simulation::refresh_energy).
+  return cycle_sums(energy_accumulators(nodes, el, st), dt_avg);
 }
 
 }  // namespace frag::solver

@@ -69,6 +69,10 @@ MaterialModel make_material_model(const frag::Material& m, const Params& prm) {
 Simulation::Simulation(const frag::Mesh& mesh, SolverSetup setup) : Simulation(frag::Mesh(mesh), std::move(setup)) {}
 
 Simulation::Simulation(frag::Mesh&& mesh, SolverSetup setup) : setup_(std::move(setup)) {
+  dom_ = setup_.domain.get();
+  if (dom_ && (dom_->element_row.size() != mesh.num_elements() || dom_->node_row.size() != mesh.num_nodes() ||
+               dom_->element_owned.size() != mesh.num_elements() || dom_->node_owned.size() != mesh.num_nodes()))
+    throw Error(ExitCode::internal, "solver: the rank's domain does not fit its local mesh");
   build(mesh);
   initialize_state();
 }
@@ -159,6 +163,11 @@ void Simulation::build(frag::Mesh& mesh) {
   const double share = 1.0 / static_cast<double>(npe);
   for (std::size_t e = 0; e < ne; ++e)
     for (std::size_t a = 0; a < npe; ++a) nodes_.mass[static_cast<std::size_t>(el_.conn[npe * e + a])] += share * el_.mass[e];
+  // Distributed: a halo node has only some of its elements here; its owner has them all.
+  if (dom_) {
+    std::vector<double>* m[] = {&nodes_.mass};
+    dom_->exchange_halo(m, 1);
+  }
   build_node_element_map(nodes_, el_);
 
   // Material groups.
@@ -370,33 +379,50 @@ void Simulation::initialize_state() {
     if (el_.kind != ElementKind::hex8)
       for (std::size_t i = 0; i < nn; ++i) nodes_.v[3 * i + 2] = 0.0;
   }
+  if (dom_) {  // the halo nodes' mass-weighted mean is their owner's
+    std::vector<double>* v[] = {&nodes_.v};
+    dom_->exchange_halo(v, 3);
+  }
   nodes_.v_prev = nodes_.v;
   // The constraints remove the initial velocity they forbid (a body that
   // starts on a rigid wall): that kinetic energy is boundary work, not lost.
   const WallWork ww0 = apply_wall_contact(nodes_, walls_, 0.0);
-  const double wb0 = apply_boundary_conditions(nodes_, bc_) + ww0.normal;
+  // The constraints' work and the energies: each rank's owned nodes and
+  // elements, the accumulators merged over the ranks (one process: all).
+  std::array<frag::ExactSum, 7> acc;
+  apply_boundary_conditions(nodes_, bc_, acc[5], owned_nodes());
+  {
+    CycleAccumulators a = energy_accumulators(nodes_, el_, cur_, owned_nodes(), owned_elements());
+    acc[0] = a.internal;
+    acc[1] = a.hourglass;
+    acc[2] = a.viscous;
+    acc[3] = a.released;
+    acc[4] = a.kinetic;
+  }
+  // The run's energy budget: the initial kinetic energy and the chemical
+  // energy of its explosive, E0 V0; a millionth of it floors the error's scale.
+  for (std::size_t e = 0; e < ne; ++e) {
+    const MaterialModel& mm = setup_.models[static_cast<std::size_t>(el_.material[e])];
+    if (mm.explosive && (!dom_ || dom_->element_owned[e])) acc[6].add(mm.eos.E0 * el_.vol0[e]);
+  }
+  if (dom_) dom_->sum(acc);
+  const double wb0 = acc[5].value() + ww0.normal;
   nodes_.v_prev = nodes_.v;
 
   // First step and the initial energies.
-  const StableDt sd = compute_stable_dt(prm, setup_.models, el_, cur_, t_, 0.0);
+  const StableDt sd = stable_dt(t_, 0.0);
   dt_next_ = prm.dt_factor * sd.dt;
   if (prm.dt_initial > 0) dt_next_ = std::min(dt_next_, prm.dt_initial);
   dt_elem_ = sd.element;
-  const CycleSums s = sum_energies(nodes_, el_, cur_, 0.0);
+  const CycleSums s = cycle_sums({acc[0], acc[1], acc[2], acc[3], acc[4]}, 0.0);
   energy_ = Energy{};
   energy_.kinetic = s.kinetic;
   energy_.internal = s.internal;
   energy_.boundary_work = wb0;
   energy_.friction_work = ww0.friction;
   energy_.initial_total = energy_.total() - energy_.external_work();  // E(0) before the constraints acted
-  // The run's energy budget: the initial kinetic energy and the chemical
-  // energy of its explosive, E0 V0; a millionth of it floors the error's scale.
-  double budget = s.kinetic - energy_.external_work();
-  for (std::size_t e = 0; e < ne; ++e) {
-    const MaterialModel& mm = setup_.models[static_cast<std::size_t>(el_.material[e])];
-    if (mm.explosive) budget += mm.eos.E0 * el_.vol0[e];
-  }
-  energy_floor_ = 1e-6 * budget;
+  acc[6].add(s.kinetic - energy_.external_work());
+  energy_floor_ = 1e-6 * acc[6].value();
   if (prm.fracture.enabled && prm.fracture.mode == FractureMode::faces)
     crack_setup(crack_, prm.fracture, setup_.models, nodes_, el_, setup_.seed);
 }
@@ -405,9 +431,14 @@ void Simulation::initialize_state() {
 void Simulation::fail(const FailureInfo& f, double t) const {
   std::ostringstream m;
   const auto e = static_cast<std::size_t>(f.element);
-  m << "numerical failure at t = " << fmt_time(t) << " (cycle " << cycle_ + 1 << "): element "
-    << (e < el_.size() ? el_.id[e] : -1) << " (part '"
-    << (e < el_.size() && !part_names_.empty() ? part_names_.at(static_cast<std::size_t>(el_.part[e])) : "?")
+  std::int64_t id = e < el_.size() ? el_.id[e] : -1, part = e < el_.size() ? el_.part[e] : -1;
+  if (dom_) {  // a collective: the element is on some ranks (global_failure, stable_dt)
+    id = dom_->max(id);
+    part = dom_->max(part);
+  }
+  m << "numerical failure at t = " << fmt_time(t) << " (cycle " << cycle_ + 1 << "): element " << id << " (part '"
+    << (part >= 0 && static_cast<std::size_t>(part) < part_names_.size() ? part_names_[static_cast<std::size_t>(part)]
+                                                                         : "?")
     << "'): " << to_string(f.reason);
   if (f.reason == Failure::energy)
     m << "; energy error " << energy_.error << " > " << setup_.params.max_energy_error << " (kinetic "
@@ -418,8 +449,10 @@ void Simulation::fail(const FailureInfo& f, double t) const {
   else if (f.reason != Failure::dt_floor)
     m << "; the cycle was repeated " << setup_.params.max_retries << " times with a halved time step";
   // A tangle that no distortion criterion catches: say what to change (issue #15).
-  if ((f.reason == Failure::jacobian || f.reason == Failure::step_collapse) && e < el_.size()) {
-    const bool explosive = setup_.models[static_cast<std::size_t>(el_.material[e])].explosive;
+  std::int64_t material = e < el_.size() ? el_.material[e] : -1;
+  if (dom_) material = dom_->max(material);
+  if ((f.reason == Failure::jacobian || f.reason == Failure::step_collapse) && material >= 0) {
+    const bool explosive = setup_.models[static_cast<std::size_t>(material)].explosive;
     const FractureParams& fp = setup_.params.fracture;
     if (!fp.catches_tangled(explosive)) {
       m << ". To run on, let the distortion criteria convert such elements into particles: [fracture] "
@@ -429,6 +462,33 @@ void Simulation::fail(const FailureInfo& f, double t) const {
     }
   }
   throw numerical_error(m.str());
+}
+
+StableDt Simulation::stable_dt(double t, double horizon) const {
+  StableDt sd = compute_stable_dt(setup_.params, setup_.models, el_, cur_, t, horizon);
+  if (dom_) {
+    std::int64_t row = sd.element >= 0 ? dom_->element_row[static_cast<std::size_t>(sd.element)] : -1;
+    dom_->min_loc(sd.dt, row);
+    sd.element = row >= 0 ? dom_->local_element(row) : -1;
+  }
+  return sd;
+}
+
+FailureInfo Simulation::global_failure(const FailureInfo& local, int phase) const {
+  // key: phase, mesh row, reason (the lowest wins, as one process finds it)
+  constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::max();
+  std::int64_t key = kNone;
+  if (local.failed() && local.element >= 0)
+    key = (static_cast<std::int64_t>(phase) << 40) +
+          (dom_->element_row[static_cast<std::size_t>(local.element)] << 3) + static_cast<std::int64_t>(local.reason);
+  else if (local.failed())
+    throw Error(ExitCode::internal, "solver: a failure without its element");
+  key = dom_->min(key);
+  if (key == kNone) return {};
+  FailureInfo g;
+  g.reason = static_cast<Failure>(key & 7);
+  g.element = dom_->local_element((key & ((std::int64_t{1} << 40) - 1)) >> 3);
+  return g;
 }
 
 double Simulation::plan_step(double t_stop) const {
@@ -469,18 +529,29 @@ FailureInfo Simulation::try_cycle(double dt) {
   trial_ = Trial{};
   trial_.dt_avg = 0.5 * (dt_prev_ + dt);
   update_velocities(nodes_, trial_.dt_avg);
-  trial_.wb = apply_boundary_conditions(nodes_, bc_);
+  apply_boundary_conditions(nodes_, bc_, trial_.bc_work, owned_nodes());
   const WallWork ww = apply_wall_contact(nodes_, walls_, dt);
-  trial_.wb += ww.normal;
+  trial_.wall_normal = ww.normal;
   trial_.wf = ww.friction;
   update_positions(nodes_, dt);
-  if (el_.kind == ElementKind::quad_axisymmetric) trial_.wb += apply_axis_contact(nodes_, dt);
+  if (el_.kind == ElementKind::quad_axisymmetric) trial_.axis = apply_axis_contact(nodes_, dt);
   lap(times_.nodes);
+  if (dom_) {  // the halo nodes' x^(n+1), v^(n+1/2) from their owners, before the element phases
+    std::vector<double>* xv[] = {&nodes_.x, &nodes_.v};
+    dom_->exchange_halo(xv, 3);
+    lap(times_.halo);
+  }
   FailureInfo fi = update_kinematics(nodes_, el_, next_, dt);
   lap(times_.kinematics);
+  int phase = 0;
   if (!fi.failed()) {
     fi = update_materials(prm, setup_.models, groups_, el_, cur_, next_, t_ + dt, dt);
+    phase = 1;
     lap(times_.materials);
+  }
+  if (dom_) {
+    fi = global_failure(fi, phase);
+    lap(times_.halo);
   }
   return fi;
 }
@@ -520,7 +591,7 @@ void Simulation::convert_tangled(const std::vector<std::int32_t>& tangled) {
 void Simulation::finish_cycle(double t_stop, double dt, double dt_planned, const FailureInfo& retried) {
   const Params& prm = setup_.params;
   lap_t0_ = omp_get_wtime();
-  const double dt_avg = trial_.dt_avg, wb = trial_.wb, wf = trial_.wf;
+  const double dt_avg = trial_.dt_avg;
   forces_current_ = false;
   // Particles move from t^n to t^(n+1) (particle_phase.h: SPH or ballistic,
   // with the contact forces of t^n); then the elements that meet a conversion
@@ -549,7 +620,7 @@ void Simulation::finish_cycle(double t_stop, double dt, double dt_planned, const
   t_ = (dt == t_stop - t_) ? t_stop : t_ + dt;
   ++cycle_;
   dt_prev_ = dt;
-  const StableDt sd = compute_stable_dt(prm, setup_.models, el_, cur_, t_, prm.dt_growth * dt);
+  const StableDt sd = stable_dt(t_, prm.dt_growth * dt);
   const double base = dt < dt_planned ? dt : std::max(dt, dt_next_);
   dt_next_ = std::min(prm.dt_factor * sd.dt, prm.dt_growth * base);
   if (particles_.n > 0) dt_next_ = std::min(dt_next_, sph_dt_);
@@ -562,7 +633,7 @@ void Simulation::finish_cycle(double t_stop, double dt, double dt_planned, const
   if (retried.failed() && (dt < 1e-3 * prm.dt_factor * sd.dt || (prm.dt_floor > 0 && dt < prm.dt_floor)))
     fail({Failure::step_collapse, retried.element}, t_);
 
-  refresh_energy(dt_avg, wb, wf, true);
+  refresh_energy(dt_avg, &trial_);
   lap(times_.energy);
   if (prm.max_energy_error > 0 && energy_.error > prm.max_energy_error) {
     // a run whose energy balance has gone (a growing instability) stops
@@ -574,6 +645,11 @@ void Simulation::finish_cycle(double t_stop, double dt, double dt_planned, const
         emax = std::fabs(el_.mass[e] * cur_.e[e]);
         worst = static_cast<std::int64_t>(e);
       }
+    if (dom_) {  // the largest over the ranks, the lowest mesh row among equals
+      std::int64_t row = worst >= 0 ? dom_->element_row[static_cast<std::size_t>(worst)] : -1;
+      dom_->max_loc(emax, row);
+      worst = row >= 0 ? dom_->local_element(row) : -1;
+    }
     fail({Failure::energy, worst}, t_);
   }
 }
@@ -604,16 +680,29 @@ void Simulation::fail_particle(std::int64_t i, double t) const {
   throw numerical_error(m.str());
 }
 
-void Simulation::refresh_energy(double dt_avg, double wb, double wf, bool accumulate) {
-  const CycleSums s = sum_energies(nodes_, el_, cur_, dt_avg);
+void Simulation::refresh_energy(double dt_avg, const Trial* trial) {
+  // Each rank's owned nodes and elements; the accumulators (and the
+  // constraints' work of the try) merged over the ranks, then rounded.
+  CycleAccumulators a = energy_accumulators(nodes_, el_, cur_, owned_nodes(), owned_elements());
+  frag::ExactSum bc_work = trial ? trial->bc_work : frag::ExactSum{};
+  if (dom_) {
+    std::array<frag::ExactSum, 6> acc{a.internal, a.hourglass, a.viscous, a.released, a.kinetic, bc_work};
+    dom_->sum(acc);
+    a = {acc[0], acc[1], acc[2], acc[3], acc[4]};
+    bc_work = acc[5];
+  }
+  const CycleSums s = cycle_sums(a, dt_avg);
   energy_.kinetic = s.kinetic;
   energy_.internal = s.internal;
-  if (accumulate) {
+  if (trial) {
+    double wb = bc_work.value();  // constraints, then the walls' normal reactions, then the axis
+    wb += trial->wall_normal;
+    if (el_.kind == ElementKind::quad_axisymmetric) wb += trial->axis;
     energy_.hourglass += s.hourglass;
     energy_.viscous_work += s.viscous;
     energy_.released += s.released;
     energy_.boundary_work += wb;
-    energy_.friction_work += wf;
+    energy_.friction_work += trial->wf;
   }
   const frag::sph::Totals pt = frag::sph::totals(particles_);
   energy_.particle_kinetic = pt.kinetic;
@@ -664,13 +753,13 @@ void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Cr
   new_particles_limit(first);
   contact_.dirty = contact_.changed = true;
   dt_next_ = std::min(dt_next_, sph_dt_);
-  refresh_energy(0.0, 0.0, 0.0, false);
+  refresh_energy(0.0, nullptr);
 }
 
 void Simulation::crack_now(const std::vector<std::int32_t>& faces) {
   crack_insert(crack_, setup_.models, nodes_, el_, cur_, bc_, setup_.boundaries, active_per_node_, contact_,
                dt_prev_ > 0 ? dt_prev_ : dt_next_, &faces);
-  refresh_energy(0.0, 0.0, 0.0, false);
+  refresh_energy(0.0, nullptr);
 }
 
 void Simulation::run_to(double t_stop) {

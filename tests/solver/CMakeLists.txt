@@ -123,3 +123,28 @@ gtest_discover_tests(verify_expanding_ring TEST_PREFIX "solver." TEST_FILTER "Ex
                      PROPERTIES LABELS "verification" TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 add_test(NAME solver.ExpandingRingStudy COMMAND verify_expanding_ring --gtest_filter=ExpandingRingStudy.*)
 set_tests_properties(solver.ExpandingRingStudy PROPERTIES LABELS "validation" TIMEOUT 7200)
+
+# The distributed solver (FRAG_MPI, issue #18): the mpi_sector scene (tiny's
+# geometry, no fracture) on 1, 2, 3 and 4 ranks gives the run file of one
+# process bit for bit, every dataset but the provenance (compare_runs.py);
+# under mpirun a scene with damage on is refused, naming the key. One test per
+# case (a second or less each), the mesh and the one-process run a fixture.
+if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
+  set(_m ${CMAKE_CURRENT_BINARY_DIR}/mpi_sector)
+  set(_ms ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_sector.toml)
+  set(_mc ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi_run.sh)
+  # mpirun as root and with more ranks than cores (CI: root, 2 cores); Open MPI's switches.
+  set(_menv "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  add_test(NAME solver.MpiSectorSerialRun COMMAND ${_mc} setup ${_m} $<TARGET_FILE:mesher> $<TARGET_FILE:solver> ${_ms})
+  set_tests_properties(solver.MpiSectorSerialRun PROPERTIES LABELS "unit" TIMEOUT 60 FIXTURES_SETUP mpi_sector)
+  foreach(n 1 2 3 4)
+    add_test(NAME solver.MpiRunEqualsSerialOn${n}Ranks
+             COMMAND ${_mc} ranks ${n} ${_m} $<TARGET_FILE:solver> ${_ms} ${MPIEXEC_EXECUTABLE} /usr/bin/python3
+                     ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py)
+    set_tests_properties(solver.MpiRunEqualsSerialOn${n}Ranks PROPERTIES LABELS "unit" TIMEOUT 60
+                         FIXTURES_REQUIRED mpi_sector ENVIRONMENT "${_menv}" RESOURCE_LOCK mpi_sector_${n})
+  endforeach()
+  add_test(NAME solver.MpiRefusesDamage COMMAND ${_mc} refuse ${_m} $<TARGET_FILE:solver> ${_ms} ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(solver.MpiRefusesDamage PROPERTIES LABELS "unit" TIMEOUT 60 FIXTURES_REQUIRED mpi_sector
+                       ENVIRONMENT "${_menv}")
+endif()

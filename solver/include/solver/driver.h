@@ -15,6 +15,8 @@
 // restart may differ from it only in restart_changeable_keys() (docs/tools.md),
 // any other difference is a bad_input error naming the keys.
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -60,9 +62,12 @@ struct ProbeRing {
 std::vector<ProbeRing> probe_rings(const frag::Mesh& mesh);
 
 // Time histories, one row per recorded cycle (docs/formats.md, /history).
+// A distributed run (domain given; the probes' nodes are rows of the whole
+// mesh): each rank sums its owned probe nodes, the sums merged exactly; the
+// same rows on every rank.
 class History {
  public:
-  explicit History(std::vector<ProbeRing> probes);
+  explicit History(std::vector<ProbeRing> probes, const Domain* domain = nullptr);
   void record(const Simulation& sim);
   long long last_cycle() const { return last_cycle_; }
   std::vector<frag::HistoryColumn> columns() const;
@@ -70,6 +75,8 @@ class History {
 
  private:
   std::vector<ProbeRing> probes_;
+  std::vector<std::size_t> probe_count_;  // nodes of each probe ring in the whole mesh [count]
+  const Domain* domain_ = nullptr;
   std::vector<frag::HistoryColumn> cols_;
   long long last_cycle_ = -1;
 };
@@ -86,6 +93,11 @@ struct RunOptions {
   double stop_after = -1;              // test hook: stop (as if killed) after this simulated time [s]; < 0 never
   std::string keep_checkpoints;        // test hook: after the k-th checkpoint (k = 0, 1, ...) the work folder is
                                        // copied to keep_checkpoints/<k> (a run killed just then); "" never
+  // A distributed run (MPI, solver/README.md, "Distributed runs (MPI)"): makes this
+  // rank's Domain from the whole mesh (a collective: partition, halos). The
+  // scene is checked first (distributed.h check_distributable); rank 0 does
+  // all file output. Empty: one process.
+  std::function<std::shared_ptr<const Domain>(const frag::Mesh&)> distribute;
 };
 
 struct RunSummary {

@@ -8,22 +8,23 @@
 // split (blocks, threads, or the ranks of a partition).
 //
 // One cycle (Simulation::try_cycle and finish_cycle; the retry of a failed
-// try: driver.h advance_cycle), with the points where an MPI domain
-// decomposition would exchange halos:
+// try: driver.h advance_cycle), with the points where the MPI domain
+// decomposition (domain.h) exchanges:
 //   compute_element_forces     corner forces from sigma^n, x^n (+ hourglass)
-//   assemble_nodal_forces      gather corners -> nodes      [halo: sum forces on shared nodes]
+//   assemble_nodal_forces      gather corners -> nodes      [halo: none, the ghost layer completes every owned node]
 //   update_velocities          v^(n+1/2) = v^(n-1/2) + dt_avg f / m
 //   apply_boundary_conditions  symmetry planes, walls, prescribed velocity
-//   update_positions           x^(n+1) = x^n + dt v^(n+1/2)   [halo: ghost node x, v]
+//   update_positions           x^(n+1) = x^n + dt v^(n+1/2)   [halo: x, v of the halo nodes]
 //   apply_axis_contact         axisymmetric: no node crosses r = 0
 //   update_kinematics          D, W at the mid-step, V^(n+1), Jacobian check
 //   update_materials           viscosity, burn, stress, equation of state, energy
 //   compute_stable_dt          next step                    [halo: global min of dt]
-//   sum_energies               energy balance               [halo: global sums]
+//   sum_energies               energy balance               [halo: global exact sums]
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "frag/exact_sum.h"
 #include "frag/vocabulary.h"
 #include "solver/state.h"
 
@@ -96,6 +97,11 @@ void update_velocities(Nodes& nodes, double dt_avg);
 // prescribed velocity. Returns the work of the reaction forces over the
 // step, sum m (v - v_free) . (v + v_prev)/2 [J], summed exactly.
 double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc);
+// The same, adding the work of the nodes whose flag in `counted` is set (all
+// when null) to `work`: a distributed run counts each node on its owner
+// (domain.h) and merges the ranks' accumulators.
+void apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, frag::ExactSum& work,
+                               const std::uint8_t* counted);
 
 // Axisymmetric models, after update_positions: the axis r = 0 as a boundary
 // of every node, not only of the mesh's axis set (the r < 0 half-plane is
@@ -175,5 +181,16 @@ struct CycleSums {
   double kinetic = 0, internal = 0, hourglass = 0, viscous = 0, released = 0;  // [J]
 };
 CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementState& st, double dt_avg);
+// The exact accumulators of these sums (the hourglass term as the summed
+// power, not yet times dt_avg), over the nodes and elements whose flag is
+// set (all when null): a distributed run counts each on its owner and merges
+// the ranks' accumulators (domain.h) before rounding them with cycle_sums.
+struct CycleAccumulators {
+  frag::ExactSum internal, hourglass, viscous, released, kinetic;
+};
+CycleAccumulators energy_accumulators(const Nodes& nodes, const Elements& el, const ElementState& st,
+                                      const std::uint8_t* nodes_counted = nullptr,
+                                      const std::uint8_t* elements_counted = nullptr);
+CycleSums cycle_sums(const CycleAccumulators& acc, double dt_avg);
 
 }  // namespace frag::solver

@@ -6,12 +6,15 @@
 // it is handed; the run file is written by the driver (driver.h, through frag/run_file.h).
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "frag/h5.h"
 #include "frag/mesh.h"
 #include "frag/run_file.h"
+#include "solver/domain.h"
 #include "solver/fields.h"
 #include "solver/crack_phase.h"
 #include "solver/particle_phase.h"
@@ -33,6 +36,12 @@ struct SolverSetup {
   bool weibull = false;                      // draw a factor per element (else 1)
   frag::fracture::WeibullParams weibull_params;
   std::uint64_t seed = 0;                    // the scene's seed [-]
+  // A distributed run (domain.h; solver/README.md, "Distributed runs (MPI)"): this
+  // rank's share of the mesh. The mesh given to the Simulation is then the
+  // rank's local mesh (its owned and ghost elements and their nodes, in the
+  // order of the whole mesh's rows; distributed.h local_mesh), and every sum,
+  // minimum and failure is global. Null: one process.
+  std::shared_ptr<const Domain> domain;
 };
 
 // A material model from a library entry and the solver's options.
@@ -43,8 +52,9 @@ struct PhaseTimes {
   double forces = 0, assemble = 0, nodes = 0, kinematics = 0, materials = 0, particles = 0, conversion = 0, dt = 0,
          energy = 0;
   double cracks = 0;  // faces mode: cohesive and closing forces, insertion and splitting
+  double halo = 0;    // distributed runs: the halo exchange of each try and the failure's reduction
   double total() const {
-    return forces + assemble + nodes + kinematics + materials + particles + conversion + dt + energy + cracks;
+    return forces + assemble + nodes + kinematics + materials + particles + conversion + dt + energy + cracks + halo;
   }
 };
 
@@ -81,6 +91,8 @@ class Simulation {
   const std::vector<MaterialModel>& models() const { return setup_.models; }
   const std::vector<std::string>& part_names() const { return part_names_; }
   const ParticleContact& contact() const { return contact_; }
+  // This rank's share of a distributed run (domain.h), null for one process.
+  const Domain* domain() const { return dom_; }
   // SPH particles made from converted elements; how they move and touch the
   // mesh: particle_phase.h ([fracture] particle_motion, particle_contact).
   const frag::sph::Particles& particles() const { return particles_; }
@@ -133,7 +145,20 @@ class Simulation {
   void build(frag::Mesh& mesh);  // takes the mesh's arrays over
   void initialize_state();
   void lap(double& acc);  // adds the wall time since the last lap to acc
-  void refresh_energy(double dt_avg, double wb, double wf, bool accumulate);
+  struct Trial;
+  // The energy terms at the current state; with a trial, its works and
+  // sums accumulated (the cycle's commit), else only the states refreshed.
+  void refresh_energy(double dt_avg, const Trial* trial);
+  // Distributed runs (domain.h): null flags count everything (one process).
+  const std::uint8_t* owned_nodes() const { return dom_ ? dom_->node_owned.data() : nullptr; }
+  const std::uint8_t* owned_elements() const { return dom_ ? dom_->element_owned.data() : nullptr; }
+  // The stable step over all ranks: compute_stable_dt, then the global
+  // minimum with the element of lowest mesh row (its local index, -1 when
+  // this rank does not hold it).
+  StableDt stable_dt(double t, double horizon) const;
+  // The first failure of a try over all ranks: the lowest phase (kinematics
+  // 0, materials 1), then the lowest mesh row, as one process finds it.
+  FailureInfo global_failure(const FailureInfo& local, int phase) const;
   void new_particles_limit(std::size_t first);
   void contact_forces(double dt);  // particle-mesh contact at x^n into nodes_.f and contact_ (particle_phase.h)
   [[noreturn]] void fail_particle(std::int64_t i, double t) const;
@@ -162,7 +187,9 @@ class Simulation {
   // The cycle in progress (try_cycle .. finish_cycle): not carried between
   // cycles, so not in the checkpoint.
   struct Trial {
-    double dt_avg = 0, wb = 0, wf = 0;  // mid-step, boundary work, friction work of the last try
+    double dt_avg = 0;            // mid-step of the last try [s]
+    frag::ExactSum bc_work;       // work of the constraints (this rank's owned nodes; merged at the commit) [J]
+    double wall_normal = 0, wf = 0, axis = 0;  // work of the walls' normal and friction reactions, of the axis [J]
   };
   Trial trial_;
   bool forces_current_ = false;   // nodes_.f and the element forces are those of x^n for this cycle
@@ -176,6 +203,7 @@ class Simulation {
   std::vector<std::int32_t> active_per_node_;  // active elements at each node [count]
   ParticleContact contact_;                 // particle-mesh contact (empty when off)
   CrackPhase crack_;                        // cracks along faces (off unless [fracture] mode = "faces")
+  const Domain* dom_ = nullptr;             // setup_.domain: this rank's share of a distributed run, null alone
 };
 
 }  // namespace frag::solver

@@ -1,0 +1,33 @@
+#pragma once
+// A distributed run on the driver's side (issue #18; solver/README.md,
+// "Distributed runs (MPI)"): what it refuses, the mesh a rank holds, and the
+// snapshots gathered to rank 0, which writes the one run file (the layout
+// of one process's, so that fragfind, subgrid and stats read it unchanged).
+// MPI-free: the communication is the Domain's (domain.h).
+#include "frag/mesh.h"
+#include "frag/run_file.h"
+#include "frag/scene.h"
+#include "solver/domain.h"
+
+namespace frag::solver {
+
+// What a distributed run does not do yet is refused before any work, with
+// an input error naming the scene key (or option): damage, conversion into
+// particles and cracks ([fracture] enabled, the distortion criteria with
+// convert_distorted or convert_products), rigid walls ([[boundary]] kind
+// "rigid_wall"), 2D models ([domain] kind axisymmetric or plane_strain),
+// checkpoints ([solver] checkpoint_interval) and --restart. Burn, strength,
+// symmetry planes, prescribed velocities and probes are distributed.
+void check_distributable(const frag::Scene& scene, const frag::Mesh& mesh, bool restart);
+
+// The rank's local mesh: its elements and nodes (Domain::element_row,
+// node_row) in the whole mesh's row order, connectivity renumbered, the node
+// sets restricted to its nodes; ids, parts and materials kept.
+frag::Mesh local_mesh(const frag::Mesh& mesh, const Domain& d);
+
+// The snapshot of the whole mesh at rank 0 from every rank's local one
+// (make_snapshot): each node and element row from its owner. A collective;
+// the other ranks get an empty snapshot.
+frag::Snapshot gather_snapshot(const frag::Snapshot& local, const Domain& d);
+
+}  // namespace frag::solver

@@ -1,0 +1,38 @@
+#!/bin/sh
+# The distributed solver against one process (issue #18), one ctest per case:
+#   check_mpi_run.sh setup   DIR MESHER SOLVER SCENE          mesh and the one-process run (a fixture)
+#   check_mpi_run.sh ranks N DIR SOLVER SCENE MPIEXEC PYTHON COMPARE
+#                                                           mpirun -np N: the run file equals the
+#                                                           one-process one, every dataset (compare_runs.py)
+#   check_mpi_run.sh refuse DIR SOLVER SCENE MPIEXEC       a scene with damage on is refused under
+#                                                           mpirun, naming the key (exit code 3)
+# mpirun runs as root and with more ranks than cores here (CI: root on 2 cores):
+# OMPI_ALLOW_RUN_AS_ROOT, OMPI_ALLOW_RUN_AS_ROOT_CONFIRM and
+# OMPI_MCA_rmaps_base_oversubscribe are set by the test's environment.
+set -u
+case "$1" in
+  setup)
+    dir=$2 mesher=$3 solver=$4 scene=$5
+    mkdir -p "$dir" &&
+      "$mesher" "$scene" -o "$dir/mesh.h5" --force --quiet &&
+      "$solver" "$dir/mesh.h5" --scene "$scene" -o "$dir/serial.h5" --force --quiet --threads 2
+    ;;
+  ranks)
+    n=$2 dir=$3 solver=$4 scene=$5 mpiexec=$6 python=$7 compare=$8
+    "$mpiexec" -n "$n" "$solver" "$dir/mesh.h5" --scene "$scene" -o "$dir/mpi$n.h5" --force --quiet --threads 1 &&
+      "$python" "$compare" "$dir/serial.h5" "$dir/mpi$n.h5"
+    ;;
+  refuse)
+    dir=$2 solver=$3 scene=$4 mpiexec=$5
+    sed 's/^enabled = false/enabled = true/' "$scene" > "$dir/damage.toml"
+    "$mpiexec" -n 2 "$solver" "$dir/mesh.h5" --scene "$dir/damage.toml" -o "$dir/refused.h5" --force --quiet \
+      2> "$dir/refused.err"
+    rc=$?
+    cat "$dir/refused.err"
+    test $rc -eq 3 && grep -q '\[fracture\], key enabled' "$dir/refused.err" && test ! -e "$dir/refused.h5"
+    ;;
+  *)
+    echo "usage: check_mpi_run.sh setup|ranks|refuse ..." >&2
+    exit 2
+    ;;
+esac
