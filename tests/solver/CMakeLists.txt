@@ -2,6 +2,7 @@
 # detonation, determinism and restart. Meshes are structured boxes built in
 # the tests (solver_test_util.h); reference values in data/*.toml.
 file(GLOB SOLVER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM SOLVER_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_partition.cpp)
 add_executable(test_solver ${SOLVER_TEST_SOURCES})
 target_link_libraries(test_solver PRIVATE solver_lib GTest::gtest_main tomlplusplus::tomlplusplus)
 target_compile_definitions(test_solver PRIVATE SOLVER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -123,6 +124,16 @@ gtest_discover_tests(verify_expanding_ring TEST_PREFIX "solver." TEST_FILTER "Ex
                      PROPERTIES LABELS "verification" TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 add_test(NAME solver.ExpandingRingStudy COMMAND verify_expanding_ring --gtest_filter=ExpandingRingStudy.*)
 set_tests_properties(solver.ExpandingRingStudy PROPERTIES LABELS "validation" TIMEOUT 7200)
+
+# The layouts of a distributed run's ranks and their local meshes (issue #18;
+# built with METIS, as solver_partition is, MPI or not).
+if(TARGET solver_partition)
+  add_executable(test_solver_partition test_partition.cpp)
+  target_link_libraries(test_solver_partition PRIVATE solver_partition solver_lib GTest::gtest_main
+                        tomlplusplus::tomlplusplus)
+  target_compile_definitions(test_solver_partition PRIVATE SOLVER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(test_solver_partition TEST_PREFIX "solver." PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+endif()
 
 # The distributed solver (FRAG_MPI, issue #18): the mpi_sector scene (tiny's
 # geometry, no fracture) on 1, 2, 3 and 4 ranks gives the run file of one
