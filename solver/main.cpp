@@ -128,8 +128,11 @@ int main(int argc, char** argv) {
 #if FRAG_MPI
     if (mpi.rank() != 0) return 0;
 #endif
-    std::printf("solver: %lld cycles to t = %.6g us, %zu snapshots, energy error %.3e, %.1f s wall -> %s\n", s.cycles,
-                s.time * 1e6, s.snapshots, s.energy_error, s.wall_seconds, common.output.c_str());
+    std::printf(
+        "solver: %lld cycles to t = %.6g us, %zu snapshots, energy error %.3e, %.1f s wall (%.3f s in the cycles, "
+        "%.3g ms per cycle) -> %s\n",
+        s.cycles, s.time * 1e6, s.snapshots, s.energy_error, s.wall_seconds, s.cycle_seconds,
+        s.cycles_timed > 0 ? 1e3 * s.cycle_seconds / static_cast<double>(s.cycles_timed) : 0.0, common.output.c_str());
     return 0;
 #if FRAG_MPI
    } catch (...) {

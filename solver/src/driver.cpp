@@ -708,7 +708,10 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
   while (sim.time() < plan.end_time) {
     const double target = next_snap < plan.times.size() ? plan.times[next_snap] : plan.end_time;
     try {
+      const double c0 = omp_get_wtime();
       advance_cycle(sim, target);
+      sum.cycle_seconds += omp_get_wtime() - c0;
+      ++sum.cycles_timed;
     } catch (const frag::Error& e) {
       if (e.code() != frag::ExitCode::numerical) throw;
       throw frag::Error(e.code(), std::string(e.what()) + "\n(the work folder '" + work +

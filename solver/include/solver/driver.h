@@ -106,6 +106,8 @@ struct RunSummary {
   std::size_t snapshots = 0;
   double energy_error = 0;
   double wall_seconds = 0;
+  double cycle_seconds = 0;            // wall time in the cycles (advance_cycle), set-up and output aside [s]
+  long long cycles_timed = 0;          // the cycles of cycle_seconds (this run's: not those before a restart)
   bool stopped = false;                // stopped by stop_after (no output written)
 };
 
