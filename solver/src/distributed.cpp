@@ -18,11 +18,6 @@ void check_distributable(const frag::Scene& scene, const frag::Mesh& mesh, bool 
   if (s.number("checkpoint_interval") > 0)
     throw input_error(s.where() + ", key checkpoint_interval: checkpoints of a distributed run are not" + not_yet +
                       "; set it to 0 under mpirun");
-  if (mesh.type != frag::ElementType::hex8 || mesh.domain == frag::MeshDomain::axisymmetric ||
-      mesh.domain == frag::MeshDomain::plane_strain)
-    throw input_error(scene.section("domain").where() + ", key kind: the 2D models (" +
-                      std::string(frag::to_string(mesh.domain)) + ", quadrilaterals) are not" + not_yet +
-                      "; run them without mpirun");
   // Damage and the distortion criteria, as the solver reads them.
   const SolverSetup su = setup_from_scene(scene, mesh);
   const FractureParams& fp = su.params.fracture;

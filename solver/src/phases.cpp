@@ -634,9 +634,14 @@ void apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, frag::Ex
 }
 
 double apply_axis_contact(Nodes& nodes, double dt) {
+  frag::ExactSum total;
+  apply_axis_contact(nodes, dt, total, nullptr);
+  return total.value();
+}
+
+void apply_axis_contact(Nodes& nodes, double dt, frag::ExactSum& total, const std::uint8_t* counted) {
   const std::size_t n = nodes.size();
   const I64 nb = static_cast<I64>(num_blocks(n));
-  frag::ExactSum total;
 #pragma omp parallel if (n > kParallelMin)
   {
     frag::ExactSum work;
@@ -650,13 +655,12 @@ double apply_axis_contact(Nodes& nodes, double dt) {
       const double vf = vr;
       vr = r0 > 0 ? -r0 / dt : 0.0;
       nodes.x[3 * i] = 0.0;
-      work.add(nodes.mass[i] * (vr - vf) * 0.5 * (vr + nodes.v_prev[3 * i]));
+      if (!counted || counted[i]) work.add(nodes.mass[i] * (vr - vf) * 0.5 * (vr + nodes.v_prev[3 * i]));
     }
     }
 #pragma omp critical(solver_exact_sums)
     total += work;
   }
-  return total.value();
 }
 
 namespace {

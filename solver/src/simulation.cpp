@@ -534,7 +534,7 @@ FailureInfo Simulation::try_cycle(double dt) {
   trial_.wall_normal = ww.normal;
   trial_.wf = ww.friction;
   update_positions(nodes_, dt);
-  if (el_.kind == ElementKind::quad_axisymmetric) trial_.axis = apply_axis_contact(nodes_, dt);
+  if (el_.kind == ElementKind::quad_axisymmetric) apply_axis_contact(nodes_, dt, trial_.axis_work, owned_nodes());
   lap(times_.nodes);
   if (dom_) {  // the halo nodes' x^(n+1), v^(n+1/2) from their owners, before the element phases
     std::vector<double>* xv[] = {&nodes_.x, &nodes_.v};
@@ -685,11 +685,13 @@ void Simulation::refresh_energy(double dt_avg, const Trial* trial) {
   // constraints' work of the try) merged over the ranks, then rounded.
   CycleAccumulators a = energy_accumulators(nodes_, el_, cur_, owned_nodes(), owned_elements());
   frag::ExactSum bc_work = trial ? trial->bc_work : frag::ExactSum{};
+  frag::ExactSum axis_work = trial ? trial->axis_work : frag::ExactSum{};
   if (dom_) {
-    std::array<frag::ExactSum, 6> acc{a.internal, a.hourglass, a.viscous, a.released, a.kinetic, bc_work};
+    std::array<frag::ExactSum, 7> acc{a.internal, a.hourglass, a.viscous, a.released, a.kinetic, bc_work, axis_work};
     dom_->sum(acc);
     a = {acc[0], acc[1], acc[2], acc[3], acc[4]};
     bc_work = acc[5];
+    axis_work = acc[6];
   }
   const CycleSums s = cycle_sums(a, dt_avg);
   energy_.kinetic = s.kinetic;
@@ -697,7 +699,7 @@ void Simulation::refresh_energy(double dt_avg, const Trial* trial) {
   if (trial) {
     double wb = bc_work.value();  // constraints, then the walls' normal reactions, then the axis
     wb += trial->wall_normal;
-    if (el_.kind == ElementKind::quad_axisymmetric) wb += trial->axis;
+    if (el_.kind == ElementKind::quad_axisymmetric) wb += axis_work.value();
     energy_.hourglass += s.hourglass;
     energy_.viscous_work += s.viscous;
     energy_.released += s.released;

@@ -15,9 +15,9 @@ namespace frag::solver {
 // an input error naming the scene key (or option): damage, conversion into
 // particles and cracks ([fracture] enabled, the distortion criteria with
 // convert_distorted or convert_products), rigid walls ([[boundary]] kind
-// "rigid_wall"), 2D models ([domain] kind axisymmetric or plane_strain),
-// checkpoints ([solver] checkpoint_interval) and --restart. Burn, strength,
-// symmetry planes, prescribed velocities and probes are distributed.
+// "rigid_wall"), checkpoints ([solver] checkpoint_interval) and --restart.
+// Burn, strength, symmetry planes, prescribed velocities, probes and the 2D
+// models (the axis constraint included) are distributed.
 void check_distributable(const frag::Scene& scene, const frag::Mesh& mesh, bool restart);
 
 // The rank's local mesh: its elements and nodes (Domain::element_row,

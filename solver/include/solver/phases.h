@@ -119,6 +119,9 @@ void apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, frag::Ex
 // sum m (v - v_free) . (v + v_prev)/2 [J] (the kinetic energy of the
 // arriving nodes, booked as boundary work), summed exactly.
 double apply_axis_contact(Nodes& nodes, double dt);
+// The same, adding the work of the nodes whose flag in `counted` is set (all
+// when null) to `work` (a distributed run: each node on its owner).
+void apply_axis_contact(Nodes& nodes, double dt, frag::ExactSum& work, const std::uint8_t* counted);
 
 // Rigid walls, after apply_boundary_conditions and before update_positions:
 // unilateral contact with Coulomb friction, on every node (not only the

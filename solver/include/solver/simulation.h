@@ -189,7 +189,8 @@ class Simulation {
   struct Trial {
     double dt_avg = 0;            // mid-step of the last try [s]
     frag::ExactSum bc_work;       // work of the constraints (this rank's owned nodes; merged at the commit) [J]
-    double wall_normal = 0, wf = 0, axis = 0;  // work of the walls' normal and friction reactions, of the axis [J]
+    frag::ExactSum axis_work;     // axisymmetric: work of the axis constraint (likewise) [J]
+    double wall_normal = 0, wf = 0;  // work of the walls' normal and friction reactions [J]
   };
   Trial trial_;
   bool forces_current_ = false;   // nodes_.f and the element forces are those of x^n for this cycle
