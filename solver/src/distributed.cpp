@@ -34,10 +34,6 @@ void check_distributable(const frag::Scene& scene, const frag::Mesh& mesh, bool 
                       not_yet + "; set " + (keys.find(',') == std::string::npos ? "it" : "them") +
                       " to 0, or convert_distorted = false and convert_products = false, under mpirun");
   }
-  for (const auto& ns : mesh.nodesets)
-    if (ns.kind == "rigid_wall")
-      throw input_error("scene '" + scene.source() + "', [[boundary]] kind = \"rigid_wall\" (mesh node set '" +
-                        ns.name + "'): rigid walls are not" + not_yet + "; run without mpirun");
 }
 
 frag::Mesh local_mesh(const frag::Mesh& m, const Domain& d) {

@@ -593,6 +593,18 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
   if (dom) local = local_mesh(mesh, *dom);
   SolverSetup setup = setup_from_scene(scene, dom ? local : mesh);
   setup.domain = dom;
+  if (dom) {  // the boundaries' first nodes in the whole mesh (a rigid wall's point), the same on every rank
+    const SolverSetup whole = setup_from_scene(scene, mesh);
+    if (whole.boundaries.size() != setup.boundaries.size())
+      throw Error(ExitCode::internal, "solver: the local mesh has other boundary conditions than the whole mesh");
+    for (const auto& b : whole.boundaries) {
+      SolverSetup::BoundaryAnchor a;
+      a.any = !b.nodes.empty();
+      if (a.any)
+        for (std::size_t c = 0; c < 3; ++c) a.first[c] = mesh.x[3 * static_cast<std::size_t>(b.nodes.front()) + c];
+      setup.boundary_anchors.push_back(a);
+    }
+  }
   History hist(probe_rings(mesh), dom.get());
   const MeshShape shape{mesh.num_nodes(), mesh.num_elements(), mesh.type};
   const std::string header = header_part(work);

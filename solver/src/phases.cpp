@@ -693,25 +693,35 @@ WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, d
   WallWork total;
   if (walls.empty()) return total;
   frag::ExactSum normal, friction;
+  apply_wall_contact(nodes, walls, dt, normal, friction, nullptr);
+  total.normal = normal.value();
+  total.friction = friction.value();
+  return total;
+}
+
+void apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, double dt, frag::ExactSum& normal,
+                        frag::ExactSum& friction, const std::uint8_t* counted) {
+  if (walls.empty()) return;
   if (dt == 0) {
     // Set-up: the wall's nodes that move into it.
+    frag::ExactSum skip_n, skip_f;  // the works of the nodes another rank counts
     for (const auto& w : walls)
       for (auto i : w.nodes) {
-        double* v = &nodes.v[3 * static_cast<std::size_t>(i)];
+        const auto k = static_cast<std::size_t>(i);
+        double* v = &nodes.v[3 * k];
         const double vn = v[0] * w.normal[0] + v[1] * w.normal[1] + v[2] * w.normal[2];
+        const bool mine = !counted || counted[k];
         if (vn > 0)
-          wall_contact_node(v, &nodes.v_prev[3 * static_cast<std::size_t>(i)], nodes.mass[static_cast<std::size_t>(i)],
-                            w, vn, normal, friction);
+          wall_contact_node(v, &nodes.v_prev[3 * k], nodes.mass[k], w, vn, mine ? normal : skip_n,
+                            mine ? friction : skip_f);
       }
-    total.normal = normal.value();
-    total.friction = friction.value();
-    return total;
+    return;
   }
   const std::size_t n = nodes.size();
   const I64 nb = static_cast<I64>(num_blocks(n));
 #pragma omp parallel if (n > kParallelMin)
   {
-    frag::ExactSum wn, wf;
+    frag::ExactSum wn, wf, skip_n, skip_f;
 #pragma omp for schedule(static) nowait
     for (I64 b = 0; b < nb; ++b) {
     const std::size_t hi = std::min(n, static_cast<std::size_t>(b + 1) * kBlock);
@@ -719,11 +729,13 @@ WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, d
       if (!(nodes.mass[i] > 0)) continue;  // a node with no element left
       double* v = &nodes.v[3 * i];
       const double* x = &nodes.x_prev[3 * i];
+      const bool mine = !counted || counted[i];
       for (const auto& w : walls) {
         const double* nrm = w.normal.data();
         double g = 0;
         for (int k = 0; k < 3; ++k) g += (x[k] + dt * v[k] - w.point[static_cast<std::size_t>(k)]) * nrm[k];
-        if (g > 0) wall_contact_node(v, &nodes.v_prev[3 * i], nodes.mass[i], w, g / dt, wn, wf);
+        if (g > 0)
+          wall_contact_node(v, &nodes.v_prev[3 * i], nodes.mass[i], w, g / dt, mine ? wn : skip_n, mine ? wf : skip_f);
       }
     }
     }
@@ -733,9 +745,6 @@ WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, d
       friction += wf;
     }
   }
-  total.normal = normal.value();
-  total.friction = friction.value();
-  return total;
 }
 
 void update_positions(Nodes& nodes, double dt) {

@@ -185,10 +185,23 @@ void Simulation::build(frag::Mesh& mesh) {
   // Rigid walls are not among them: they are unilateral contacts on every
   // node (apply_wall_contact), the normal turned out of the body.
   std::map<std::int32_t, std::vector<const BoundaryCondition*>> by_node;
+  // The centre of the body (which side of a wall it lies on): exact sums
+  // over the (owned) nodes, the same on every rank of a distributed run.
   double centre[3] = {0, 0, 0};
-  for (std::size_t i = 0; i < nn; ++i)
-    for (int c = 0; c < 3; ++c) centre[c] += nodes_.x[3 * i + c] / static_cast<double>(nn);
-  for (const auto& b : setup_.boundaries) {
+  {
+    std::array<frag::ExactSum, 3> cs;
+    for (std::size_t i = 0; i < nn; ++i)
+      if (!dom_ || dom_->node_owned[i])
+        for (int c = 0; c < 3; ++c) cs[static_cast<std::size_t>(c)].add(nodes_.x[3 * i + c]);
+    if (dom_) dom_->sum(cs);
+    const double all = dom_ ? static_cast<double>(dom_->global_nodes) : static_cast<double>(nn);
+    for (int c = 0; c < 3; ++c) centre[c] = all > 0 ? cs[static_cast<std::size_t>(c)].value() / all : 0.0;
+  }
+  const auto& anchors = setup_.boundary_anchors;
+  if (!anchors.empty() && anchors.size() != setup_.boundaries.size())
+    throw Error(ExitCode::internal, "solver: boundary anchors for another list of boundaries");
+  for (std::size_t k = 0; k < setup_.boundaries.size(); ++k) {
+    const BoundaryCondition& b = setup_.boundaries[k];
     for (auto i : b.nodes)
       if (i < 0 || static_cast<std::size_t>(i) >= nn)
         throw input_error("solver: boundary '" + b.name + "' refers to node " + std::to_string(i));
@@ -196,10 +209,10 @@ void Simulation::build(frag::Mesh& mesh) {
       for (auto i : b.nodes) by_node[i].push_back(&b);
       continue;
     }
-    if (b.nodes.empty()) continue;
+    if (anchors.empty() ? b.nodes.empty() : !anchors[k].any) continue;
     RigidWall w;
     const double len = std::sqrt(b.normal[0] * b.normal[0] + b.normal[1] * b.normal[1] + b.normal[2] * b.normal[2]);
-    const double* x0 = &nodes_.x[3 * static_cast<std::size_t>(b.nodes.front())];
+    const double* x0 = anchors.empty() ? &nodes_.x[3 * static_cast<std::size_t>(b.nodes.front())] : anchors[k].first.data();
     double side = 0;
     for (std::size_t c = 0; c < 3; ++c) {
       w.point[c] = x0[c];
@@ -212,12 +225,21 @@ void Simulation::build(frag::Mesh& mesh) {
     // beyond it onto the plane in the first step.
     double extent = 0, beyond = 0;
     for (std::size_t k = 0; k < 3 * nn; ++k) extent = std::max(extent, std::fabs(nodes_.x[k] - centre[k % 3]));
+    std::int64_t unused = -1;
+    if (dom_) dom_->max_loc(extent, unused);
     std::size_t n_beyond = 0;
     for (std::size_t i = 0; i < nn; ++i) {
       double g = 0;
       for (std::size_t c = 0; c < 3; ++c) g += (nodes_.x[3 * i + c] - w.point[c]) * w.normal[c];
       beyond = std::max(beyond, g);
-      if (g > 1e-6 * extent) ++n_beyond;
+      if (g > 1e-6 * extent && (!dom_ || dom_->node_owned[i])) ++n_beyond;
+    }
+    if (dom_) {  // over the ranks: the largest distance, the count of the owned nodes beyond
+      dom_->max_loc(beyond, unused);
+      std::array<frag::ExactSum, 1> count;
+      count[0].add(static_cast<double>(n_beyond));
+      dom_->sum(count);
+      n_beyond = static_cast<std::size_t>(count[0].value());
     }
     if (n_beyond > 0)
       throw input_error("solver: boundary '" + b.name + "' (rigid_wall): " + std::to_string(n_beyond) +
@@ -386,10 +408,10 @@ void Simulation::initialize_state() {
   nodes_.v_prev = nodes_.v;
   // The constraints remove the initial velocity they forbid (a body that
   // starts on a rigid wall): that kinetic energy is boundary work, not lost.
-  const WallWork ww0 = apply_wall_contact(nodes_, walls_, 0.0);
-  // The constraints' work and the energies: each rank's owned nodes and
-  // elements, the accumulators merged over the ranks (one process: all).
-  std::array<frag::ExactSum, 7> acc;
+  // The walls' and constraints' works and the energies: each rank's owned
+  // nodes and elements, the accumulators merged over the ranks (one process: all).
+  std::array<frag::ExactSum, 9> acc;
+  apply_wall_contact(nodes_, walls_, 0.0, acc[7], acc[8], owned_nodes());
   apply_boundary_conditions(nodes_, bc_, acc[5], owned_nodes());
   {
     CycleAccumulators a = energy_accumulators(nodes_, el_, cur_, owned_nodes(), owned_elements());
@@ -406,7 +428,7 @@ void Simulation::initialize_state() {
     if (mm.explosive && (!dom_ || dom_->element_owned[e])) acc[6].add(mm.eos.E0 * el_.vol0[e]);
   }
   if (dom_) dom_->sum(acc);
-  const double wb0 = acc[5].value() + ww0.normal;
+  const double wb0 = acc[5].value() + acc[7].value();
   nodes_.v_prev = nodes_.v;
 
   // First step and the initial energies.
@@ -419,7 +441,7 @@ void Simulation::initialize_state() {
   energy_.kinetic = s.kinetic;
   energy_.internal = s.internal;
   energy_.boundary_work = wb0;
-  energy_.friction_work = ww0.friction;
+  energy_.friction_work = acc[8].value();
   energy_.initial_total = energy_.total() - energy_.external_work();  // E(0) before the constraints acted
   acc[6].add(s.kinetic - energy_.external_work());
   energy_floor_ = 1e-6 * acc[6].value();
@@ -530,9 +552,7 @@ FailureInfo Simulation::try_cycle(double dt) {
   trial_.dt_avg = 0.5 * (dt_prev_ + dt);
   update_velocities(nodes_, trial_.dt_avg);
   apply_boundary_conditions(nodes_, bc_, trial_.bc_work, owned_nodes());
-  const WallWork ww = apply_wall_contact(nodes_, walls_, dt);
-  trial_.wall_normal = ww.normal;
-  trial_.wf = ww.friction;
+  apply_wall_contact(nodes_, walls_, dt, trial_.wall_normal, trial_.wall_friction, owned_nodes());
   update_positions(nodes_, dt);
   if (el_.kind == ElementKind::quad_axisymmetric) apply_axis_contact(nodes_, dt, trial_.axis_work, owned_nodes());
   lap(times_.nodes);
@@ -686,25 +706,30 @@ void Simulation::refresh_energy(double dt_avg, const Trial* trial) {
   CycleAccumulators a = energy_accumulators(nodes_, el_, cur_, owned_nodes(), owned_elements());
   frag::ExactSum bc_work = trial ? trial->bc_work : frag::ExactSum{};
   frag::ExactSum axis_work = trial ? trial->axis_work : frag::ExactSum{};
+  frag::ExactSum wall_normal = trial ? trial->wall_normal : frag::ExactSum{};
+  frag::ExactSum wall_friction = trial ? trial->wall_friction : frag::ExactSum{};
   if (dom_) {
-    std::array<frag::ExactSum, 7> acc{a.internal, a.hourglass, a.viscous, a.released, a.kinetic, bc_work, axis_work};
+    std::array<frag::ExactSum, 9> acc{a.internal, a.hourglass, a.viscous, a.released,   a.kinetic,
+                                      bc_work,    axis_work,   wall_normal, wall_friction};
     dom_->sum(acc);
     a = {acc[0], acc[1], acc[2], acc[3], acc[4]};
     bc_work = acc[5];
     axis_work = acc[6];
+    wall_normal = acc[7];
+    wall_friction = acc[8];
   }
   const CycleSums s = cycle_sums(a, dt_avg);
   energy_.kinetic = s.kinetic;
   energy_.internal = s.internal;
   if (trial) {
     double wb = bc_work.value();  // constraints, then the walls' normal reactions, then the axis
-    wb += trial->wall_normal;
+    wb += wall_normal.value();
     if (el_.kind == ElementKind::quad_axisymmetric) wb += axis_work.value();
     energy_.hourglass += s.hourglass;
     energy_.viscous_work += s.viscous;
     energy_.released += s.released;
     energy_.boundary_work += wb;
-    energy_.friction_work += trial->wf;
+    energy_.friction_work += wall_friction.value();
   }
   const frag::sph::Totals pt = frag::sph::totals(particles_);
   energy_.particle_kinetic = pt.kinetic;

@@ -138,7 +138,8 @@ endif()
 # The distributed solver (FRAG_MPI, issue #18): the mpi_sector scene (tiny's
 # geometry, no fracture) on 1, 2, 3 and 4 ranks gives the run file of one
 # process bit for bit, every dataset but the provenance (compare_runs.py), and
-# so do its 2D versions (mpi_axisymmetric, mpi_plane_strain) on 2 and 3 ranks;
+# so do its 2D versions (mpi_axisymmetric, mpi_plane_strain) and the Gurney
+# sector between rigid walls (mpi_walls) on 2 and 3 ranks;
 # under mpirun a scene with damage on is refused, naming the key. One test per
 # case (a second or less each), the mesh and the one-process run a fixture.
 if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
@@ -159,8 +160,9 @@ if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
   add_test(NAME solver.MpiRefusesDamage COMMAND ${_mc} refuse ${_m} $<TARGET_FILE:solver> ${_ms} ${MPIEXEC_EXECUTABLE})
   set_tests_properties(solver.MpiRefusesDamage PROPERTIES LABELS "unit" TIMEOUT 60 FIXTURES_REQUIRED mpi_sector
                        ENVIRONMENT "${_menv}")
-  # The 2D models: the same scene axisymmetric (270 quads) and in plane strain (48 quads), on 2 and 3 ranks.
-  foreach(model axisymmetric plane_strain)
+  # The 2D models: the same scene axisymmetric (270 quads) and in plane strain (48 quads); rigid
+  # walls: the Gurney sector to 10 us (816 hexahedra); on 2 and 3 ranks.
+  foreach(model axisymmetric plane_strain walls)
     set(_d ${CMAKE_CURRENT_BINARY_DIR}/mpi_${model})
     set(_s ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_${model}.toml)
     add_test(NAME solver.Mpi_${model}_SerialRun COMMAND ${_mc} setup ${_d} $<TARGET_FILE:mesher> $<TARGET_FILE:solver> ${_s})

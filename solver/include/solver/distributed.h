@@ -14,10 +14,10 @@ namespace frag::solver {
 // What a distributed run does not do yet is refused before any work, with
 // an input error naming the scene key (or option): damage, conversion into
 // particles and cracks ([fracture] enabled, the distortion criteria with
-// convert_distorted or convert_products), rigid walls ([[boundary]] kind
-// "rigid_wall"), checkpoints ([solver] checkpoint_interval) and --restart.
-// Burn, strength, symmetry planes, prescribed velocities, probes and the 2D
-// models (the axis constraint included) are distributed.
+// convert_distorted or convert_products), checkpoints ([solver]
+// checkpoint_interval) and --restart. Burn, strength, symmetry planes, rigid
+// walls, prescribed velocities, probes and the 2D models (the axis
+// constraint included) are distributed.
 void check_distributable(const frag::Scene& scene, const frag::Mesh& mesh, bool restart);
 
 // The rank's local mesh: its elements and nodes (Domain::element_row,

@@ -141,6 +141,10 @@ struct WallWork {
   double normal = 0, friction = 0;
 };
 WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, double dt);
+// The same, adding the works of the nodes whose flag in `counted` is set
+// (all when null) to `normal` and `friction` (a distributed run: each node on its owner).
+void apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, double dt, frag::ExactSum& normal,
+                        frag::ExactSum& friction, const std::uint8_t* counted);
 
 // x = x_prev + dt v.
 void update_positions(Nodes& nodes, double dt);

@@ -42,6 +42,14 @@ struct SolverSetup {
   // order of the whole mesh's rows; distributed.h local_mesh), and every sum,
   // minimum and failure is global. Null: one process.
   std::shared_ptr<const Domain> domain;
+  // Distributed runs: per boundary condition, whether its node set has nodes
+  // in the whole mesh and the position of its first one (a rigid wall's
+  // plane point, the same on every rank). Empty: from the local nodes.
+  struct BoundaryAnchor {
+    bool any = false;
+    std::array<double, 3> first{0, 0, 0};  // [m]
+  };
+  std::vector<BoundaryAnchor> boundary_anchors;
 };
 
 // A material model from a library entry and the solver's options.
@@ -190,7 +198,7 @@ class Simulation {
     double dt_avg = 0;            // mid-step of the last try [s]
     frag::ExactSum bc_work;       // work of the constraints (this rank's owned nodes; merged at the commit) [J]
     frag::ExactSum axis_work;     // axisymmetric: work of the axis constraint (likewise) [J]
-    double wall_normal = 0, wf = 0;  // work of the walls' normal and friction reactions [J]
+    frag::ExactSum wall_normal, wall_friction;  // work of the walls' normal and friction reactions (likewise) [J]
   };
   Trial trial_;
   bool forces_current_ = false;   // nodes_.f and the element forces are those of x^n for this cycle
