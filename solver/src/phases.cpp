@@ -577,7 +577,8 @@ void assemble_nodal_forces(Nodes& nodes, const Elements& el) {
     nodes.f[3 * i + 1] = fy;
     nodes.f[3 * i + 2] = fz;
   }
-  // [halo] MPI: sum nodes.f over the ranks sharing each boundary node here.
+  // [halo] MPI: no sum over ranks: with one layer of ghost elements every node of an owned
+  // element has all its elements here, in the order of one process (solver/domain.h).
 }
 
 void update_velocities(Nodes& nodes, double dt_avg) {
@@ -593,9 +594,15 @@ void update_velocities(Nodes& nodes, double dt_avg) {
 }
 
 double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc) {
+  frag::ExactSum total;
+  apply_boundary_conditions(nodes, bc, total, nullptr);
+  return total.value();
+}
+
+void apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc, frag::ExactSum& total,
+                               const std::uint8_t* counted) {
   const std::size_t n = bc.node.size();
   const I64 nb = static_cast<I64>(num_blocks(n));
-  frag::ExactSum total;
 #pragma omp parallel if (n > kParallelMin)
   {
     frag::ExactSum work;
@@ -618,19 +625,23 @@ double apply_boundary_conditions(Nodes& nodes, const NodeConstraints& bc) {
       const double* vp = &nodes.v_prev[3 * i];
       double w = 0;
       for (int k = 0; k < 3; ++k) w += (v[k] - vf[k]) * 0.5 * (v[k] + vp[k]);
-      work.add(nodes.mass[i] * w);
+      if (!counted || counted[i]) work.add(nodes.mass[i] * w);
     }
     }
 #pragma omp critical(solver_exact_sums)
     total += work;
   }
-  return total.value();
 }
 
 double apply_axis_contact(Nodes& nodes, double dt) {
+  frag::ExactSum total;
+  apply_axis_contact(nodes, dt, total, nullptr);
+  return total.value();
+}
+
+void apply_axis_contact(Nodes& nodes, double dt, frag::ExactSum& total, const std::uint8_t* counted) {
   const std::size_t n = nodes.size();
   const I64 nb = static_cast<I64>(num_blocks(n));
-  frag::ExactSum total;
 #pragma omp parallel if (n > kParallelMin)
   {
     frag::ExactSum work;
@@ -644,13 +655,12 @@ double apply_axis_contact(Nodes& nodes, double dt) {
       const double vf = vr;
       vr = r0 > 0 ? -r0 / dt : 0.0;
       nodes.x[3 * i] = 0.0;
-      work.add(nodes.mass[i] * (vr - vf) * 0.5 * (vr + nodes.v_prev[3 * i]));
+      if (!counted || counted[i]) work.add(nodes.mass[i] * (vr - vf) * 0.5 * (vr + nodes.v_prev[3 * i]));
     }
     }
 #pragma omp critical(solver_exact_sums)
     total += work;
   }
-  return total.value();
 }
 
 namespace {
@@ -683,25 +693,35 @@ WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, d
   WallWork total;
   if (walls.empty()) return total;
   frag::ExactSum normal, friction;
+  apply_wall_contact(nodes, walls, dt, normal, friction, nullptr);
+  total.normal = normal.value();
+  total.friction = friction.value();
+  return total;
+}
+
+void apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, double dt, frag::ExactSum& normal,
+                        frag::ExactSum& friction, const std::uint8_t* counted) {
+  if (walls.empty()) return;
   if (dt == 0) {
     // Set-up: the wall's nodes that move into it.
+    frag::ExactSum skip_n, skip_f;  // the works of the nodes another rank counts
     for (const auto& w : walls)
       for (auto i : w.nodes) {
-        double* v = &nodes.v[3 * static_cast<std::size_t>(i)];
+        const auto k = static_cast<std::size_t>(i);
+        double* v = &nodes.v[3 * k];
         const double vn = v[0] * w.normal[0] + v[1] * w.normal[1] + v[2] * w.normal[2];
+        const bool mine = !counted || counted[k];
         if (vn > 0)
-          wall_contact_node(v, &nodes.v_prev[3 * static_cast<std::size_t>(i)], nodes.mass[static_cast<std::size_t>(i)],
-                            w, vn, normal, friction);
+          wall_contact_node(v, &nodes.v_prev[3 * k], nodes.mass[k], w, vn, mine ? normal : skip_n,
+                            mine ? friction : skip_f);
       }
-    total.normal = normal.value();
-    total.friction = friction.value();
-    return total;
+    return;
   }
   const std::size_t n = nodes.size();
   const I64 nb = static_cast<I64>(num_blocks(n));
 #pragma omp parallel if (n > kParallelMin)
   {
-    frag::ExactSum wn, wf;
+    frag::ExactSum wn, wf, skip_n, skip_f;
 #pragma omp for schedule(static) nowait
     for (I64 b = 0; b < nb; ++b) {
     const std::size_t hi = std::min(n, static_cast<std::size_t>(b + 1) * kBlock);
@@ -709,11 +729,13 @@ WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, d
       if (!(nodes.mass[i] > 0)) continue;  // a node with no element left
       double* v = &nodes.v[3 * i];
       const double* x = &nodes.x_prev[3 * i];
+      const bool mine = !counted || counted[i];
       for (const auto& w : walls) {
         const double* nrm = w.normal.data();
         double g = 0;
         for (int k = 0; k < 3; ++k) g += (x[k] + dt * v[k] - w.point[static_cast<std::size_t>(k)]) * nrm[k];
-        if (g > 0) wall_contact_node(v, &nodes.v_prev[3 * i], nodes.mass[i], w, g / dt, wn, wf);
+        if (g > 0)
+          wall_contact_node(v, &nodes.v_prev[3 * i], nodes.mass[i], w, g / dt, mine ? wn : skip_n, mine ? wf : skip_f);
       }
     }
     }
@@ -723,16 +745,13 @@ WallWork apply_wall_contact(Nodes& nodes, const std::vector<RigidWall>& walls, d
       friction += wf;
     }
   }
-  total.normal = normal.value();
-  total.friction = friction.value();
-  return total;
 }
 
 void update_positions(Nodes& nodes, double dt) {
   const I64 n3 = static_cast<I64>(3 * nodes.size());
 #pragma omp parallel for schedule(static) if (n3 > 3 * kParallelMin)
   for (I64 k = 0; k < n3; ++k) nodes.x[k] = nodes.x_prev[k] + dt * nodes.v[k];
-  // [halo] MPI: exchange x and v of ghost nodes here, before the element phases.
+  // [halo] MPI: x and v of the halo nodes from their owners here, before the element phases (Simulation::try_cycle).
 }
 
 // ---------------------------------------------------------------------------
@@ -1214,12 +1233,13 @@ StableDt compute_stable_dt(const Params& prm, const std::vector<MaterialModel>& 
 #pragma omp critical(solver_stable_dt)
     if (mine.dt < best.dt || (mine.dt == best.dt && mine.element < best.element && mine.element >= 0)) best = mine;
   }
-  // [halo] MPI: global minimum of dt (with its element's global id) here.
+  // [halo] MPI: the global minimum of dt, with the element of lowest mesh row (Simulation::stable_dt).
   return best;
 }
 
 // ---------------------------------------------------------------------------
-CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementState& st, double dt_avg) {
+CycleAccumulators energy_accumulators(const Nodes& nodes, const Elements& el, const ElementState& st,
+                                      const std::uint8_t* nodes_counted, const std::uint8_t* elements_counted) {
   // Each term exactly (frag/exact_sum.h): the same for any thread count,
   // block size or partition of the elements and nodes.
   frag::ExactSum internal, hourglass, viscous, released, kinetic;
@@ -1230,6 +1250,7 @@ CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementStat
     frag::ExactSum ie, hg, qw, rel, ke;
 #pragma omp for schedule(static) nowait
     for (I64 e = 0; e < ne64; ++e) {
+      if (elements_counted && !elements_counted[e]) continue;  // a ghost: its owner counts it
       if (!el.status[e]) ie.add(el.mass[e] * st.e[e]);  // a converted element's energy is its particle's
       hg.add(el.hg_power[e]);
       qw.add(el.qwork[e]);
@@ -1237,6 +1258,7 @@ CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementStat
     }
 #pragma omp for schedule(static) nowait
     for (I64 i = 0; i < nn64; ++i) {
+      if (nodes_counted && !nodes_counted[i]) continue;
       const double* v = &nodes.v[3 * i];
       ke.add(0.5 * nodes.mass[i] * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
     }
@@ -1249,14 +1271,22 @@ CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementStat
       kinetic += ke;
     }
   }
+  return {internal, hourglass, viscous, released, kinetic};
+}
+
+CycleSums cycle_sums(const CycleAccumulators& a, double dt_avg) {
   CycleSums out;
-  out.internal = internal.value();
-  out.hourglass = hourglass.value() * dt_avg;
-  out.viscous = viscous.value();
-  out.released = released.value();
-  out.kinetic = kinetic.value();
-  // [halo] MPI: global sums of the energy terms here (merge the ranks' ExactSum limbs, then value()).
+  out.internal = a.internal.value();
+  out.hourglass = a.hourglass.value() * dt_avg;
+  out.viscous = a.viscous.value();
+  out.released = a.released.value();
+  out.kinetic = a.kinetic.value();
   return out;
+}
+
+CycleSums sum_energies(const Nodes& nodes, const Elements& el, const ElementState& st, double dt_avg) {
+  // A distributed run merges the ranks' accumulators before cycle_sums (Simulation::refresh_energy).
+  return cycle_sums(energy_accumulators(nodes, el, st), dt_avg);
 }
 
 }  // namespace frag::solver

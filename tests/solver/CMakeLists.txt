@@ -2,6 +2,7 @@
 # detonation, determinism and restart. Meshes are structured boxes built in
 # the tests (solver_test_util.h); reference values in data/*.toml.
 file(GLOB SOLVER_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(REMOVE_ITEM SOLVER_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/test_partition.cpp)
 add_executable(test_solver ${SOLVER_TEST_SOURCES})
 target_link_libraries(test_solver PRIVATE solver_lib GTest::gtest_main tomlplusplus::tomlplusplus)
 target_compile_definitions(test_solver PRIVATE SOLVER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -123,3 +124,55 @@ gtest_discover_tests(verify_expanding_ring TEST_PREFIX "solver." TEST_FILTER "Ex
                      PROPERTIES LABELS "verification" TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 add_test(NAME solver.ExpandingRingStudy COMMAND verify_expanding_ring --gtest_filter=ExpandingRingStudy.*)
 set_tests_properties(solver.ExpandingRingStudy PROPERTIES LABELS "validation" TIMEOUT 7200)
+
+# The layouts of a distributed run's ranks and their local meshes (issue #18;
+# built with METIS, as solver_partition is, MPI or not).
+if(TARGET solver_partition)
+  add_executable(test_solver_partition test_partition.cpp)
+  target_link_libraries(test_solver_partition PRIVATE solver_partition solver_lib GTest::gtest_main
+                        tomlplusplus::tomlplusplus)
+  target_compile_definitions(test_solver_partition PRIVATE SOLVER_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+  gtest_discover_tests(test_solver_partition TEST_PREFIX "solver." PROPERTIES LABELS "unit" DISCOVERY_TIMEOUT 60)
+endif()
+
+# The distributed solver (FRAG_MPI, issue #18): the mpi_sector scene (tiny's
+# geometry, no fracture) on 1, 2, 3 and 4 ranks gives the run file of one
+# process bit for bit, every dataset but the provenance (compare_runs.py), and
+# so do its 2D versions (mpi_axisymmetric, mpi_plane_strain) and the Gurney
+# sector between rigid walls (mpi_walls) on 2 and 3 ranks;
+# under mpirun a scene with damage on is refused, naming the key. One test per
+# case (a second or less each), the mesh and the one-process run a fixture.
+if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
+  set(_m ${CMAKE_CURRENT_BINARY_DIR}/mpi_sector)
+  set(_ms ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_sector.toml)
+  set(_mc ${CMAKE_CURRENT_SOURCE_DIR}/check_mpi_run.sh)
+  # mpirun as root and with more ranks than cores (CI: root, 2 cores); Open MPI's switches.
+  set(_menv "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1;OMPI_MCA_rmaps_base_oversubscribe=1")
+  add_test(NAME solver.MpiSectorSerialRun COMMAND ${_mc} setup ${_m} $<TARGET_FILE:mesher> $<TARGET_FILE:solver> ${_ms})
+  set_tests_properties(solver.MpiSectorSerialRun PROPERTIES LABELS "unit" TIMEOUT 60 FIXTURES_SETUP mpi_sector)
+  foreach(n 1 2 3 4)
+    add_test(NAME solver.MpiRunEqualsSerialOn${n}Ranks
+             COMMAND ${_mc} ranks ${n} ${_m} $<TARGET_FILE:solver> ${_ms} ${MPIEXEC_EXECUTABLE} /usr/bin/python3
+                     ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py)
+    set_tests_properties(solver.MpiRunEqualsSerialOn${n}Ranks PROPERTIES LABELS "unit" TIMEOUT 60
+                         FIXTURES_REQUIRED mpi_sector ENVIRONMENT "${_menv}")
+  endforeach()
+  add_test(NAME solver.MpiRefusesDamage COMMAND ${_mc} refuse ${_m} $<TARGET_FILE:solver> ${_ms} ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(solver.MpiRefusesDamage PROPERTIES LABELS "unit" TIMEOUT 60 FIXTURES_REQUIRED mpi_sector
+                       ENVIRONMENT "${_menv}")
+  # The 2D models: the same scene axisymmetric (270 quads) and in plane strain (48 quads); rigid
+  # walls: the Gurney sector to 10 us (816 hexahedra); on 2 and 3 ranks.
+  foreach(model axisymmetric plane_strain walls)
+    set(_d ${CMAKE_CURRENT_BINARY_DIR}/mpi_${model})
+    set(_s ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_${model}.toml)
+    add_test(NAME solver.Mpi_${model}_SerialRun COMMAND ${_mc} setup ${_d} $<TARGET_FILE:mesher> $<TARGET_FILE:solver> ${_s})
+    set_tests_properties(solver.Mpi_${model}_SerialRun PROPERTIES LABELS "unit" TIMEOUT 60 FIXTURES_SETUP mpi_${model})
+    foreach(n 2 3)
+      add_test(NAME solver.MpiRunEqualsSerial_${model}_On${n}Ranks
+               COMMAND ${_mc} ranks ${n} ${_d} $<TARGET_FILE:solver> ${_s} ${MPIEXEC_EXECUTABLE} /usr/bin/python3
+                       ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py)
+      set_tests_properties(solver.MpiRunEqualsSerial_${model}_On${n}Ranks PROPERTIES LABELS "unit" TIMEOUT 60
+                           FIXTURES_REQUIRED mpi_${model} ENVIRONMENT "${_menv}")
+    endforeach()
+  endforeach()
+endif()
