@@ -206,7 +206,7 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
     const fr::FaceGeometry g = fr::face_geometry(c.type, c.domain, mid);
     const double* n = g.normal;
     // The pairs' nodal areas on the mid-surface now: the traction is a Cauchy
-    // traction, per area of the crack as it is (docs/physics.md, "Cohesive law").
+    // traction, per area of the crack as it is (docs/physics.md, "Cracks along faces").
     double area_now[4];
     fr::face_node_areas(c.type, c.domain, mid, area_now);
     for (int k = 0; k < npf; ++k) {
