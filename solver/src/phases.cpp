@@ -1184,7 +1184,9 @@ FailureInfo update_materials(const Params& prm, const std::vector<MaterialModel>
 #pragma omp parallel if (n > kParallelMin)
     {
       FirstFailure ff;
-#pragma omp for schedule(static, 1)
+      // Contiguous halves of the blocks, not blocks dealt in turn: each thread streams its own
+      // range (box, 2 threads: materials 66 -> 54 ns per element-cycle; same result, bit for bit).
+#pragma omp for schedule(static)
       for (I64 b = 0; b < nblocks; ++b) {
         const I64 g0 = b * kMaterialBlock, g1 = std::min(ngroups, g0 + kMaterialBlock);
 #if FRAG_HAVE_AVX2_KERNELS
