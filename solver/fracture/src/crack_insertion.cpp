@@ -55,6 +55,8 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
       if (can_crack[e]) most[e] = best_face(e, [&](std::size_t i) { return !broken[i]; });
     }
   }
+  // (3): the face is in tension.
+  auto in_tension = [&](std::size_t i) { return tn[i] > p.min_normal_traction && tn[i] > 0; };
   // (1)-(3) per face.
   std::vector<std::uint8_t> ok(nf, 0);
 #pragma omp parallel for schedule(static) if (nf > 4096)
@@ -65,7 +67,7 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
     if (!can_crack[a] || !can_crack[b]) continue;
     if (p.most_normal_only && most[a] != static_cast<std::int32_t>(i) && most[b] != static_cast<std::int32_t>(i)) continue;
     if (!(0.5 * (damage[a] + damage[b]) >= factor[i])) continue;
-    if (tn[i] > p.min_normal_traction && tn[i] > 0) ok[i] = 1;
+    if (in_tension(i)) ok[i] = 1;
     else if (p.compressive_growth) ok[i] = 2;  // (3') only if it extends a crack (below)
   }
   // The faces that meet (0)-(2) and touch a crack (share a conforming node with a broken face).
@@ -159,7 +161,7 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
     bf.face = static_cast<std::int32_t>(i);
     bf.tn = tn[i];
     for (int k = 0; k < 3; ++k) bf.ts[k] = tr[k] - tn[i] * n[k];
-    bf.compressive = !(tn[i] > p.min_normal_traction && tn[i] > 0);
+    bf.compressive = !in_tension(i);
     out.push_back(bf);
   }
   return out;
