@@ -3,15 +3,17 @@
 #
 #   nice -n 10 make -C pipelines validate-test5-cracks THREADS=1
 #   nice -n 10 make -C pipelines validate-test2-separation THREADS=1
+#   nice -n 10 make -C pipelines validate-test2-faces THREADS=1 [RES=0.0015 SEED=2]
 #
 # Both run the paper's scene in a sector (FRAC_SECTOR degrees, 45 by default;
-# RES=0.002 sets the element size, default the scene's 2 mm) through
+# RES=0.002 sets the element size, default the scene's 2 mm; SEED=N the scene's seed,
+# which draws the Weibull factors or the flaw field, default the scene's 1) through
 # fracture_scene.py (scene_with.py's edits, snapshot times, probe rings), the
 # mesher and the solver of Makefile's stages; the solver's wall time goes to
 # solver_wall.txt in the run's folder when the run is made.
 
 FRAC_SECTOR ?= 45
-FRAC_SUFFIX := -sector$(FRAC_SECTOR)$(if $(RES),-$(RES))
+FRAC_SUFFIX := -sector$(FRAC_SECTOR)$(if $(RES),-$(RES))$(if $(SEED),-seed$(SEED))
 FRAC_DOC := ../docs/validation
 FRAC_DOMAIN := 'domain.kind="sector"' 'domain.sector_angle="$(FRAC_SECTOR) deg"'
 FRAC_FIELDS := 'solver.output_fields=["eps_p", "eps_p_rate", "pressure", "von_mises"]'
@@ -54,7 +56,7 @@ T2_OUT := $(FRAC_DOC)/test2$(subst -,_,$(FRAC_SUFFIX))
 frac_comma := ,
 frac_empty :=
 frac_space := $(frac_empty) $(frac_empty)
-T2SEP_EDITS = $(FRAC_DOMAIN) $(FRAC_FIELDS) 'solver.end_time="$(T2_END) us"' \
+T2SEP_EDITS = $(FRAC_DOMAIN) $(FRAC_FIELDS) 'solver.end_time="$(T2_END) us"' $(if $(SEED),'scene.seed=$(SEED)') \
   'solver.output_times=[$(subst _, ,$(subst $(frac_space),$(frac_comma),$(foreach t,$(T2_TIMES),"$(t)_us")))]'
 .PHONY: frac-run-test2-weibull frac-run-test2-noweibull
 frac-run-test2-weibull: $(T2W)/scene.toml
@@ -74,6 +76,21 @@ $(T2W)/scene.toml: ../scenes/mock_holt_test2.toml fracture_scene.py fracture.mk
 $(T2N)/scene.toml: ../scenes/mock_holt_test2.toml fracture_scene.py fracture.mk
 	mkdir -p $(@D)
 	$(PY) fracture_scene.py $< $(T2SEP_EDITS) 'fracture.weibull=false' > $@.tmp && mv $@.tmp $@
+# ---- Test 2 in the faces mode (issue 14): the Weibull run's scene, snapshots and
+# fragfind times with [fracture] mode = "faces" (cracks along element faces, flaws
+# per face); FACES_EDITS adds edits (a variant, e.g. 'fracture.damage_per_crack=false')
+# and FACES_TAG names it in the folder and the files.
+T2F := work/test2-faces$(FACES_TAG)$(FRAC_SUFFIX)
+.PHONY: frac-run-test2-faces validate-test2-faces
+frac-run-test2-faces: $(T2F)/scene.toml
+	$(call frac_run,$(T2F))
+validate-test2-faces: frac-run-test2-faces
+	$(MAKE) --no-print-directory $(T2F)/fragments_times.h5
+	$(PY) fracture_separation.py $(T2F)/fragments_times.h5 $(T2F)/run.h5 \
+	  $(FRAC_DOC)/test2_faces$(subst -,_,$(FACES_TAG)$(FRAC_SUFFIX))_separation 10 $(T2F)/solver_wall.txt
+$(T2F)/scene.toml: ../scenes/mock_holt_test2.toml fracture_scene.py fracture.mk
+	mkdir -p $(@D)
+	$(PY) fracture_scene.py $< $(T2SEP_EDITS) 'fracture.mode="faces"' $(FACES_EDITS) > $@.tmp && mv $@.tmp $@
 # fragfind's summary (every time) goes to fragments_times.txt beside.
 work/test2-%/fragments_times.h5: work/test2-%/run.h5 $(FRAGFIND)
 	$(FRAGFIND) $< --no-hulls $(foreach t,$(T2_TIMES),--time "$(t) us") -o $@ --force --quiet \

@@ -1,18 +1,21 @@
 // Cracks along faces in the solver ([fracture] mode = "faces"; solver/crack_phase.h,
 // docs/physics.md "Cracks along faces"): splitting conserves mass, momentum
 // and kinetic energy; a bar pulled apart dissipates G_c per crack area and
-// the energy balance closes with the cohesive term; a crack that closes again
+// the energy balance closes with the cohesive term; the cohesive force acts
+// on the crack's current area; a crack that closes again
 // does not interpenetrate; 1 and 2 threads agree bit for bit; a node shared
 // by eight failed elements, cracks meeting symmetry planes, finish finite.
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <random>
 #include <vector>
 
 #include "frag/scene.h"
+#include "solver/crack_phase.h"
 #include "solver/driver.h"
 #include "solver_test_util.h"
 
@@ -138,6 +141,89 @@ TEST(CrackFaces, BarPulledApartDissipatesFractureEnergyTimesArea) {
   const double imbalance = e.total() - e.initial_total - e.boundary_work;
   EXPECT_LT(std::fabs(imbalance - imb0), 0.05 * Gc * area) << "kinetic " << e.kinetic << " internal " << e.internal;
   EXPECT_GT(std::fabs(imbalance - e.cohesive - imb0), 0.9 * Gc * area);
+}
+
+// (b') The cohesive force acts on the crack as it is now: the traction is a
+// Cauchy traction, per area of the crack's current mid-surface. The bar of
+// (b) breaks at its middle face; then the crack is opened by hand, pairs
+// driven along a path on which the face is also stretched sideways by
+// s = 1 + a min(u, 1) (u = opening / delta_c), so that its area grows from
+// A0 to (1 + a)^2 A0. At every point of the path the force on side b is
+// sigma_c (1 - u) s^2 A0 (linear softening on the area now), and the
+// energy dissipated, per area dD = sigma_c / 2 d(opening) on the area now,
+// totals A0 G_c (1 + a + a^2 / 3) once the face is open, against A0 G_c if
+// the force kept the area the face had when it broke.
+TEST(CrackFaces, CohesiveForceActsOnTheCracksCurrentArea) {
+  const int n = 20;
+  const double h = 1e-3, v = 5.0, Gc = 2e4, a = 1.0;
+  frag::Mesh m = bar(n, h);
+  for (auto& ns : m.nodesets)
+    if (ns.name == "xmin" || ns.name == "xmax") ns.kind = "velocity";
+  Params prm = faces_params();
+  prm.fracture.crack.fracture_energy = Gc;
+  SolverSetup su = solver_test::setup_for(m, prm);
+  su.boundaries = solver_test::column_sides(m);
+  su.boundaries.push_back(solver_test::bc(m, "xmin", BcKind::velocity, {-v, 0, 0}));
+  su.boundaries.push_back(solver_test::bc(m, "xmax", BcKind::velocity, {v, 0, 0}));
+  Simulation sim(m, su);
+  const auto mid = faces_on_plane(sim, 0, n * h / 2);
+  ASSERT_EQ(mid.size(), 1u);
+  sim.run_to(1.2 * (n * h / 2) / sim.state().c[0]);  // in tension at the middle
+  sim.crack_now(mid);
+  // The crack's state, driven by hand from here (copies: the run is left as it is).
+  CrackPhase c = sim.crack();
+  Elements el = sim.elements();
+  Nodes nd = sim.nodes();
+  ASSERT_EQ(c.pair_face.size(), 4u);
+  const double sigma_c = c.pair_state[0].sigma_c, delta_c = c.pair_state[0].delta_c;
+  ASSERT_GT(sigma_c, 0.0);
+  EXPECT_NEAR(delta_c, 2 * Gc / sigma_c, 1e-12 * delta_c);
+  // side b lies towards +x or -x of side a: from the elements' centroids
+  const auto f = static_cast<std::size_t>(c.pair_face[0]);
+  auto cx = [&](std::size_t e) {
+    double s = 0;
+    for (int k = 0; k < 8; ++k) s += nd.x[3 * static_cast<std::size_t>(el.conn[8 * e + static_cast<std::size_t>(k)])] / 8;
+    return s;
+  };
+  const double side = cx(static_cast<std::size_t>(c.table.elem[2 * f + 1])) > cx(static_cast<std::size_t>(c.table.elem[2 * f])) ? 1.0 : -1.0;
+  double y0[4], z0[4], yc = 0, zc = 0;
+  const double xc = nd.x[3 * static_cast<std::size_t>(c.pair_na[0])];
+  for (int k = 0; k < 4; ++k) {
+    const auto na = static_cast<std::size_t>(c.pair_na[static_cast<std::size_t>(k)]);
+    y0[k] = nd.x[3 * na + 1];
+    z0[k] = nd.x[3 * na + 2];
+    yc += y0[k] / 4;
+    zc += z0[k] / 4;
+  }
+  // the face when it broke: a rectangle (the bar's sides have moved a little)
+  const double A0 = (*std::max_element(y0, y0 + 4) - *std::min_element(y0, y0 + 4)) *
+                    (*std::max_element(z0, z0 + 4) - *std::min_element(z0, z0 + 4));
+  EXPECT_NEAR(A0, h * h, 1e-2 * h * h);
+  const int steps = 4000;
+  double worst = 0;
+  for (int i = 1; i <= steps; ++i) {
+    const double u = 1.25 * i / steps, s = 1 + a * std::min(u, 1.0), d = u * delta_c;
+    for (int k = 0; k < 4; ++k) {
+      const auto na = static_cast<std::size_t>(c.pair_na[static_cast<std::size_t>(k)]);
+      const auto nb = static_cast<std::size_t>(c.pair_nb[static_cast<std::size_t>(k)]);
+      const double y = yc + s * (y0[k] - yc), z = zc + s * (z0[k] - zc);
+      nd.x[3 * na] = xc, nd.x[3 * na + 1] = y, nd.x[3 * na + 2] = z;
+      nd.x[3 * nb] = xc + side * d, nd.x[3 * nb + 1] = y, nd.x[3 * nb + 2] = z;
+    }
+    std::fill(nd.f.begin(), nd.f.end(), 0.0);
+    crack_forces(c, el, nd, 1e-9);
+    double pull = 0;  // the cohesive force on side b, towards side a
+    for (int k = 0; k < 4; ++k) pull -= side * nd.f[3 * static_cast<std::size_t>(c.pair_nb[static_cast<std::size_t>(k)])];
+    const double expect = sigma_c * std::max(0.0, 1 - u) * s * s * A0;
+    worst = std::max(worst, std::fabs(pull - expect) / (sigma_c * A0));
+  }
+  EXPECT_LT(worst, 1e-9);
+  double diss = 0;
+  for (double x : c.pair_dissipated) diss += x;
+  const double expect = A0 * Gc * (1 + a + a * a / 3);  // the integral of s(u)^2 over u in [0, 1]
+  EXPECT_NEAR(diss, expect, 1e-3 * expect);  // a right Riemann sum over 3200 steps of the opening
+  EXPECT_NEAR(c.dissipated, diss, 1e-12 * diss);
+  EXPECT_EQ(c.stored, 0.0);  // open past delta_c: nothing stored
 }
 
 // (c) A crack that opens and closes again: the halves of a free bar move
