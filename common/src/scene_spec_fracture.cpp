@@ -48,7 +48,8 @@ SectionSpec spec_fracture() {
                "accumulated since (the crack-band reading: an element at damage 1 holds one crack)"},
               {"closing_penalty", KeyKind::number, Dim::none, "0.5",
                "faces mode: penalty stiffness against closing crack faces, k = closing_penalty m* / dt^2 per node "
-               "pair (m* the pair's reduced mass, dt the step at opening), capped at 2 m* / dt^2 (stable below 4)",
+               "pair (m* the pair's reduced mass, dt the step at opening), capped per node at 2 (1 - C^2) m* / dt^2 (C the "
+               "dt_factor: the room the elements leave under the stable limit 4, halved)",
                Range::closed(0, 2)},
               {"flaw_correlation_length", KeyKind::number, Dim::length, "\"2 mm\"",
                "faces mode: correlation length of the flaw field: the faces' Weibull factors (weibull_shape, "

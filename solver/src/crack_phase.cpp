@@ -152,6 +152,11 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
   (void)ne;
 }
 
+double closing_penalty_cap(double dt_factor) {
+  const double c = std::clamp(dt_factor, 0.0, 1.0);
+  return 2.0 * (1.0 - c * c);
+}
+
 // ---------------------------------------------------------------------------
 void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
   c.stored = c.dissipated = c.penalty = 0;
@@ -169,9 +174,12 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
   };
   // The closing penalty's stability is a node's, not a pair's: a node on a
   // plane of broken faces carries one pair per face (four inside a hexahedral
-  // crack), and their springs add. Per node, the sum of the pairs' ratios
-  // k dt^2 / m* (each capped at 2) is held at 2, half the stable limit of 4:
-  // where it is larger, every pair on the node is scaled down alike.
+  // crack), and their springs add, and they add to the stiffness of the
+  // node's elements, which the step already puts at (2 C)^2 of the limit 4
+  // (C the step's safety factor). Per node, the sum of the pairs' ratios
+  // k dt^2 / m* (each capped alike) is held at penalty_cap, half the room
+  // the elements leave, 2 (1 - C^2): where it is larger, every pair on the
+  // node is scaled down alike.
   std::vector<double> ratio_sum(dt > 0 ? nodes.size() : 0, 0.0);
   if (dt > 0)
     for (std::size_t pk = 0; pk < c.pair_face.size(); ++pk) {
@@ -179,7 +187,7 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       const auto a = static_cast<std::size_t>(c.pair_na[pk]), b = static_cast<std::size_t>(c.pair_nb[pk]);
       const double mstar = reduced_mass(a, b);
       if (!(mstar > 0)) continue;
-      const double r = std::min(c.pair_stiffness[pk] * dt * dt / mstar, 2.0);
+      const double r = std::min(c.pair_stiffness[pk] * dt * dt / mstar, c.penalty_cap);
       ratio_sum[a] += r;
       ratio_sum[b] += r;
     }
@@ -222,10 +230,20 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       // insertion traction in the present frame (used only at zero opening)
       st.t0[1] = std::max(0.0, dot3(&c.pair_t0[3 * pk], s1));
       st.t0[2] = 0.0;
+      const double A = area_now[k];
+      // The unloading slope's bound, k_max = m* / (A dt^2) (cohesive.h), on
+      // the pair as it is now: the step grows after opening, the area with
+      // the crack, and the nodes lose mass when they split again, so the
+      // bound of the moment of opening let the ratio dt^2 A k / m* reach
+      // 2.2-3.4 on the default scene, too close to the limit of 4 beside the
+      // elements' own stiffness. Lowering it only moves dissipation forward.
+      if (dt > 0 && A > 0 && st.k_max > 0) {
+        const double mstar = reduced_mass(a, b);
+        if (mstar > 0) st.k_max = std::min(st.k_max, mstar / (A * dt * dt));
+      }
       double T[3];
       const double per_area_before = st.dissipated;
       const double teff = fr::cohesive_traction(c.cohesive, st, open, T);
-      const double A = area_now[k];
       c.pair_dissipated[pk] += A * (st.dissipated - per_area_before);  // the law's new dissipation, on this area
       {
         const double deff = fr::cohesive_effective_opening(c.cohesive, open);
@@ -236,14 +254,21 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       }
       double F[3];
       for (int q = 0; q < 3; ++q) F[q] = A * (T[0] * n[q] + T[1] * s1[q] + T[2] * s2[q]);
-      // A pair that has come apart by more than the element size while
-      // opening no longer faces its partner node to node: its closing
-      // penalty is off for good (else a fragment that turns round meets the
-      // penalty on a mid-surface turned inside out, dn < 0 across a gap).
-      // Off while dn >= 0: no penalty energy is lost.
+      // A pair whose two sides no longer face each other node to node has
+      // its closing penalty off for good: it has come apart by more than the
+      // element size, or its mid-surface has shrunk below half the area it
+      // had at opening (one side has turned relative to the other, and the
+      // mid-surface's normal is no longer the faces'). Else a fragment that
+      // turns round meets the penalty on a mid-surface turned inside out,
+      // dn < 0 across a gap, and the force k dn n along a normal that turns
+      // with the nodes works on them: on the default scene with hourglass
+      // 0.1 one such pair (opened 7.5 delta_c, nodes 0.87 L apart, area 12% of
+      // its opening area) pumped 0.8 kJ in 20 cycles. Off while dn >= 0:
+      // no penalty energy is lost.
       {
         const double L = c.element_length[f];
-        if (c.pair_stiffness[pk] > 0 && open[0] >= 0 && dot3(dx, dx) > L * L) c.pair_stiffness[pk] = 0;
+        if (c.pair_stiffness[pk] > 0 && open[0] >= 0 && (dot3(dx, dx) > L * L || A < 0.5 * c.pair_area[pk]))
+          c.pair_stiffness[pk] = 0;
       }
       // Closing: a penalty on the normal interpenetration, equal and opposite.
       if (open[0] < 0 && c.pair_stiffness[pk] > 0) {
@@ -251,9 +276,9 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
         const double mstar = reduced_mass(a, b);
         // bounded by the stable step of the pair's oscillator (k dt^2 / m* < 4), and of its nodes'
         if (dt > 0) {
-          k_pen = std::min(k_pen, 2.0 * mstar / (dt * dt));
+          k_pen = std::min(k_pen, c.penalty_cap * mstar / (dt * dt));
           const double sum = std::max(ratio_sum[a], ratio_sum[b]);
-          if (sum > 2.0) k_pen *= 2.0 / sum;
+          if (sum > c.penalty_cap) k_pen *= c.penalty_cap / sum;
         }
         for (int q = 0; q < 3; ++q) F[q] += k_pen * open[0] * n[q];
         penalty.add(0.5 * k_pen * open[0] * open[0]);

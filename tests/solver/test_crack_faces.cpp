@@ -152,7 +152,12 @@ TEST(CrackFaces, BarPulledApartDissipatesFractureEnergyTimesArea) {
 // sigma_c (1 - u) s^2 A0 (linear softening on the area now), and the
 // energy dissipated, per area dD = sigma_c / 2 d(opening) on the area now,
 // totals A0 G_c (1 + a + a^2 / 3) once the face is open, against A0 G_c if
-// the force kept the area the face had when it broke.
+// the force kept the area the face had when it broke. The work the forces
+// did is less, by the stored energy the sideways stretch added with no work
+// of the traction: the integral of psi dA with psi = G_c u (1 - u) and
+// dA = 2 a (1 + a u) A0 du, A0 G_c (a/3 + a^2/6) (docs/physics.md, "Cracks
+// along faces", its item Energy).
+
 TEST(CrackFaces, CohesiveForceActsOnTheCracksCurrentArea) {
   const int n = 20;
   const double h = 1e-3, v = 5.0, Gc = 2e4, a = 1.0;
@@ -200,7 +205,7 @@ TEST(CrackFaces, CohesiveForceActsOnTheCracksCurrentArea) {
                     (*std::max_element(z0, z0 + 4) - *std::min_element(z0, z0 + 4));
   EXPECT_NEAR(A0, h * h, 1e-2 * h * h);
   const int steps = 4000;
-  double worst = 0;
+  double worst = 0, work = 0, pull_prev = sigma_c * A0, d_prev = 0;  // at zero opening: the insertion traction
   for (int i = 1; i <= steps; ++i) {
     const double u = 1.25 * i / steps, s = 1 + a * std::min(u, 1.0), d = u * delta_c;
     for (int k = 0; k < 4; ++k) {
@@ -216,6 +221,9 @@ TEST(CrackFaces, CohesiveForceActsOnTheCracksCurrentArea) {
     for (int k = 0; k < 4; ++k) pull -= side * nd.f[3 * static_cast<std::size_t>(c.pair_nb[static_cast<std::size_t>(k)])];
     const double expect = sigma_c * std::max(0.0, 1 - u) * s * s * A0;
     worst = std::max(worst, std::fabs(pull - expect) / (sigma_c * A0));
+    work += 0.5 * (pull + pull_prev) * (d - d_prev);  // trapezoid over the step
+    pull_prev = pull;
+    d_prev = d;
   }
   EXPECT_LT(worst, 1e-9);
   double diss = 0;
@@ -224,6 +232,7 @@ TEST(CrackFaces, CohesiveForceActsOnTheCracksCurrentArea) {
   EXPECT_NEAR(diss, expect, 1e-3 * expect);  // a right Riemann sum over 3200 steps of the opening
   EXPECT_NEAR(c.dissipated, diss, 1e-12 * diss);
   EXPECT_EQ(c.stored, 0.0);  // open past delta_c: nothing stored
+  EXPECT_NEAR(diss - work, A0 * Gc * (a / 3 + a * a / 6), 5e-3 * A0 * Gc);
 }
 
 // (c) A crack that opens and closes again: the halves of a free bar move
@@ -274,10 +283,18 @@ TEST(CrackFaces, CrackThatClosesAgainPenetratesLessThanOnePercent) {
 // without the node cap; with it, the halves pushed together stay finite,
 // penetrate a small part of the element size and gain no energy.
 TEST(CrackFaces, PenaltySpringsOfANodeStayStableTogether) {
+  // The viscous hourglass coefficients of the scenes: the solver's 0.05 and
+  // Test 2's 0.1. (At 0.2 the hourglass damping leaves too little room under
+  // the stable limit: the energy grows 4.5 times at penalty_factor 2 and the
+  // node cap of 2 (1 - C^2) = 1.1; it holds at a cap of 0.25; docs/physics.md,
+  // "Cracks along faces", its item Closing.)
+  for (const double hg : {0.05, 0.1}) {
+  SCOPED_TRACE(hg);
   const int n = 8;
   const double h = 1e-3, u = 20.0;
   frag::Mesh m = solver_test::make_box(n, 2, 2, n * h, 2 * h, 2 * h, {"armco_iron"});
   Params prm = faces_params();
+  prm.hourglass = hg;
   prm.fracture.crack.fracture_energy = 5e4;
   prm.fracture.crack.penalty_factor = 2.0;
   SolverSetup su = solver_test::setup_for(m, prm);
@@ -299,8 +316,11 @@ TEST(CrackFaces, PenaltySpringsOfANodeStayStableTogether) {
   EXPECT_LT(worst, 0.05);
   const Energy& e = sim.energy();
   // Nothing works on the bar (symmetry planes), so its energy cannot grow;
-  // without the node cap it grows to 2.3 times the initial kinetic energy.
+  // without the node cap it grows to 2.3 times the initial kinetic energy,
+  // and with a node cap of 2 (not leaving the elements their room) to 0.994
+  // times it at hourglass 0.1, at the edge.
   EXPECT_LT(e.total(), 1.01 * e.initial_total) << "initial " << e.initial_total << " penetration " << worst;
+  }
 }
 
 namespace {

@@ -42,6 +42,10 @@ struct CrackPhase {
   frag::fracture::InsertionParams insertion;  // least normal traction, one face per element, flow, damage per crack
   frag::fracture::ElasticConstants elastic;   // of the first cracking material (for the zone length)
   double penalty_factor = 0.5;                // closing penalty k = factor m* / dt^2 [-]
+  // Largest sum of a node's pair ratios k dt^2 / m*: the room the elements'
+  // own stiffness leaves under the stable limit 4, halved, 2 (1 - C^2) with
+  // C the safety factor on the stable step (crack_forces) [-].
+  double penalty_cap = 2.0;
   std::int64_t new_id_base = 0;               // largest global node id of the conforming mesh + 1 [id]
   // Set-up on the conforming mesh, not checkpointed (crack_setup rebuilds them):
   std::vector<double> centroid0;              // per face: centroid on the conforming mesh, 3 per face [m]
@@ -49,7 +53,7 @@ struct CrackPhase {
   std::size_t nodes0 = 0;                     // nodes of the conforming mesh [count]
   frag::fracture::FaceGrid grid;              // faces by conforming centroid (insertion rule 5; empty when off)
   std::vector<std::uint8_t> broken;           // per face: 1 broken [flag]
-  std::vector<double> damage_spent;           // per element: its damage when one of its faces last opened [-]
+  std::vector<double> damage_spent;           // per element: its damage when one of its faces last broke [-]
   std::vector<double> factor;                 // per face: flaw factor [-]
   std::vector<double> normal;                 // per face: unit normal at x^(n+1), 3 per face (scratch) [-]
   std::vector<double> traction;               // per face: sigma_f n when it broke, 3 per face (global) [Pa]
@@ -79,6 +83,10 @@ struct CrackPhase {
 // mode when the mesh is axisymmetric. `weibull_seed`: the scene's seed.
 void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<MaterialModel>& models,
                  const Nodes& nodes, const Elements& el, std::uint64_t weibull_seed);
+
+// The cap of a node's closing-penalty ratios, 2 (1 - C^2) for the safety
+// factor C on the stable step (0.67: 1.10) [-].
+double closing_penalty_cap(double dt_factor);
 
 // Adds the cohesive and penalty forces at x^n (nodes.x) to nodes.f; updates
 // the cohesive states and the energies. dt: the step about to be taken

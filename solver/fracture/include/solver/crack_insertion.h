@@ -66,7 +66,7 @@
 //     plastic strain, but an element that reached its factor before the
 //     release arrived would otherwise still open a face after it.
 //   - (damage_per_crack) the damage D in (2) is what the element has
-//     accumulated since one of its faces last opened (spend_damage). In a
+//     accumulated since one of its faces last broke (spend_damage). In a
 //     crack-band reading (Bazant and Oh 1983) an element at damage 1 holds
 //     one crack; once that crack is on one of its faces, a second crack
 //     through the element needs new damage. Without this rule an element
@@ -91,7 +91,7 @@ struct InsertionParams {
   bool one_face_per_element = true;  // (4) on; off: every face that meets (1)-(3) breaks
   bool most_normal_only = true;      // (0) on: only an element's face of largest tn may break (before the flaws)
   bool require_plastic_flow = true;  // crack_eligibility: only elements flowing plastically may crack
-  bool damage_per_crack = true;      // crack_eligibility: damage counts from the element's last opened face
+  bool damage_per_crack = true;      // crack_eligibility: damage counts from the element's last broken face
   double nucleation_spacing = 0;     // (5): l [m]; 0 off
   bool compressive_growth = false;   // (3'): a face that extends a crack breaks without tension
 };
