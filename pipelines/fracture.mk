@@ -6,23 +6,26 @@
 #   nice -n 10 make -C pipelines validate-test2-faces THREADS=1 [RES=0.0015 SEED=2]
 #
 # Both run the paper's scene in a sector (FRAC_SECTOR degrees, 45 by default;
-# RES=0.002 sets the element size, default the scene's 2 mm; SEED=N the scene's seed,
+# RES=0.002 sets the element size, default the scene's 2 mm, and WALL=N the elements
+# through the wall, default the scene's 10 (RES=0.003 WALL=6, RES=0.0015 WALL=13 keep
+# the elements near cubes in the 19 mm wall of Test 2); SEED=N the scene's seed,
 # which draws the Weibull factors or the flaw field, default the scene's 1) through
 # fracture_scene.py (scene_with.py's edits, snapshot times, probe rings), the
 # mesher and the solver of Makefile's stages; the solver's wall time goes to
 # solver_wall.txt in the run's folder when the run is made.
 
 FRAC_SECTOR ?= 45
-FRAC_SUFFIX := -sector$(FRAC_SECTOR)$(if $(RES),-$(RES))$(if $(SEED),-seed$(SEED))
+FRAC_SUFFIX := -sector$(FRAC_SECTOR)$(if $(RES),-$(RES))$(if $(WALL),-wall$(WALL))$(if $(SEED),-seed$(SEED))
+FRAC_MESH_ARGS := $(MESH_ARGS)$(if $(WALL), --wall-elements $(WALL))
 FRAC_DOC := ../docs/validation
 FRAC_DOMAIN := 'domain.kind="sector"' 'domain.sector_angle="$(FRAC_SECTOR) deg"'
 FRAC_FIELDS := 'solver.output_fields=["eps_p", "eps_p_rate", "pressure", "von_mises"]'
 
 # $(call frac_run,DIR): mesh and run of DIR/scene.toml, timing the solver.
 define frac_run
-$(MAKE) --no-print-directory $(1)/mesh.h5 SCENE=$(1)/scene.toml WORK=$(1) MESH_ARGS="$(MESH_ARGS)"
+$(MAKE) --no-print-directory $(1)/mesh.h5 SCENE=$(1)/scene.toml WORK=$(1) MESH_ARGS="$(FRAC_MESH_ARGS)"
 touch $(1)/.before
-s=$$(date +%s); $(MAKE) --no-print-directory $(1)/run.h5 SCENE=$(1)/scene.toml WORK=$(1) MESH_ARGS="$(MESH_ARGS)" || exit 1; \
+s=$$(date +%s); $(MAKE) --no-print-directory $(1)/run.h5 SCENE=$(1)/scene.toml WORK=$(1) MESH_ARGS="$(FRAC_MESH_ARGS)" || exit 1; \
   if [ $(1)/run.h5 -nt $(1)/.before ]; then echo "$$(( $$(date +%s) - s )) s (mesh ready; THREADS=$(THREADS))" > $(1)/solver_wall.txt; fi
 endef
 

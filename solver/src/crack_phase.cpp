@@ -317,7 +317,17 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
       brk.push_back(b);
     }
   } else {
-    // Cheap screen: a face can break only where its damage reaches its factor.
+    // Cheap screen: a face can break only where both its elements may crack
+    // (rule (1): not converted, material with damage, flowing plastically if
+    // required) and its damage reaches its factor. A face that fails it
+    // could not break, and only the faces of elements that may crack rank
+    // in rule (0), so the screen changes no outcome; once the damage has
+    // passed the factors, the flow condition is what keeps it cheap.
+    const std::span<const double> rate(st.hist.eps_p_rate.data(), ne);
+    auto may_crack = [&](std::size_t e) {
+      return el.status[e] == 0 && models[static_cast<std::size_t>(el.material[e])].damage.enabled &&
+             (!c.insertion.require_plastic_flow || rate[e] > 0);
+    };
     bool candidate = false;
 #pragma omp parallel for schedule(static) reduction(|| : candidate) if (static_cast<long long>(nf) > kParallelMin)
     for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(nf); ++ii) {
@@ -325,7 +335,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
       const auto a = static_cast<std::size_t>(c.table.elem[2 * i]), b = static_cast<std::size_t>(c.table.elem[2 * i + 1]);
       double* n = &c.normal[3 * i];
       n[0] = n[1] = n[2] = 0.0;
-      if (c.broken[i] ||
+      if (c.broken[i] || !may_crack(a) || !may_crack(b) ||
           fr::effective_damage(c.insertion, D, c.damage_spent, a) + fr::effective_damage(c.insertion, D, c.damage_spent, b) <
               2 * c.factor[i])
         continue;
