@@ -10,7 +10,11 @@
 // face and for a free face whose nodes move.
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <random>
+#include <utility>
 #include <cstring>
 #include <span>
 #include <vector>
@@ -338,4 +342,24 @@ TEST(SphContact, SameBitsOnOneAndTwoThreads) {
   double nonzero = 0;
   for (const double v : a1) nonzero += v != 0.0;
   EXPECT_GT(nonzero, 100);
+}
+
+// The face grid's sort (sort_cell_face_pairs): pairs pushed face by face,
+// several cells per face, cells spread over 40 bits (three radix passes),
+// come out exactly as std::sort orders them; so too a few pairs and a
+// single cell.
+TEST(SphContact, FaceGridSortIsStdSortsOrder) {
+  std::mt19937_64 rng(7);
+  for (const std::int64_t max_key : {std::int64_t{0}, std::int64_t{1000}, (std::int64_t{1} << 40) - 1}) {
+    for (const std::size_t faces : {std::size_t{10}, std::size_t{20000}}) {
+      std::uniform_int_distribution<std::int64_t> cell(0, max_key);
+      std::vector<std::pair<std::int64_t, std::int64_t>> v, tmp;
+      for (std::size_t f = 0; f < faces; ++f)
+        for (int k = 0; k < 1 + static_cast<int>(f % 3); ++k) v.push_back({cell(rng), static_cast<std::int64_t>(f)});
+      auto want = v;
+      std::sort(want.begin(), want.end());
+      frag::sph::sort_cell_face_pairs(v, tmp, max_key);
+      EXPECT_EQ(v, want) << "max_key " << max_key << ", " << faces << " faces";
+    }
+  }
 }

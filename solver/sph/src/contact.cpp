@@ -2,6 +2,7 @@
 #include "solver/sph_contact.h"
 
 #include <algorithm>
+#include <cstddef>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -11,7 +12,34 @@
 
 namespace frag::sph {
 
+// (sph_contact.h)
+void sort_cell_face_pairs(std::vector<std::pair<std::int64_t, std::int64_t>>& v, std::vector<std::pair<std::int64_t, std::int64_t>>& tmp,
+               std::int64_t max_key) {
+  if (v.size() < 4096 || max_key < 0) {
+    std::sort(v.begin(), v.end());
+    return;
+  }
+  constexpr int kBits = 16;
+  constexpr std::size_t kBuckets = std::size_t{1} << kBits;
+  std::vector<std::size_t> count(kBuckets);
+  tmp.resize(v.size());
+  for (int shift = 0; shift < 64 && (max_key >> shift) > 0; shift += kBits) {
+    std::fill(count.begin(), count.end(), 0);
+    for (const auto& x : v) ++count[static_cast<std::size_t>(x.first >> shift) & (kBuckets - 1)];
+    std::size_t sum = 0;
+    for (auto& c : count) {
+      const std::size_t n = c;
+      c = sum;
+      sum += n;
+    }
+    for (const auto& x : v) tmp[count[static_cast<std::size_t>(x.first >> shift) & (kBuckets - 1)]++] = x;
+    v.swap(tmp);
+  }
+}
+
 namespace {
+
+
 
 struct FaceHit {
   double dist2 = std::numeric_limits<double>::infinity();  // squared distance to the closest point [m^2]
@@ -212,7 +240,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       for (std::int64_t b = c0[1]; b <= c1[1]; ++b)
         for (std::int64_t a = c0[0]; a <= c1[0]; ++a) st.bins.push_back({key(a, b, c), e});
   }
-  std::sort(st.bins.begin(), st.bins.end());
+  sort_cell_face_pairs(st.bins, st.bins_scratch, nc[0] * nc[1] * nc[2] - 1);
   // 1. each particle: the face it penetrates most (ties: the lower index), and its force
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < np; ++i) {

@@ -118,6 +118,7 @@ struct ContactState {
                                      // internal energy by the caller (a re-based spring loaded from behind the
                                      // surface, a loaded spring whose surface was lost; particle_face_contact) [J]
   std::vector<std::pair<std::int64_t, std::int64_t>> bins;  // (grid cell, face), sorted: the face grid [-]
+  std::vector<std::pair<std::int64_t, std::int64_t>> bins_scratch;  // scratch of the sort [-]
   std::vector<double> extent;        // scratch: the largest sides of the faces' grown boxes, unordered after use [m]
 };
 
@@ -147,5 +148,14 @@ struct ContactState {
 // (3 per node), for a step dt [s] (the penalty stiffness depends on it).
 void particle_face_contact(const ContactParams& prm, const ContactParticles& p, const ContactFaces& f, double dt,
                            ContactState& st, std::span<double> particle_force, std::span<double> node_force);
+
+// Sorts (cell, face) pairs pushed in increasing face order, with cells in
+// [0, max_key], into std::sort's order of the pairs: a stable
+// least-significant-digit radix sort on the cell, 16 bits a pass, which
+// leaves equal cells in face order, in linear time (the contact's face grid
+// is rebuilt every cycle; std::sort was 6% of a faces-mode Test 2 cycle at
+// 3 mm). Below 4096 pairs, or max_key < 0, std::sort itself. tmp: scratch.
+void sort_cell_face_pairs(std::vector<std::pair<std::int64_t, std::int64_t>>& v,
+                          std::vector<std::pair<std::int64_t, std::int64_t>>& tmp, std::int64_t max_key);
 
 }  // namespace frag::sph
