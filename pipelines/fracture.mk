@@ -3,7 +3,8 @@
 #
 #   nice -n 10 make -C pipelines validate-test5-cracks THREADS=1
 #   nice -n 10 make -C pipelines validate-test2-separation THREADS=1
-#   nice -n 10 make -C pipelines validate-test2-faces THREADS=1 [RES=0.0015 SEED=2]
+#   nice -n 10 make -C pipelines validate-test2-faces THREADS=1 [RES=0.0015 WALL=13 SEED=2]
+#   nice -n 10 make -C pipelines validate-test2-modes THREADS=1 (both modes, the unrolled surfaces)
 #
 # Both run the paper's scene in a sector (FRAC_SECTOR degrees, 45 by default;
 # RES=0.002 sets the element size, default the scene's 2 mm, and WALL=N the elements
@@ -91,6 +92,14 @@ validate-test2-faces: frac-run-test2-faces
 	$(MAKE) --no-print-directory $(T2F)/fragments_times.h5
 	$(PY) fracture_separation.py $(T2F)/fragments_times.h5 $(T2F)/run.h5 \
 	  $(FRAC_DOC)/test2_faces$(subst -,_,$(FACES_TAG)$(FRAC_SUFFIX))_separation 10 $(T2F)/solver_wall.txt
+# Both modes side by side at the same RES, WALL and SEED: the unrolled outer surface
+# (damage early and at the end, fragments at the end) of each.
+.PHONY: validate-test2-modes
+validate-test2-modes: frac-run-test2-weibull frac-run-test2-faces
+	$(MAKE) --no-print-directory $(T2W)/fragments_times.h5 $(T2F)/fragments_times.h5
+	$(PY) fracture_compare.py $(FRAC_DOC)/test2_modes$(subst -,_,$(FACES_TAG)$(FRAC_SUFFIX)) --early $(T2_EARLY) \
+	  "conversion mode" $(T2W)/run.h5 $(T2W)/fragments_times.h5 \
+	  "faces mode" $(T2F)/run.h5 $(T2F)/fragments_times.h5
 $(T2F)/scene.toml: ../scenes/mock_holt_test2.toml fracture_scene.py fracture.mk
 	mkdir -p $(@D)
 	$(PY) fracture_scene.py $< $(T2SEP_EDITS) 'fracture.mode="faces"' $(FACES_EDITS) > $@.tmp && mv $@.tmp $@
