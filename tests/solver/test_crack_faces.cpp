@@ -62,6 +62,21 @@ std::vector<std::int32_t> faces_on_plane(const Simulation& s, int axis, double v
 // four sides (uniaxial strain), armco iron.
 frag::Mesh bar(int n, double h) { return solver_test::make_box(n, 1, 1, n * h, h, h, {"armco_iron"}); }
 
+// That bar with G_c = Gc, its two ends pulled apart at 5 m/s each (velocity node sets).
+std::unique_ptr<Simulation> pulled_bar(int n, double h, double Gc) {
+  const double v = 5.0;
+  frag::Mesh m = bar(n, h);
+  for (auto& ns : m.nodesets)
+    if (ns.name == "xmin" || ns.name == "xmax") ns.kind = "velocity";
+  Params prm = faces_params();
+  prm.fracture.crack.fracture_energy = Gc;
+  SolverSetup su = solver_test::setup_for(m, prm);
+  su.boundaries = solver_test::column_sides(m);
+  su.boundaries.push_back(solver_test::bc(m, "xmin", BcKind::velocity, {-v, 0, 0}));
+  su.boundaries.push_back(solver_test::bc(m, "xmax", BcKind::velocity, {v, 0, 0}));
+  return std::make_unique<Simulation>(m, su);
+}
+
 }  // namespace
 
 // (a) Splitting in the solver conserves mass and momentum to 1e-12 and the
@@ -103,18 +118,9 @@ TEST(CrackFaces, SplittingConservesMassMomentumAndKineticEnergy) {
 // the cohesive term closes (without it, it would miss about G_c A).
 TEST(CrackFaces, BarPulledApartDissipatesFractureEnergyTimesArea) {
   const int n = 20;
-  const double h = 1e-3, v = 5.0, Gc = 2e4;
-  frag::Mesh m = bar(n, h);
-  // velocity node sets at both ends
-  for (auto& ns : m.nodesets)
-    if (ns.name == "xmin" || ns.name == "xmax") ns.kind = "velocity";
-  Params prm = faces_params();
-  prm.fracture.crack.fracture_energy = Gc;
-  SolverSetup su = solver_test::setup_for(m, prm);
-  su.boundaries = solver_test::column_sides(m);
-  su.boundaries.push_back(solver_test::bc(m, "xmin", BcKind::velocity, {-v, 0, 0}));
-  su.boundaries.push_back(solver_test::bc(m, "xmax", BcKind::velocity, {v, 0, 0}));
-  Simulation sim(m, su);
+  const double h = 1e-3, Gc = 2e4;
+  const auto run = pulled_bar(n, h, Gc);
+  Simulation& sim = *run;
   const auto mid = faces_on_plane(sim, 0, n * h / 2);
   const double c = sim.state().c[0];
   sim.run_to(1.2 * (n * h / 2) / c);  // the two tension waves have met at the middle
@@ -160,17 +166,9 @@ TEST(CrackFaces, BarPulledApartDissipatesFractureEnergyTimesArea) {
 
 TEST(CrackFaces, CohesiveForceActsOnTheCracksCurrentArea) {
   const int n = 20;
-  const double h = 1e-3, v = 5.0, Gc = 2e4, a = 1.0;
-  frag::Mesh m = bar(n, h);
-  for (auto& ns : m.nodesets)
-    if (ns.name == "xmin" || ns.name == "xmax") ns.kind = "velocity";
-  Params prm = faces_params();
-  prm.fracture.crack.fracture_energy = Gc;
-  SolverSetup su = solver_test::setup_for(m, prm);
-  su.boundaries = solver_test::column_sides(m);
-  su.boundaries.push_back(solver_test::bc(m, "xmin", BcKind::velocity, {-v, 0, 0}));
-  su.boundaries.push_back(solver_test::bc(m, "xmax", BcKind::velocity, {v, 0, 0}));
-  Simulation sim(m, su);
+  const double h = 1e-3, Gc = 2e4, a = 1.0;
+  const auto run = pulled_bar(n, h, Gc);
+  Simulation& sim = *run;
   const auto mid = faces_on_plane(sim, 0, n * h / 2);
   ASSERT_EQ(mid.size(), 1u);
   sim.run_to(1.2 * (n * h / 2) / sim.state().c[0]);  // in tension at the middle
