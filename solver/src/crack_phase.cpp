@@ -73,7 +73,7 @@ void face_normal(const CrackPhase& c, const Elements& el, const Nodes& nodes, st
 }  // namespace
 
 void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<MaterialModel>& models,
-                 const Nodes& nodes, const Elements& el, std::uint64_t weibull_seed) {
+                 const Nodes& nodes, const Elements& el, std::uint64_t weibull_seed, double dt_factor) {
   c = CrackPhase{};
   if (el.kind == ElementKind::quad_axisymmetric)
     throw input_error("[fracture], key mode: \"faces\" needs hexahedra or plane-strain quadrilaterals (this mesh "
@@ -149,12 +149,11 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
   c.insertion.compressive_growth = fp.crack.compressive_growth;
   if (c.insertion.nucleation_spacing > 0) c.grid = fr::build_face_grid(c.centroid0, c.insertion.nucleation_spacing);
   c.penalty_factor = fp.crack.penalty_factor;
+  {
+    const double C = std::clamp(dt_factor, 0.0, 1.0);  // the step's safety factor
+    c.penalty_cap = 2.0 * (1.0 - C * C);
+  }
   (void)ne;
-}
-
-double closing_penalty_cap(double dt_factor) {
-  const double c = std::clamp(dt_factor, 0.0, 1.0);
-  return 2.0 * (1.0 - c * c);
 }
 
 // ---------------------------------------------------------------------------

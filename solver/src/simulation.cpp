@@ -445,10 +445,8 @@ void Simulation::initialize_state() {
   energy_.initial_total = energy_.total() - energy_.external_work();  // E(0) before the constraints acted
   acc[6].add(s.kinetic - energy_.external_work());
   energy_floor_ = 1e-6 * acc[6].value();
-  if (prm.fracture.enabled && prm.fracture.mode == FractureMode::faces) {
-    crack_setup(crack_, prm.fracture, setup_.models, nodes_, el_, setup_.seed);
-    crack_.penalty_cap = closing_penalty_cap(prm.dt_factor);
-  }
+  if (prm.fracture.enabled && prm.fracture.mode == FractureMode::faces)
+    crack_setup(crack_, prm.fracture, setup_.models, nodes_, el_, setup_.seed, prm.dt_factor);
 }
 
 // ---------------------------------------------------------------------------

@@ -80,13 +80,10 @@ struct CrackPhase {
 };
 
 // Set-up on the conforming mesh. Throws an input error naming [fracture]
-// mode when the mesh is axisymmetric. `weibull_seed`: the scene's seed.
+// mode when the mesh is axisymmetric. `weibull_seed`: the scene's seed;
+// `dt_factor`: the safety factor C on the stable step (the penalty's node cap).
 void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<MaterialModel>& models,
-                 const Nodes& nodes, const Elements& el, std::uint64_t weibull_seed);
-
-// The cap of a node's closing-penalty ratios, 2 (1 - C^2) for the safety
-// factor C on the stable step (0.67: 1.10) [-].
-double closing_penalty_cap(double dt_factor);
+                 const Nodes& nodes, const Elements& el, std::uint64_t weibull_seed, double dt_factor);
 
 // Adds the cohesive and penalty forces at x^n (nodes.x) to nodes.f; updates
 // the cohesive states and the energies. dt: the step about to be taken

@@ -13,8 +13,8 @@
 namespace frag::sph {
 
 // (sph_contact.h)
-void sort_cell_face_pairs(std::vector<std::pair<std::int64_t, std::int64_t>>& v, std::vector<std::pair<std::int64_t, std::int64_t>>& tmp,
-               std::int64_t max_key) {
+void sort_cell_face_pairs(std::vector<std::pair<std::int64_t, std::int64_t>>& v,
+                          std::vector<std::pair<std::int64_t, std::int64_t>>& tmp, std::int64_t max_key) {
   if (v.size() < 4096 || max_key < 0) {
     std::sort(v.begin(), v.end());
     return;
@@ -38,8 +38,6 @@ void sort_cell_face_pairs(std::vector<std::pair<std::int64_t, std::int64_t>>& v,
 }
 
 namespace {
-
-
 
 struct FaceHit {
   double dist2 = std::numeric_limits<double>::infinity();  // squared distance to the closest point [m^2]
