@@ -107,3 +107,14 @@ $(T2F)/scene.toml: ../scenes/mock_holt_test2.toml fracture_scene.py fracture.mk
 work/test2-%/fragments_times.h5: work/test2-%/run.h5 $(FRAGFIND)
 	$(FRAGFIND) $< --no-hulls $(foreach t,$(T2_TIMES),--time "$(t) us") -o $@ --force --quiet \
 	  --threads $(THREADS) > $(@D)/fragments_times.txt
+# ---- Test 2, both modes at 3, 2 and 1.5 mm and seeds 1-3 (issue 14): convergence with
+# the mesh at the last snapshot (single-element mass, KS against the finest size, Mott mu
+# above 10 grain; the paper's Fig. 9 and 10 per mode). Analyses the runs that exist (made
+# by validate-test2-modes / validate-test2-faces with RES, WALL and SEED) and names the
+# missing ones; it never starts a solver run.
+T2C_SIZES := 3:-0.003-wall6 2: 1.5:-0.0015-wall13
+T2C_RUNS = $(foreach m,conversion:weibull faces:faces,$(foreach s,$(T2C_SIZES),$(foreach k,1 2 3,\
+  $(word 1,$(subst :, ,$(m))):$(word 1,$(subst :, ,$(s))):$(k):work/test2-$(word 2,$(subst :, ,$(m)))-sector$(FRAC_SECTOR)$(word 2,$(subst :, ,$(s)))$(if $(filter-out 1,$(k)),-seed$(k)))))
+.PHONY: validate-test2-convergence
+validate-test2-convergence: $(FRAGFIND) $(STATS)
+	$(PY) fracture_convergence.py $(FRAC_DOC)/test2_convergence_sector$(FRAC_SECTOR) $(FRAGFIND) $(STATS) $(T2C_RUNS)

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
     for (const auto& in : inputs) rec.add_input(in);
     frag::stats::Population reference;
     if (!opt.reference_path.empty()) {
-      reference = frag::stats::read_reference_csv(opt.reference_path);
+      reference = frag::stats::read_reference(opt.reference_path, opt.full_cylinder);
       rec.add_input(opt.reference_path);
     }
 

@@ -7,8 +7,9 @@ SectionSpec spec_stats() {
   return {"stats", "Cumulative distributions, fits, reference data, spray and plots (stats; docs/stats.md).", false,
           {
               {"reference_data", KeyKind::string, Dim::none, "\"\"",
-               "CSV of measured fragment masses to overlay and compare with (format in docs/stats.md); a "
-               "relative path is taken from the scene file's folder (the current folder for an embedded scene); "
+               "CSV of measured fragment masses to overlay and compare with (format in docs/stats.md), or "
+               "another run's fragments.h5 or debris.h5 (e.g. the same scene on a finer mesh; its full "
+               "cylinder by its own embedded scene); a relative path is taken from the scene file's folder (the current folder for an embedded scene); "
                "empty = none",
                false, {}},
               {"reference_label", KeyKind::string, Dim::none, "\"reference\"",

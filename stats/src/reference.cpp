@@ -146,4 +146,20 @@ Population read_reference_csv(const std::string& path) {
   return p;
 }
 
+Population read_reference(const std::string& path, bool full_cylinder) {
+  char sig[8] = {};
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw input_error("reference data '" + path + "': cannot read the file");
+    in.read(sig, sizeof sig);
+  }
+  static const char hdf5[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  if (!std::equal(sig, sig + 8, hdf5)) return read_reference_csv(path);
+  RunPieces r = load_run(path, scene_for_stage("", path), full_cylinder);
+  if (r.has_subgrid) return r.subgrid;
+  Population p = r.fragments;
+  p.append(r.particles);
+  return p;
+}
+
 }  // namespace frag::stats

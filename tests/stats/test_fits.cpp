@@ -73,7 +73,9 @@ TEST(Mott, TruncatedBelowFitsTheSameMu) {
       // N0 extrapolates the truncated sample to the whole: about 3000 pieces
       EXPECT_NEAR(f.n0, 3000, 3 * std::sqrt(3000.0) + 3000 * 3 * f.mu_se / f.mu);
       // the untruncated fit of the truncated sample is biased (it ignores the cut)
-      if (lo == mu_test) EXPECT_GT(fit_mott(p, 0.0).mu, f.mu + 3 * f.mu_se);
+      if (lo == mu_test) {
+        EXPECT_GT(fit_mott(p, 0.0).mu, f.mu + 3 * f.mu_se);
+      }
     }
   }
 }

@@ -220,6 +220,28 @@ std::string expect_svg(const fs::path& f) {
   return read_text(f);
 }
 
+// The rows of a CSV with text columns, by column name.
+std::vector<std::map<std::string, std::string>> string_rows(const fs::path& csv) {
+  std::ifstream in(csv);
+  std::string line;
+  std::vector<std::string> names;
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::stringstream ss(line);
+    std::vector<std::string> cells;
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (names.empty()) {
+      names = cells;
+      continue;
+    }
+    std::map<std::string, std::string> r;
+    for (std::size_t i = 0; i < cells.size() && i < names.size(); ++i) r[names[i]] = cells[i];
+    rows.push_back(r);
+  }
+  return rows;
+}
+
 double last_n_ge(const fs::path& csv, int run) {
   const auto t = CsvTable::load(csv.string());
   double n = 0;
@@ -484,4 +506,42 @@ TEST_F(StatsProgram, FailingGnuplotIsAnOutputErrorAndLeavesNoPlot) {
   EXPECT_EQ(n.code, 0) << n.out;
   EXPECT_TRUE(fs::exists(dir / "out3" / "summary.txt"));
   EXPECT_FALSE(fs::exists(dir / "out3" / "cumulative.png"));
+}
+
+// The reference may be another run (e.g. the same scene on a finer mesh): a
+// fragments file read with its own embedded scene and mirrored like the
+// inputs. A run compared with itself is at KS distance 0 with every rank's
+// mass ratio 1 (its fragments with particles against the reference's), and
+// the reference counts the same full-cylinder pieces; a
+// run whose fragments are drawn from another law is far from it.
+TEST_F(StatsProgram, ReferenceMayBeAnotherRun) {
+  Synthetic syn;
+  write_fragments(p("ref.h5"), synthetic_set(21, 300, 200, &syn), scene_text());
+  const std::string scene = scene_text("reference_data = \"" + p("ref.h5") + "\"\nreference_label = \"finer mesh\"");
+  write_fragments(p("same.h5"), synthetic_set(21, 300, 200, nullptr), scene);
+  const ProgramResult r = run_stats(p("same.h5") + " -o " + p("out") + " --quiet");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const auto d = string_rows(dir / "out" / "distances.csv");
+  ASSERT_EQ(d.size(), 2u);  // fragments, fragments + particles: the reference is the second
+  ASSERT_EQ(d[1].at("population"), "with_particles");
+  EXPECT_EQ(std::stod(d[1].at("ks_distance")), 0.0);
+  EXPECT_EQ(std::stod(d[1].at("mean_ln_top_ratio")), 0.0);
+  EXPECT_GT(std::stod(d[0].at("ks_distance")), 0.0);  // the fragments alone lack the particles
+  const auto rc = CsvTable::load((dir / "out" / "reference.csv").string());
+  EXPECT_EQ(rc.col("n_ge").back(), 8.0 * syn.interior + 4.0 * syn.one_plane + 1.0 * syn.both + 8.0 * syn.particles);
+  EXPECT_NE(r.out.find("vs finer mesh"), std::string::npos) << r.out;
+
+  // Fragments three times as heavy: the KS test rejects the same population.
+  frag::FragmentSet heavy = synthetic_set(22, 300, 200, nullptr);
+  for (std::size_t i = 0; i < heavy.fragments.size(); ++i) {
+    heavy.fragments.mass[i] *= 3;
+    heavy.fragments.mirrored_mass[i] *= 3;
+  }
+  write_fragments(p("heavy.h5"), heavy, scene);
+  const ProgramResult h = run_stats(p("heavy.h5") + " -o " + p("out2") + " --quiet");
+  ASSERT_EQ(h.code, 0) << h.out;
+  const auto dh = string_rows(dir / "out2" / "distances.csv");
+  ASSERT_EQ(dh.at(0).at("population"), "fragments");
+  EXPECT_GT(std::stod(dh.at(0).at("ks_distance")), 0.3);
+  EXPECT_LT(std::stod(dh.at(0).at("ks_p_value")), 1e-3);
 }

@@ -45,6 +45,13 @@ StatsOptions stats_options(const Section& s, const std::string& scene_dir);
 // (pieces of that mass) or `n_ge` (cumulative: pieces of at least that mass).
 // bad_input errors name the file, the line and the field.
 Population read_reference_csv(const std::string& path);
+// Reference data from a CSV (above) or from another run: a fragments.h5 or
+// debris.h5 (told apart by the HDF5 signature), read with the scene embedded
+// in that file and counted as its full cylinder when full_cylinder is on
+// (a sector's pieces mirrored, with their weights); the population compared
+// is the run's pieces after sub-grid (a debris file) or its fragments with
+// whole particles (a fragments file). E.g. the same scene on a finer mesh.
+Population read_reference(const std::string& path, bool full_cylinder);
 
 // The populations a figure shows, in order: fragments alone, fragments with
 // whole particles, after sub-grid (when the inputs are debris files).
