@@ -2,7 +2,8 @@
 // docs/physics.md "Cracks along faces"): splitting conserves mass, momentum
 // and kinetic energy; a bar pulled apart dissipates G_c per crack area and
 // the energy balance closes with the cohesive term; the cohesive force acts
-// on the crack's current area; a crack that closes again
+// on the crack's current area; the closing penalty lets go of sides that no
+// longer face each other; a crack that closes again
 // does not interpenetrate; 1 and 2 threads agree bit for bit; a node shared
 // by eight failed elements, cracks meeting symmetry planes, finish finite.
 #include <gtest/gtest.h>
@@ -58,14 +59,16 @@ std::vector<std::int32_t> faces_on_plane(const Simulation& s, int axis, double v
   return out;
 }
 
-// A bar along x of n x 1 x 1 elements of size h with symmetry planes on its
-// four sides (uniaxial strain), armco iron.
-frag::Mesh bar(int n, double h) { return solver_test::make_box(n, 1, 1, n * h, h, h, {"armco_iron"}); }
+// A bar along x of n x 1 x 1 elements of size h (length hx along x, h by
+// default) with symmetry planes on its four sides (uniaxial strain), armco iron.
+frag::Mesh bar(int n, double h, double hx = 0) {
+  return solver_test::make_box(n, 1, 1, n * (hx > 0 ? hx : h), h, h, {"armco_iron"});
+}
 
 // That bar with G_c = Gc, its two ends pulled apart at 5 m/s each (velocity node sets).
-std::unique_ptr<Simulation> pulled_bar(int n, double h, double Gc) {
+std::unique_ptr<Simulation> pulled_bar(int n, double h, double Gc, double hx = 0) {
   const double v = 5.0;
-  frag::Mesh m = bar(n, h);
+  frag::Mesh m = bar(n, h, hx);
   for (auto& ns : m.nodesets)
     if (ns.name == "xmin" || ns.name == "xmax") ns.kind = "velocity";
   Params prm = faces_params();
@@ -231,6 +234,123 @@ TEST(CrackFaces, CohesiveForceActsOnTheCracksCurrentArea) {
   EXPECT_NEAR(c.dissipated, diss, 1e-12 * diss);
   EXPECT_EQ(c.stored, 0.0);  // open past delta_c: nothing stored
   EXPECT_NEAR(diss - work, A0 * Gc * (a / 3 + a * a / 6), 5e-3 * A0 * Gc);
+}
+
+// The closing penalty is released for good on a pair whose two sides no
+// longer face each other node to node (crack_forces): when one side has
+// turned relative to the other, so that the mid-surface of the pairs has
+// shrunk below half its area at opening, or when the nodes are more than the
+// element size apart; and only while the pair is open (dn >= 0), so that no
+// penalty energy is thrown away. Driven by hand on the bar's broken middle
+// face: side b is opened past delta_c, then twisted about the face's normal
+// by theta, which leaves every dn as it was and shrinks the mid-surface to
+// cos^2(theta/2) of its area. Then b is pushed through a: a released pair
+// carries no force. The controls: without the twist the penalty pushes back;
+// twisted while penetrating, the penalty is kept. The elements are 4 h long,
+// so that the element size L = 4^(1/3) h stays above the twist's node
+// distances (1.1 h at 100 degrees) and only the area rule acts.
+TEST(CrackFaces, ClosingPenaltyReleasedWhenTheSidesNoLongerFaceEachOther) {
+  const int n = 10;
+  const double h = 1e-3, hx = 4e-3, Gc = 2e4;
+  const auto run = pulled_bar(n, h, Gc, hx);
+  Simulation& sim = *run;
+  const auto mid = faces_on_plane(sim, 0, n * hx / 2);
+  ASSERT_EQ(mid.size(), 1u);
+  sim.run_to(1.2 * (n * hx / 2) / sim.state().c[0]);
+  sim.crack_now(mid);
+  const CrackPhase c0 = sim.crack();
+  ASSERT_EQ(c0.pair_face.size(), 4u);
+  for (double k : c0.pair_stiffness) ASSERT_GT(k, 0.0);
+  const Elements& el = sim.elements();
+  const Nodes nd0 = sim.nodes();
+  const auto f = static_cast<std::size_t>(c0.pair_face[0]);
+  auto cx = [&](std::size_t e) {
+    double s = 0;
+    for (int k = 0; k < 8; ++k) s += nd0.x[3 * static_cast<std::size_t>(el.conn[8 * e + static_cast<std::size_t>(k)])] / 8;
+    return s;
+  };
+  const double side = cx(static_cast<std::size_t>(c0.table.elem[2 * f + 1])) > cx(static_cast<std::size_t>(c0.table.elem[2 * f])) ? 1.0 : -1.0;
+  double yc = 0, zc = 0;
+  for (int k = 0; k < 4; ++k) {
+    yc += nd0.x[3 * static_cast<std::size_t>(c0.pair_na[static_cast<std::size_t>(k)]) + 1] / 4;
+    zc += nd0.x[3 * static_cast<std::size_t>(c0.pair_na[static_cast<std::size_t>(k)]) + 2] / 4;
+  }
+  const double delta_c = c0.pair_state[0].delta_c;
+  ASSERT_LT(delta_c, 0.15 * h);  // opened by 0.2 h below: past delta_c, no cohesive traction left
+  // Side b at normal opening dn, twisted by theta about the normal through the
+  // face centre and shifted sideways by shift (y); side a where it broke.
+  auto place = [&](Nodes& nd, double dn, double theta, double shift) {
+    const double ct = std::cos(theta), st = std::sin(theta);
+    for (int k = 0; k < 4; ++k) {
+      const auto na = static_cast<std::size_t>(c0.pair_na[static_cast<std::size_t>(k)]);
+      const auto nb = static_cast<std::size_t>(c0.pair_nb[static_cast<std::size_t>(k)]);
+      const double y = nd0.x[3 * na + 1] - yc, z = nd0.x[3 * na + 2] - zc;
+      nd.x[3 * nb] = nd0.x[3 * na] + side * dn;
+      nd.x[3 * nb + 1] = yc + shift + ct * y - st * z;
+      nd.x[3 * nb + 2] = zc + st * y + ct * z;
+    }
+  };
+  // The force on side b along the normal towards a's outside (+side: pushed back out of a).
+  auto push_back = [&](CrackPhase& c, Nodes& nd) {
+    std::fill(nd.f.begin(), nd.f.end(), 0.0);
+    crack_forces(c, el, nd, 1e-9);
+    double F = 0;
+    for (int k = 0; k < 4; ++k) F += side * nd.f[3 * static_cast<std::size_t>(c.pair_nb[static_cast<std::size_t>(k)])];
+    return F;
+  };
+  const double pi = std::acos(-1.0);
+  {  // twisted while open: released past 90 degrees (cos^2(theta/2) < 1/2), not before
+    CrackPhase c = c0;
+    Nodes nd = nd0;
+    for (int i = 0; i <= 100; ++i) {
+      const double theta = pi * 100 / 180 * i / 100;
+      place(nd, 0.2 * h, theta, 0.0);
+      push_back(c, nd);
+      const bool shrunk = std::cos(theta / 2) * std::cos(theta / 2) < 0.5 - 1e-6;
+      const bool kept = std::cos(theta / 2) * std::cos(theta / 2) > 0.5 + 1e-6;
+      for (double k : c.pair_stiffness) {
+        if (kept) {
+          EXPECT_GT(k, 0.0) << "theta " << theta * 180 / pi;
+        }
+        if (shrunk) {
+          EXPECT_EQ(k, 0.0) << "theta " << theta * 180 / pi;
+        }
+      }
+    }
+    place(nd, -0.1 * h, pi * 100 / 180, 0.0);  // pushed through a: nothing resists
+    EXPECT_EQ(push_back(c, nd), 0.0);
+    EXPECT_EQ(c.penalty, 0.0);
+  }
+  {  // the control: not twisted, pushed through: the penalty pushes back
+    CrackPhase c = c0;
+    Nodes nd = nd0;
+    place(nd, 0.2 * h, 0.0, 0.0);
+    push_back(c, nd);
+    place(nd, -0.01 * h, 0.0, 0.0);
+    EXPECT_GT(push_back(c, nd), 0.0);
+    EXPECT_GT(c.penalty, 0.0);
+  }
+  {  // twisted while penetrating: kept (the rule acts only while dn >= 0)
+    CrackPhase c = c0;
+    Nodes nd = nd0;
+    place(nd, -0.01 * h, 0.0, 0.0);
+    push_back(c, nd);
+    place(nd, -0.01 * h, pi * 100 / 180, 0.0);
+    EXPECT_GT(push_back(c, nd), 0.0);
+    for (double k : c.pair_stiffness) EXPECT_GT(k, 0.0);
+  }
+  {  // moved sideways by more than the element size while open: released
+    CrackPhase c = c0;
+    Nodes nd = nd0;
+    const double L = c0.element_length[f];
+    EXPECT_NEAR(L, std::cbrt(hx * h * h), 1e-3 * L);
+    place(nd, 0.2 * h, 0.0, 0.9 * L);
+    push_back(c, nd);
+    for (double k : c.pair_stiffness) EXPECT_GT(k, 0.0);
+    place(nd, 0.2 * h, 0.0, 1.1 * L);
+    push_back(c, nd);
+    for (double k : c.pair_stiffness) EXPECT_EQ(k, 0.0);
+  }
 }
 
 // (c) A crack that opens and closes again: the halves of a free bar move
