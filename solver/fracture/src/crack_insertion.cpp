@@ -1,6 +1,7 @@
 // Which faces break. See solver/crack_insertion.h.
 #include "solver/crack_insertion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -18,73 +19,110 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
   if (broken.size() != nf || normal.size() != 3 * nf || factor.size() != nf || stress.size() != 6 * ne ||
       can_crack.size() != ne || t.face_of.size() != fpe * ne)
     throw Error(ExitCode::internal, "select_faces_to_break: array sizes do not match the face table and elements");
-  // Normal traction n . sigma_f n of every unbroken face with a normal (a
-  // zero normal gives 0: never preferred, never in tension).
-  std::vector<double> tn(nf, -1.0);
-#pragma omp parallel for schedule(static) if (nf > 4096)
-  for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(nf); ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
+  // The work is restricted to the faces that meet (1) and (2) (the list C,
+  // increasing) and to the faces of their elements (the list E): only they
+  // can break or rank in (0) and (4), and only they are looked up in (5).
+  // Every face's answer is the one a pass over the whole table gives.
+  const auto side = [&](std::size_t i, std::size_t k) { return static_cast<std::size_t>(t.elem[2 * i + k]); };
+  std::vector<std::int32_t> C;
+  for (std::size_t i = 0; i < nf; ++i) {
     if (broken[i]) continue;
-    const std::size_t a = static_cast<std::size_t>(t.elem[2 * i]), b = static_cast<std::size_t>(t.elem[2 * i + 1]);
+    const std::size_t a = side(i, 0), b = side(i, 1);
+    if (can_crack[a] && can_crack[b] && 0.5 * (damage[a] + damage[b]) >= factor[i]) C.push_back(static_cast<std::int32_t>(i));
+  }
+  if (C.empty()) return {};
+  const std::int64_t nc = static_cast<std::int64_t>(C.size());
+  auto in_c = [&](std::int32_t i) {  // position of face i in C, or -1
+    const auto it = std::lower_bound(C.begin(), C.end(), i);
+    return it != C.end() && *it == i ? static_cast<std::int64_t>(it - C.begin()) : std::int64_t{-1};
+  };
+  std::vector<std::int32_t> E;
+  E.reserve(2 * C.size());
+  for (auto i : C)
+    for (std::size_t k = 0; k < 2; ++k) E.push_back(t.elem[2 * static_cast<std::size_t>(i) + k]);
+  std::sort(E.begin(), E.end());
+  E.erase(std::unique(E.begin(), E.end()), E.end());
+  const std::int64_t nel = static_cast<std::int64_t>(E.size());
+  auto in_e = [&](std::size_t e) {
+    return static_cast<std::size_t>(std::lower_bound(E.begin(), E.end(), static_cast<std::int32_t>(e)) - E.begin());
+  };
+  // Normal traction n . sigma_f n of an unbroken face (a zero normal gives 0:
+  // never preferred, never in tension), sigma_f the mean stress of its elements.
+  auto mean_stress = [&](std::size_t i, double* s) {
+    const std::size_t a = side(i, 0), b = side(i, 1);
+    for (std::size_t k = 0; k < 6; ++k) s[k] = 0.5 * (stress[6 * a + k] + stress[6 * b + k]);
+  };
+  auto traction = [&](std::size_t i, double* tr) {
     const double* n = &normal[3 * i];
     double s[6];
-    for (int k = 0; k < 6; ++k) s[k] = 0.5 * (stress[6 * a + static_cast<std::size_t>(k)] + stress[6 * b + static_cast<std::size_t>(k)]);
-    const double tx = s[0] * n[0] + s[3] * n[1] + s[5] * n[2];
-    const double ty = s[3] * n[0] + s[1] * n[1] + s[4] * n[2];
-    const double tz = s[5] * n[0] + s[4] * n[1] + s[2] * n[2];
-    tn[i] = tx * n[0] + ty * n[1] + tz * n[2];
-  }
-  // (0) (most_normal_only) per element: its unbroken face of largest tn (ties:
-  // the smaller face index), chosen before any flaw is looked at.
-  std::vector<std::int32_t> most(p.most_normal_only ? ne : 0, -1);
-  auto best_face = [&](std::size_t e, auto&& usable) {
+    mean_stress(i, s);
+    tr[0] = s[0] * n[0] + s[3] * n[1] + s[5] * n[2];
+    tr[1] = s[3] * n[0] + s[1] * n[1] + s[4] * n[2];
+    tr[2] = s[5] * n[0] + s[4] * n[1] + s[2] * n[2];
+  };
+  auto tn_of = [&](std::size_t i) {
+    double tr[3];
+    traction(i, tr);
+    const double* n = &normal[3 * i];
+    return tr[0] * n[0] + tr[1] * n[1] + tr[2] * n[2];
+  };
+  std::vector<double> tnc(C.size());
+#pragma omp parallel for schedule(static) if (nc > 4096)
+  for (std::int64_t k = 0; k < nc; ++k) tnc[static_cast<std::size_t>(k)] = tn_of(static_cast<std::size_t>(C[static_cast<std::size_t>(k)]));
+  // Per element of E: its face of largest tn among those that `usable` admits
+  // (ties: the smaller face index); `tn_at` gives a face's tn.
+  auto best_face = [&](std::size_t e, auto&& usable, auto&& tn_at) {
     std::int32_t bf = -1;
+    double bt = 0;
     for (std::size_t f = 0; f < fpe; ++f) {
       const std::int32_t i = t.face_of[fpe * e + f];
-      if (i < 0 || !usable(static_cast<std::size_t>(i))) continue;
-      if (bf < 0 || tn[static_cast<std::size_t>(i)] > tn[static_cast<std::size_t>(bf)] ||
-          (tn[static_cast<std::size_t>(i)] == tn[static_cast<std::size_t>(bf)] && i < bf))
-        bf = i;
+      if (i < 0 || !usable(i)) continue;
+      const double ti = tn_at(i);
+      if (bf < 0 || ti > bt || (ti == bt && i < bf)) bf = i, bt = ti;
     }
     return bf;
   };
+  // (0) (most_normal_only) per element: its unbroken face of largest tn,
+  // chosen before any flaw is looked at.
+  std::vector<std::int32_t> most(p.most_normal_only ? E.size() : 0, -1);
   if (p.most_normal_only) {
-#pragma omp parallel for schedule(static) if (ne > 4096)
-    for (std::int64_t ee = 0; ee < static_cast<std::int64_t>(ne); ++ee) {
-      const auto e = static_cast<std::size_t>(ee);
-      if (can_crack[e]) most[e] = best_face(e, [&](std::size_t i) { return !broken[i]; });
+#pragma omp parallel for schedule(static) if (nel > 4096)
+    for (std::int64_t k = 0; k < nel; ++k) {
+      const auto e = static_cast<std::size_t>(E[static_cast<std::size_t>(k)]);
+      most[static_cast<std::size_t>(k)] = best_face(
+          e, [&](std::int32_t i) { return !broken[static_cast<std::size_t>(i)]; },
+          [&](std::int32_t i) { return tn_of(static_cast<std::size_t>(i)); });
     }
   }
   // (3): the face is in tension.
-  auto in_tension = [&](std::size_t i) { return tn[i] > p.min_normal_traction && tn[i] > 0; };
-  // (1)-(3) per face.
-  std::vector<std::uint8_t> ok(nf, 0);
-#pragma omp parallel for schedule(static) if (nf > 4096)
-  for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(nf); ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    if (broken[i]) continue;
-    const std::size_t a = static_cast<std::size_t>(t.elem[2 * i]), b = static_cast<std::size_t>(t.elem[2 * i + 1]);
-    if (!can_crack[a] || !can_crack[b]) continue;
-    if (p.most_normal_only && most[a] != static_cast<std::int32_t>(i) && most[b] != static_cast<std::int32_t>(i)) continue;
-    if (!(0.5 * (damage[a] + damage[b]) >= factor[i])) continue;
-    if (in_tension(i)) ok[i] = 1;
-    else if (p.compressive_growth) ok[i] = 2;  // (3') only if it extends a crack (below)
+  auto in_tension = [&](double tn) { return tn > p.min_normal_traction && tn > 0; };
+  // (0) and (3) on C (which meets (1) and (2)).
+  std::vector<std::uint8_t> ok(C.size(), 0);
+#pragma omp parallel for schedule(static) if (nc > 4096)
+  for (std::int64_t kk = 0; kk < nc; ++kk) {
+    const auto k = static_cast<std::size_t>(kk);
+    const auto i = C[k];
+    if (p.most_normal_only && most[in_e(side(static_cast<std::size_t>(i), 0))] != i &&
+        most[in_e(side(static_cast<std::size_t>(i), 1))] != i)
+      continue;
+    if (in_tension(tnc[k])) ok[k] = 1;
+    else if (p.compressive_growth) ok[k] = 2;  // (3') only if it extends a crack (below)
   }
-  // The faces that meet (0)-(2) and touch a crack (share a conforming node with a broken face).
+  // The faces that meet (0)-(3) and touch a crack (share a conforming node with a broken face).
   const bool need_touch = p.nucleation_spacing > 0 || p.compressive_growth;
-  std::vector<std::uint8_t> touches(need_touch ? nf : 0, 0);
+  std::vector<std::uint8_t> touches(need_touch ? C.size() : 0, 0);
   if (need_touch) {
     const std::size_t npf = static_cast<std::size_t>(t.npf);
     if (!nucleation || nucleation->face_node.size() != npf * nf)
       throw Error(ExitCode::internal, "select_faces_to_break: nucleation_spacing or compressive_growth without the crack nodes");
     const NucleationInput& nu = *nucleation;
-    for (std::size_t i = 0; i < nf; ++i)
-      if (ok[i])
-        for (std::size_t k = 0; k < npf; ++k)
-          if (nu.on_crack[static_cast<std::size_t>(nu.face_node[npf * i + k])]) touches[i] = 1;
+    for (std::size_t k = 0; k < C.size(); ++k)
+      if (ok[k])
+        for (std::size_t q = 0; q < npf; ++q)
+          if (nu.on_crack[static_cast<std::size_t>(nu.face_node[npf * static_cast<std::size_t>(C[k]) + q])]) touches[k] = 1;
     // (3') a face not in tension breaks only where it carries a crack on.
-    for (std::size_t i = 0; i < nf; ++i)
-      if (ok[i] == 2) ok[i] = touches[i];
+    for (std::size_t k = 0; k < C.size(); ++k)
+      if (ok[k] == 2) ok[k] = touches[k];
   }
   // (5) a new crack is the weakest face of its neighbourhood, and none starts
   // beside a crack that has not come apart.
@@ -95,73 +133,67 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
       throw Error(ExitCode::internal, "select_faces_to_break: nucleation_spacing without its per-face inputs");
     const NucleationInput& nu = *nucleation;
     // The faces that meet (1)-(3) and touch a crack grow it; the others would start one.
-    auto drive = [&](std::size_t i) {
-      const std::size_t a = static_cast<std::size_t>(t.elem[2 * i]), b = static_cast<std::size_t>(t.elem[2 * i + 1]);
-      return 0.5 * (damage[a] + damage[b]) / factor[i];
-    };
-    // (a) the faces that could start a crack and have no unopened crack within l
-    std::vector<std::uint8_t> cand(nf, 0);
-#pragma omp parallel for schedule(dynamic, 64) if (nf > 4096)
-    for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(nf); ++ii) {
-      const std::size_t i = static_cast<std::size_t>(ii);
-      if (!ok[i] || touches[i]) continue;
+    auto drive = [&](std::size_t i) { return 0.5 * (damage[side(i, 0)] + damage[side(i, 1)]) / factor[i]; };
+    std::vector<std::uint8_t> keep(ok);
+#pragma omp parallel for schedule(dynamic, 64) if (nc > 4096)
+    for (std::int64_t kk = 0; kk < nc; ++kk) {
+      const auto k = static_cast<std::size_t>(kk);
+      if (!ok[k] || touches[k]) continue;
+      const auto i = static_cast<std::size_t>(C[k]);
+      // (a) no unopened crack within l
       bool held = false;
       for_each_face_within(*nu.grid, nu.centroid, i, p.nucleation_spacing,
                            [&](std::size_t j) { held = held || (broken[j] && nu.cohesive[j]); });
-      cand[i] = held ? 0 : 1;
-    }
-    // (b) of the faces within l that meet (1)-(3), the largest drive
-    std::vector<std::uint8_t> keep(ok);
-#pragma omp parallel for schedule(dynamic, 64) if (nf > 4096)
-    for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(nf); ++ii) {
-      const std::size_t i = static_cast<std::size_t>(ii);
-      if (!ok[i] || touches[i]) continue;
-      if (!cand[i]) {
-        keep[i] = 0;
-        continue;
+      // (b) of the faces within l that meet (1)-(3), the largest drive
+      if (!held) {
+        const double di = drive(i);
+        for_each_face_within(*nu.grid, nu.centroid, i, p.nucleation_spacing, [&](std::size_t j) {
+          if (held || j == i) return;
+          const std::int64_t kj = in_c(static_cast<std::int32_t>(j));
+          if (kj < 0 || !ok[static_cast<std::size_t>(kj)]) return;
+          const double dj = drive(j);
+          held = dj > di || (dj == di && j < i);
+        });
       }
-      const double di = drive(i);
-      bool held = false;
-      for_each_face_within(*nu.grid, nu.centroid, i, p.nucleation_spacing, [&](std::size_t j) {
-        if (held || j == i || !ok[j]) return;
-        const double dj = drive(j);
-        held = dj > di || (dj == di && j < i);
-      });
-      if (held) keep[i] = 0;
+      if (held) keep[k] = 0;
     }
     ok = std::move(keep);
   }
   // (4) per element: its eligible face of largest tn (the first in face order on ties).
-  std::vector<std::uint8_t> chosen(nf, 0);
+  std::vector<std::uint8_t> chosen(C.size(), 0);
   if (p.one_face_per_element) {
-    std::vector<std::int32_t> best(ne, -1);
-#pragma omp parallel for schedule(static) if (ne > 4096)
-    for (std::int64_t ee = 0; ee < static_cast<std::int64_t>(ne); ++ee) {
-      const std::size_t e = static_cast<std::size_t>(ee);
-      best[e] = best_face(e, [&](std::size_t i) { return ok[i] != 0; });
+    std::vector<std::int32_t> best(E.size(), -1);
+#pragma omp parallel for schedule(static) if (nel > 4096)
+    for (std::int64_t k = 0; k < nel; ++k) {
+      const auto e = static_cast<std::size_t>(E[static_cast<std::size_t>(k)]);
+      best[static_cast<std::size_t>(k)] = best_face(
+          e,
+          [&](std::int32_t i) {
+            const std::int64_t ki = in_c(i);
+            return ki >= 0 && ok[static_cast<std::size_t>(ki)] != 0;
+          },
+          [&](std::int32_t i) { return tnc[static_cast<std::size_t>(in_c(i))]; });
     }
-    for (std::size_t i = 0; i < nf; ++i)
-      if (ok[i]) {
-        const std::int32_t fi = static_cast<std::int32_t>(i);
-        chosen[i] = best[static_cast<std::size_t>(t.elem[2 * i])] == fi || best[static_cast<std::size_t>(t.elem[2 * i + 1])] == fi;
+    for (std::size_t k = 0; k < C.size(); ++k)
+      if (ok[k]) {
+        const auto i = static_cast<std::size_t>(C[k]);
+        chosen[k] = best[in_e(side(i, 0))] == C[k] || best[in_e(side(i, 1))] == C[k];
       }
   } else {
     chosen = ok;
   }
   std::vector<BreakingFace> out;
-  for (std::size_t i = 0; i < nf; ++i) {
-    if (!chosen[i]) continue;
-    const std::size_t a = static_cast<std::size_t>(t.elem[2 * i]), b = static_cast<std::size_t>(t.elem[2 * i + 1]);
+  for (std::size_t k = 0; k < C.size(); ++k) {
+    if (!chosen[k]) continue;
+    const auto i = static_cast<std::size_t>(C[k]);
     const double* n = &normal[3 * i];
-    double s[6];
-    for (int k = 0; k < 6; ++k) s[k] = 0.5 * (stress[6 * a + static_cast<std::size_t>(k)] + stress[6 * b + static_cast<std::size_t>(k)]);
-    const double tr[3] = {s[0] * n[0] + s[3] * n[1] + s[5] * n[2], s[3] * n[0] + s[1] * n[1] + s[4] * n[2],
-                          s[5] * n[0] + s[4] * n[1] + s[2] * n[2]};
+    double tr[3];
+    traction(i, tr);
     BreakingFace bf;
-    bf.face = static_cast<std::int32_t>(i);
-    bf.tn = tn[i];
-    for (int k = 0; k < 3; ++k) bf.ts[k] = tr[k] - tn[i] * n[k];
-    bf.compressive = !in_tension(i);
+    bf.face = C[k];
+    bf.tn = tnc[k];
+    for (int q = 0; q < 3; ++q) bf.ts[q] = tr[q] - tnc[k] * n[q];
+    bf.compressive = !in_tension(tnc[k]);
     out.push_back(bf);
   }
   return out;
