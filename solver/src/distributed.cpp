@@ -22,10 +22,20 @@ void check_distributable(const frag::Scene& scene, const frag::Mesh& mesh, bool 
   const SolverSetup su = setup_from_scene(scene, mesh);
   const FractureParams& fp = su.params.fracture;
   const frag::Section& f = scene.section("fracture");
-  if (fp.enabled)
-    throw input_error(f.where() + ", key enabled: damage, conversion into particles and cracks along faces are not" +
-                      not_yet + "; set enabled = false under mpirun");
-  if (fp.converts()) {
+  // Damage itself (Johnson-Cook accumulation, the Weibull factors by global
+  // id) is element-local and distributed; what it leads to is not yet.
+  if (fp.enabled && fp.mode == FractureMode::faces)
+    throw input_error(f.where() + ", key mode: cracks along faces are not" + not_yet +
+                      "; use mode = \"conversion\" with convert_on_damage = false (damage accumulated, nothing "
+                      "converted), or enabled = false, under mpirun");
+  if (fp.enabled && fp.convert_on_damage)
+    throw input_error(f.where() + ", key convert_on_damage: the conversion of failed elements into particles is not" +
+                      not_yet + "; set convert_on_damage = false (the damage is accumulated and written, nothing "
+                      "converted) or enabled = false under mpirun");
+  if (fp.enabled && fp.failure_pressure > 0)
+    throw input_error(f.where() + ", key failure_pressure: the conversion of spalled elements into particles is not" +
+                      not_yet + "; set it to 0 under mpirun");
+  if ((fp.convert_distorted || fp.convert_products) && fp.distortion_criteria()) {
     std::string keys;
     for (const char* k : {"max_volume_ratio", "min_volume_ratio", "max_aspect_ratio", "min_scaled_jacobian",
                           "min_time_step"})

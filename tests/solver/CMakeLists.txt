@@ -139,8 +139,9 @@ endif()
 # geometry, no fracture) on 1, 2, 3 and 4 ranks gives the run file of one
 # process bit for bit, every dataset but the provenance (compare_runs.py), and
 # so do its 2D versions (mpi_axisymmetric, mpi_plane_strain) and the Gurney
-# sector between rigid walls (mpi_walls) on 2 and 3 ranks;
-# under mpirun a scene with damage on is refused, naming the key. One test per
+# sector between rigid walls (mpi_walls) and damage without conversion
+# (mpi_damage) on 2 and 3 ranks;
+# under mpirun a scene with damage converting into particles is refused, naming the key. One test per
 # case (a second or less each), the mesh and the one-process run a fixture.
 if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
   set(_m ${CMAKE_CURRENT_BINARY_DIR}/mpi_sector)
@@ -161,8 +162,9 @@ if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
   set_tests_properties(solver.MpiRefusesDamage PROPERTIES LABELS "unit" TIMEOUT 60 FIXTURES_REQUIRED mpi_sector
                        ENVIRONMENT "${_menv}")
   # The 2D models: the same scene axisymmetric (270 quads) and in plane strain (48 quads); rigid
-  # walls: the Gurney sector to 10 us (816 hexahedra); on 2 and 3 ranks.
-  foreach(model axisymmetric plane_strain walls)
+  # walls: the Gurney sector to 10 us (816 hexahedra); damage without conversion (the sector lit
+  # at the casing, to 24 us: damage above 1, a Weibull factor per element); on 2 and 3 ranks.
+  foreach(model axisymmetric plane_strain walls damage)
     set(_d ${CMAKE_CURRENT_BINARY_DIR}/mpi_${model})
     set(_s ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_${model}.toml)
     add_test(NAME solver.Mpi_${model}_SerialRun COMMAND ${_mc} setup ${_d} $<TARGET_FILE:mesher> $<TARGET_FILE:solver> ${_s})
@@ -175,4 +177,8 @@ if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
                            FIXTURES_REQUIRED mpi_${model} ENVIRONMENT "${_menv}")
     endforeach()
   endforeach()
+  add_test(NAME solver.Mpi_damage_SerialRunIsDamaged
+           COMMAND ${_mc} damaged ${CMAKE_CURRENT_BINARY_DIR}/mpi_damage /usr/bin/python3)
+  set_tests_properties(solver.Mpi_damage_SerialRunIsDamaged PROPERTIES LABELS "unit" TIMEOUT 60
+                       FIXTURES_REQUIRED mpi_damage)
 endif()

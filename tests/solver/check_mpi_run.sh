@@ -4,8 +4,12 @@
 #   check_mpi_run.sh ranks N DIR SOLVER SCENE MPIEXEC PYTHON COMPARE
 #                                                           mpirun -np N: the run file equals the
 #                                                           one-process one, every dataset (compare_runs.py)
-#   check_mpi_run.sh refuse DIR SOLVER SCENE MPIEXEC       a scene with damage on is refused under
-#                                                           mpirun, naming the key (exit code 3)
+#   check_mpi_run.sh refuse DIR SOLVER SCENE MPIEXEC       a scene with damage on and its conversion
+#                                                           into particles is refused under mpirun,
+#                                                           naming the key (exit code 3)
+#   check_mpi_run.sh damaged DIR PYTHON                     the one-process run of DIR has damage to
+#                                                           compare: above 1 in some casing element,
+#                                                           above 0 in most, a factor per element
 # mpirun runs as root and with more ranks than cores here (CI: root on 2 cores):
 # OMPI_ALLOW_RUN_AS_ROOT, OMPI_ALLOW_RUN_AS_ROOT_CONFIRM and
 # OMPI_MCA_rmaps_base_oversubscribe are set by the test's environment.
@@ -29,10 +33,25 @@ case "$1" in
       2> "$dir/refused.err"
     rc=$?
     cat "$dir/refused.err"
-    test $rc -eq 3 && grep -q '\[fracture\], key enabled' "$dir/refused.err" && test ! -e "$dir/refused.h5"
+    test $rc -eq 3 && grep -q '\[fracture\], key convert_on_damage' "$dir/refused.err" && test ! -e "$dir/refused.h5"
+    ;;
+  damaged)
+    dir=$2 python=$3
+    "$python" - "$dir/serial.h5" <<'EOF'
+import sys
+import h5py
+import numpy as np
+with h5py.File(sys.argv[1], "r") as f:
+    s = f["snapshots"][sorted(f["snapshots"].keys())[-1]]
+    casing = f["mesh/elements/material"][()] == 0
+    d = s["elements/damage"][()][casing]
+    factors = np.unique(s["elements/fracture_factor"][()][casing]).size
+print(f"casing: {casing.sum()} elements, damage max {d.max():.3f}, {int((d > 0).sum())} damaged, {factors} distinct factors")
+sys.exit(0 if d.max() > 1 and (d > 0).mean() > 0.5 and factors == casing.sum() else 1)
+EOF
     ;;
   *)
-    echo "usage: check_mpi_run.sh setup|ranks|refuse ..." >&2
+    echo "usage: check_mpi_run.sh setup|ranks|refuse|damaged ..." >&2
     exit 2
     ;;
 esac
