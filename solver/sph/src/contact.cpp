@@ -239,6 +239,23 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
         for (std::int64_t a = c0[0]; a <= c1[0]; ++a) st.bins.push_back({key(a, b, c), e});
   }
   sort_cell_face_pairs(st.bins, st.bins_scratch, nc[0] * nc[1] * nc[2] - 1);
+  // The bounds of each face's nodes, once per evaluation, as the particles'
+  // box test below takes them (first node, then std::min / std::max over the
+  // others: the same values, NaN included, as computing them at each visit).
+  st.box.resize(6 * static_cast<std::size_t>(nf));
+  for (std::int64_t e = 0; e < nf; ++e) {
+    double* b = &st.box[6 * static_cast<std::size_t>(e)];
+    for (int k = 0; k < 3; ++k) {
+      double lo_ = f.node_position[3 * f.face_nodes[npf * e] + k], hi_ = lo_;
+      for (int a = 1; a < npf; ++a) {
+        const double x = f.node_position[3 * f.face_nodes[npf * e + a] + k];
+        lo_ = std::min(lo_, x);
+        hi_ = std::max(hi_, x);
+      }
+      b[k] = lo_;
+      b[3 + k] = hi_;
+    }
+  }
   // 1. each particle: the face it penetrates most (ties: the lower index), and its force
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < np; ++i) {
@@ -256,19 +273,13 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
         q0[k] = cell_index(x[k] - reach, k);
         q1[k] = cell_index(x[k] + reach, k);
       }
-    auto visit = [&](std::int64_t e) {
-      const double* X[4];
+    // face e, whose node bounds are b, if the particle is within r of them
+    auto visit = [&](std::int64_t e, const double* b) {
       bool in_box = true;
-      for (int a = 0; a < npf; ++a) X[a] = &f.node_position[3 * f.face_nodes[npf * e + a]];
-      for (int k = 0; k < 3 && in_box; ++k) {
-        double lo_ = X[0][k], hi_ = X[0][k];
-        for (int a = 1; a < npf; ++a) {
-          lo_ = std::min(lo_, X[a][k]);
-          hi_ = std::max(hi_, X[a][k]);
-        }
-        in_box = x[k] >= lo_ - r && x[k] <= hi_ + r;
-      }
+      for (int k = 0; k < 3 && in_box; ++k) in_box = x[k] >= b[k] - r && x[k] <= b[3 + k] + r;
       if (!in_box) return;
+      const double* X[4];
+      for (int a = 0; a < npf; ++a) X[a] = &f.node_position[3 * f.face_nodes[npf * e + a]];
       const FaceHit h = npf == 4 ? closest(X, x) : closest_on_segment(X, x);
       if (!(h.dist2 < std::numeric_limits<double>::infinity())) return;  // a degenerate face
       // ties: the lower index (a face binned in several cells is met more than once)
@@ -283,7 +294,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
           const std::int64_t kk = key(a, b, c);
           auto it = std::lower_bound(st.bins.begin(), st.bins.end(), std::pair<std::int64_t, std::int64_t>{kk, -1});
           const auto last = std::lower_bound(it, st.bins.end(), std::pair<std::int64_t, std::int64_t>{kk + 1, -1});
-          for (; it != last; ++it) visit(it->second);
+          for (; it != last; ++it) visit(it->second, &st.box[6 * static_cast<std::size_t>(it->second)]);
         }
     st.face[i] = best;
     st.gap[i] = best >= 0 ? hb.s - r : 0.0;

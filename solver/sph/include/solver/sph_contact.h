@@ -120,6 +120,7 @@ struct ContactState {
   std::vector<std::pair<std::int64_t, std::int64_t>> bins;  // (grid cell, face), sorted: the face grid [-]
   std::vector<std::pair<std::int64_t, std::int64_t>> bins_scratch;  // scratch of the sort [-]
   std::vector<double> extent;        // scratch: the largest sides of the faces' grown boxes, unordered after use [m]
+  std::vector<double> box;           // scratch: per face the bounds of its nodes, lo x y z then hi x y z [m]
 };
 
 // Initial penetration (gap_offset given): a particle that enters the reach of
