@@ -239,6 +239,16 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
         for (std::int64_t a = c0[0]; a <= c1[0]; ++a) st.bins.push_back({key(a, b, c), e});
   }
   sort_cell_face_pairs(st.bins, st.bins_scratch, nc[0] * nc[1] * nc[2] - 1);
+  // The occupied cells, increasing, and where each one's faces start in bins
+  // (one search per cell a particle looks at, instead of two over all entries).
+  st.cell_key.clear();
+  st.cell_start.clear();
+  for (std::size_t q = 0; q < st.bins.size(); ++q)
+    if (q == 0 || st.bins[q].first != st.bins[q - 1].first) {
+      st.cell_key.push_back(st.bins[q].first);
+      st.cell_start.push_back(q);
+    }
+  st.cell_start.push_back(st.bins.size());
   // The bounds of each face's nodes, once per evaluation, as the particles'
   // box test below takes them (first node, then std::min / std::max over the
   // others: the same values, NaN included, as computing them at each visit).
@@ -292,9 +302,13 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       for (std::int64_t b = q0[1]; b <= q1[1]; ++b)
         for (std::int64_t a = q0[0]; a <= q1[0]; ++a) {
           const std::int64_t kk = key(a, b, c);
-          auto it = std::lower_bound(st.bins.begin(), st.bins.end(), std::pair<std::int64_t, std::int64_t>{kk, -1});
-          const auto last = std::lower_bound(it, st.bins.end(), std::pair<std::int64_t, std::int64_t>{kk + 1, -1});
-          for (; it != last; ++it) visit(it->second, &st.box[6 * static_cast<std::size_t>(it->second)]);
+          const auto ck = std::lower_bound(st.cell_key.begin(), st.cell_key.end(), kk);
+          if (ck == st.cell_key.end() || *ck != kk) continue;
+          const auto j = static_cast<std::size_t>(ck - st.cell_key.begin());
+          for (std::size_t q = st.cell_start[j]; q < st.cell_start[j + 1]; ++q) {
+            const auto e = st.bins[q].second;
+            visit(e, &st.box[6 * static_cast<std::size_t>(e)]);
+          }
         }
     st.face[i] = best;
     st.gap[i] = best >= 0 ? hb.s - r : 0.0;
