@@ -2,6 +2,7 @@
 #
 #   make -C pipelines demo                 the default scene, end to end
 #   make -C pipelines run SCENE=../scenes/mock_holt_test2.toml
+#   make -C pipelines run SCENE=... MPI=4 THREADS=2   the solver on 4 ranks x 2 threads
 #
 # Each stage depends on its input file and on a stamp of its own sections of the
 # scene, so editing [subgrid] reruns subgrid and stats and nothing else. Every
@@ -82,8 +83,16 @@ $(WORK)/mesh.h5: $(WORK)/mesh.stamp $(MESHER) | $(WORK)
 # makes a failed run a result instead of an error (the stability sweep).
 TIMED = $(PY) timed.py $(WORK)/$(1).time $(TIMED_OPTS) --
 
+# MPI=N runs the solver on N ranks (mpirun -np N, THREADS threads each; a build with
+# FRAG_MPI; solver/README.md, "Distributed runs (MPI)"); MPIRUN names the launcher. Open
+# MPI's switches that let root run it are set (other MPIs ignore them); more ranks than
+# cores also need OMPI_MCA_rmaps_base_oversubscribe=1 in the environment.
+MPI ?=
+MPIRUN ?= mpirun
+SOLVER_LAUNCH = $(if $(MPI),env OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 $(MPIRUN) -np $(MPI))
+
 $(WORK)/run.h5: $(WORK)/mesh.h5 $(WORK)/solver.stamp $(SOLVER)
-	$(call TIMED,solver) $(SOLVER) $(WORK)/mesh.h5 --scene $(SCENE) -o $@ --force --quiet --threads $(THREADS)
+	$(call TIMED,solver) $(SOLVER_LAUNCH) $(SOLVER) $(WORK)/mesh.h5 --scene $(SCENE) -o $@ --force --quiet --threads $(THREADS)
 
 # The run fragfind reads: this pipeline's, or an existing one (reprocess).
 RUN_INPUT ?= $(WORK)/run.h5
