@@ -2,7 +2,7 @@
 #
 #   make -C pipelines demo                 the default scene, end to end
 #   make -C pipelines run SCENE=../scenes/mock_holt_test2.toml
-#   make -C pipelines run SCENE=... MPI=4 THREADS=2   the solver on 4 ranks x 2 threads
+#   make -C pipelines run SCENE=... MPI=4 THREADS=2   the solver on 4 ranks x 2 threads (MPIRUN: the launcher, called with -np)
 #
 # Each stage depends on its input file and on a stamp of its own sections of the
 # scene, so editing [subgrid] reruns subgrid and stats and nothing else. Every
