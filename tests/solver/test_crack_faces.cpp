@@ -80,6 +80,18 @@ std::unique_ptr<Simulation> pulled_bar(int n, double h, double Gc, double hx = 0
   return std::make_unique<Simulation>(m, su);
 }
 
+// Whether side b of the first broken face lies towards +x (1) or -x (-1) of
+// side a, from the two elements' centroids.
+double side_b_along_x(const CrackPhase& c, const Elements& el, const Nodes& nd) {
+  const auto f = static_cast<std::size_t>(c.pair_face[0]);
+  auto cx = [&](std::size_t e) {
+    double s = 0;
+    for (int k = 0; k < 8; ++k) s += nd.x[3 * static_cast<std::size_t>(el.conn[8 * e + static_cast<std::size_t>(k)])] / 8;
+    return s;
+  };
+  return cx(static_cast<std::size_t>(c.table.elem[2 * f + 1])) > cx(static_cast<std::size_t>(c.table.elem[2 * f])) ? 1.0 : -1.0;
+}
+
 }  // namespace
 
 // (a) Splitting in the solver conserves mass and momentum to 1e-12 and the
@@ -184,14 +196,7 @@ TEST(CrackFaces, CohesiveForceActsOnTheCracksCurrentArea) {
   const double sigma_c = c.pair_state[0].sigma_c, delta_c = c.pair_state[0].delta_c;
   ASSERT_GT(sigma_c, 0.0);
   EXPECT_NEAR(delta_c, 2 * Gc / sigma_c, 1e-12 * delta_c);
-  // side b lies towards +x or -x of side a: from the elements' centroids
-  const auto f = static_cast<std::size_t>(c.pair_face[0]);
-  auto cx = [&](std::size_t e) {
-    double s = 0;
-    for (int k = 0; k < 8; ++k) s += nd.x[3 * static_cast<std::size_t>(el.conn[8 * e + static_cast<std::size_t>(k)])] / 8;
-    return s;
-  };
-  const double side = cx(static_cast<std::size_t>(c.table.elem[2 * f + 1])) > cx(static_cast<std::size_t>(c.table.elem[2 * f])) ? 1.0 : -1.0;
+  const double side = side_b_along_x(c, el, nd);
   double y0[4], z0[4], yc = 0, zc = 0;
   const double xc = nd.x[3 * static_cast<std::size_t>(c.pair_na[0])];
   for (int k = 0; k < 4; ++k) {
@@ -264,12 +269,7 @@ TEST(CrackFaces, ClosingPenaltyReleasedWhenTheSidesNoLongerFaceEachOther) {
   const Elements& el = sim.elements();
   const Nodes nd0 = sim.nodes();
   const auto f = static_cast<std::size_t>(c0.pair_face[0]);
-  auto cx = [&](std::size_t e) {
-    double s = 0;
-    for (int k = 0; k < 8; ++k) s += nd0.x[3 * static_cast<std::size_t>(el.conn[8 * e + static_cast<std::size_t>(k)])] / 8;
-    return s;
-  };
-  const double side = cx(static_cast<std::size_t>(c0.table.elem[2 * f + 1])) > cx(static_cast<std::size_t>(c0.table.elem[2 * f])) ? 1.0 : -1.0;
+  const double side = side_b_along_x(c0, el, nd0);
   double yc = 0, zc = 0;
   for (int k = 0; k < 4; ++k) {
     yc += nd0.x[3 * static_cast<std::size_t>(c0.pair_na[static_cast<std::size_t>(k)]) + 1] / 4;
