@@ -141,7 +141,8 @@ endif()
 # so do its 2D versions (mpi_axisymmetric, mpi_plane_strain) and the Gurney
 # sector between rigid walls (mpi_walls) and damage without conversion
 # (mpi_damage) on 2 and 3 ranks;
-# under mpirun a scene with damage converting into particles is refused, naming the key. One test per
+# under mpirun a scene with damage converting into particles, or with cracks along faces, is
+# refused, naming the key. One test per
 # case (a second or less each), the mesh and the one-process run a fixture.
 if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
   set(_m ${CMAKE_CURRENT_BINARY_DIR}/mpi_sector)

@@ -5,8 +5,9 @@
 #                                                           mpirun -np N: the run file equals the
 #                                                           one-process one, every dataset (compare_runs.py)
 #   check_mpi_run.sh refuse DIR SOLVER SCENE MPIEXEC       a scene with damage on and its conversion
-#                                                           into particles is refused under mpirun,
-#                                                           naming the key (exit code 3)
+#                                                           into particles, and one with cracks along
+#                                                           faces, are refused under mpirun, naming
+#                                                           the key (exit code 3)
 #   check_mpi_run.sh damaged DIR PYTHON                     the one-process run of DIR has damage to
 #                                                           compare: above 1 in some casing element,
 #                                                           above 0 in most, a factor per element
@@ -33,7 +34,15 @@ case "$1" in
       2> "$dir/refused.err"
     rc=$?
     cat "$dir/refused.err"
-    test $rc -eq 3 && grep -q '\[fracture\], key convert_on_damage' "$dir/refused.err" && test ! -e "$dir/refused.h5"
+    test $rc -eq 3 && grep -q '\[fracture\], key convert_on_damage' "$dir/refused.err" && test ! -e "$dir/refused.h5" ||
+      exit 1
+    # the cracks along faces, likewise
+    sed 's/^enabled = false/enabled = true\nmode = "faces"/' "$scene" > "$dir/faces.toml"
+    "$mpiexec" -n 2 "$solver" "$dir/mesh.h5" --scene "$dir/faces.toml" -o "$dir/refused.h5" --force --quiet \
+      2> "$dir/refused.err"
+    rc=$?
+    cat "$dir/refused.err"
+    test $rc -eq 3 && grep -q '\[fracture\], key mode' "$dir/refused.err" && test ! -e "$dir/refused.h5"
     ;;
   damaged)
     dir=$2 python=$3
