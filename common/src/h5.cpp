@@ -572,9 +572,11 @@ File File::create(const std::string& path) {
   return out;
 }
 
+bool File::is_hdf5(const std::string& path) { return H5Fis_hdf5(path.c_str()) > 0; }
+
 File File::open_read(const std::string& path) {
   if (!std::filesystem::exists(path)) throw input_error("file '" + path + "': does not exist");
-  if (H5Fis_hdf5(path.c_str()) <= 0) throw input_error("file '" + path + "': not an HDF5 file (or unreadable)");
+  if (!is_hdf5(path)) throw input_error("file '" + path + "': not an HDF5 file (or unreadable)");
   Handle f(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
   if (!f.valid()) throw input_error("file '" + path + "': cannot open for reading (corrupt?): " + last_reason());
   Handle root(H5Gopen2(f.get(), "/", H5P_DEFAULT));

@@ -67,8 +67,7 @@ Analysis analyse(std::vector<RunPieces> runs, const StatsOptions& o, const Popul
     RunResult r;
     r.path = pieces.path;
     r.element_mass = o.element_mass ? *o.element_mass : pieces.element_mass;
-    Population with = pieces.fragments;
-    with.append(pieces.particles);
+    const Population with = pieces.with_particles();
     const Population* pops[n_populations] = {&pieces.fragments, &with, pieces.has_subgrid ? &pieces.subgrid : nullptr};
     for (int k = 0; k < n_populations; ++k)
       if (pops[k]) {

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "frag/error.h"
+#include "frag/h5.h"
 #include "stats/report.h"
 
 namespace frag::stats {
@@ -147,19 +148,9 @@ Population read_reference_csv(const std::string& path) {
 }
 
 Population read_reference(const std::string& path, bool full_cylinder) {
-  char sig[8] = {};
-  {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw input_error("reference data '" + path + "': cannot read the file");
-    in.read(sig, sizeof sig);
-  }
-  static const char hdf5[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
-  if (!std::equal(sig, sig + 8, hdf5)) return read_reference_csv(path);
-  RunPieces r = load_run(path, scene_for_stage("", path), full_cylinder);
-  if (r.has_subgrid) return r.subgrid;
-  Population p = r.fragments;
-  p.append(r.particles);
-  return p;
+  if (!h5::File::is_hdf5(path)) return read_reference_csv(path);  // (which names an unreadable file)
+  const RunPieces r = load_run(path, scene_for_stage("", path), full_cylinder);
+  return r.has_subgrid ? r.subgrid : r.with_particles();
 }
 
 }  // namespace frag::stats

@@ -327,8 +327,10 @@ TEST(CrackFaces, ClosingPenaltyReleasedWhenTheSidesNoLongerFaceEachOther) {
     place(nd, 0.2 * h, 0.0, 0.0);
     push_back(c, nd);
     place(nd, -0.01 * h, 0.0, 0.0);
-    EXPECT_GT(push_back(c, nd), 0.0);
-    EXPECT_GT(c.penalty, 0.0);
+    const double F = push_back(c, nd);
+    EXPECT_GT(F, 0.0);
+    // a linear spring on every pair at the same dn: the energy is F |dn| / 2
+    EXPECT_NEAR(c.penalty, 0.5 * F * 0.01 * h, 1e-12 * c.penalty);
   }
   {  // twisted while penetrating: kept (the rule acts only while dn >= 0)
     CrackPhase c = c0;
@@ -336,7 +338,9 @@ TEST(CrackFaces, ClosingPenaltyReleasedWhenTheSidesNoLongerFaceEachOther) {
     place(nd, -0.01 * h, 0.0, 0.0);
     push_back(c, nd);
     place(nd, -0.01 * h, pi * 100 / 180, 0.0);
-    EXPECT_GT(push_back(c, nd), 0.0);
+    const double F = push_back(c, nd);
+    EXPECT_GT(F, 0.0);
+    EXPECT_NEAR(c.penalty, 0.5 * F * 0.01 * h, 1e-12 * c.penalty);  // along the faces' normal, as untwisted
     for (double k : c.pair_stiffness) EXPECT_GT(k, 0.0);
   }
   {  // moved sideways by more than the element size while open: released

@@ -145,6 +145,7 @@ class File : public Group {
 
   static File create(const std::string& path);
   static File open_read(const std::string& path);  // bad_input error if unreadable or not HDF5
+  static bool is_hdf5(const std::string& path);    // a readable HDF5 file (H5Fis_hdf5), without opening it
   static File open_rw(const std::string& path);    // for checkpoints only
 
   // Root attributes `schema` and `schema_version`.

@@ -182,18 +182,28 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     std::nth_element(rs.begin(), q, rs.end());
     rbin = *q;
   }
+  // The bounds of each face's nodes, once per evaluation (the grid below
+  // grows them by rbin; each particle's box test grows them by its radius).
+  st.box.resize(6 * static_cast<std::size_t>(nf));
+  for (std::int64_t e = 0; e < nf; ++e) {
+    double* b = &st.box[6 * static_cast<std::size_t>(e)];
+    for (int k = 0; k < 3; ++k) {
+      double lo_ = f.node_position[3 * f.face_nodes[npf * e] + k], hi_ = lo_;
+      for (int a = 1; a < npf; ++a) {
+        const double x = f.node_position[3 * f.face_nodes[npf * e + a] + k];
+        lo_ = std::min(lo_, x);
+        hi_ = std::max(hi_, x);
+      }
+      b[k] = lo_;
+      b[3 + k] = hi_;
+    }
+  }
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0}, edge = 0;
   auto face_box = [&](std::int64_t e, double* blo, double* bhi) {
+    const double* b = &st.box[6 * static_cast<std::size_t>(e)];
     for (int k = 0; k < 3; ++k) {
-      blo[k] = std::numeric_limits<double>::infinity();
-      bhi[k] = -blo[k];
-      for (int a = 0; a < npf; ++a) {
-        const double x = f.node_position[3 * f.face_nodes[npf * e + a] + k];
-        blo[k] = std::min(blo[k], x);
-        bhi[k] = std::max(bhi[k], x);
-      }
-      blo[k] -= rbin;
-      bhi[k] += rbin;
+      blo[k] = b[k] - rbin;
+      bhi[k] = b[3 + k] + rbin;
     }
   };
   st.extent.resize(static_cast<std::size_t>(nf));
@@ -249,23 +259,6 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       st.cell_start.push_back(q);
     }
   st.cell_start.push_back(st.bins.size());
-  // The bounds of each face's nodes, once per evaluation, as the particles'
-  // box test below takes them (first node, then std::min / std::max over the
-  // others: the same values, NaN included, as computing them at each visit).
-  st.box.resize(6 * static_cast<std::size_t>(nf));
-  for (std::int64_t e = 0; e < nf; ++e) {
-    double* b = &st.box[6 * static_cast<std::size_t>(e)];
-    for (int k = 0; k < 3; ++k) {
-      double lo_ = f.node_position[3 * f.face_nodes[npf * e] + k], hi_ = lo_;
-      for (int a = 1; a < npf; ++a) {
-        const double x = f.node_position[3 * f.face_nodes[npf * e + a] + k];
-        lo_ = std::min(lo_, x);
-        hi_ = std::max(hi_, x);
-      }
-      b[k] = lo_;
-      b[3 + k] = hi_;
-    }
-  }
   // 1. each particle: the face it penetrates most (ties: the lower index), and its force
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < np; ++i) {
@@ -283,8 +276,9 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
         q0[k] = cell_index(x[k] - reach, k);
         q1[k] = cell_index(x[k] + reach, k);
       }
-    // face e, whose node bounds are b, if the particle is within r of them
-    auto visit = [&](std::int64_t e, const double* b) {
+    // face e, if the particle is within r of its nodes' bounds
+    auto visit = [&](std::int64_t e) {
+      const double* b = &st.box[6 * static_cast<std::size_t>(e)];
       bool in_box = true;
       for (int k = 0; k < 3 && in_box; ++k) in_box = x[k] >= b[k] - r && x[k] <= b[3 + k] + r;
       if (!in_box) return;
@@ -305,10 +299,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
           const auto ck = std::lower_bound(st.cell_key.begin(), st.cell_key.end(), kk);
           if (ck == st.cell_key.end() || *ck != kk) continue;
           const auto j = static_cast<std::size_t>(ck - st.cell_key.begin());
-          for (std::size_t q = st.cell_start[j]; q < st.cell_start[j + 1]; ++q) {
-            const auto e = st.bins[q].second;
-            visit(e, &st.box[6 * static_cast<std::size_t>(e)]);
-          }
+          for (std::size_t q = st.cell_start[j]; q < st.cell_start[j + 1]; ++q) visit(st.bins[q].second);
         }
     st.face[i] = best;
     st.gap[i] = best >= 0 ? hb.s - r : 0.0;

@@ -31,6 +31,12 @@ struct RunPieces {
   MirrorSummary mirror;            // how the full-cylinder figures were made
   std::string domain_note;         // e.g. plane strain: masses per metre
   std::string subgrid_note;        // debris: the sub-grid parameters the result depends on (K_f above all)
+  // The fragments with the whole particles (the figures' "fragments + particles").
+  Population with_particles() const {
+    Population p = fragments;
+    p.append(particles);
+    return p;
+  }
 };
 
 // Reads one input (schema decides which reader), the scene giving the domain.

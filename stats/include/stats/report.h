@@ -46,7 +46,7 @@ StatsOptions stats_options(const Section& s, const std::string& scene_dir);
 // bad_input errors name the file, the line and the field.
 Population read_reference_csv(const std::string& path);
 // Reference data from a CSV (above) or from another run: a fragments.h5 or
-// debris.h5 (told apart by the HDF5 signature), read with the scene embedded
+// debris.h5 (an HDF5 file: H5Fis_hdf5), read with the scene embedded
 // in that file and counted as its full cylinder when full_cylinder is on
 // (a sector's pieces mirrored, with their weights); the population compared
 // is the run's pieces after sub-grid (a debris file) or its fragments with
