@@ -18,6 +18,7 @@
 #include "frag/progress.h"
 #include "frag/record.h"
 #include "frag/scene.h"
+#include "frag/units.h"
 #include "solver/driver.h"
 #if FRAG_MPI
 #include "solver/mpi_domain.h"
@@ -77,6 +78,11 @@ int main(int argc, char** argv) {
     frag::add_common_options(app, common);
     app.add_flag("--restart", restart,
                  "resume from the last checkpoint in OUTPUT.work/ (same result as a run never stopped)");
+    std::string stop_at;
+    app.add_option("--stop-at", stop_at,
+                   "stop at the first cycle ending at or after this simulated time (e.g. \"120 us\"), with a "
+                   "checkpoint there and the work folder kept, for --restart later (a run split into jobs; the "
+                   "result is that of a run never stopped)");
     frag::parse_command_line(app, argc, argv);
     frag::RunRecord rec = frag::RunRecord::start("solver", argc, argv);
     frag::apply_common_options(common, rec);
@@ -109,6 +115,12 @@ int main(int argc, char** argv) {
     ro.force = common.force;
     ro.restart = restart;
     ro.quiet = common.quiet;
+    if (!stop_at.empty()) {
+      ro.stop_after = frag::units::parse_quantity(stop_at, frag::units::Dim::time, "--stop-at");
+      if (!(ro.stop_after >= 0)) throw frag::input_error("--stop-at: '" + stop_at + "' is not a time >= 0");
+      ro.checkpoint_at_stop = true;
+      rec.add_option("stop_at", stop_at);
+    }
 #if FRAG_MPI
     if (mpi.active()) ro.distribute = frag::solver::mpi::make_domain;
 #endif
@@ -128,6 +140,12 @@ int main(int argc, char** argv) {
 #if FRAG_MPI
     if (mpi.rank() != 0) return 0;
 #endif
+    if (s.stopped) {
+      std::printf("solver: stopped at t = %.6g us (--stop-at), cycle %lld, with a checkpoint in %s.work/: run the "
+                  "same command with --restart (and without --stop-at, or a later one) to go on\n",
+                  s.time * 1e6, s.cycles, common.output.c_str());
+      return 0;
+    }
     std::printf(
         "solver: %lld cycles to t = %.6g us, %zu snapshots, energy error %.3e, %.1f s wall (%.3f s in the cycles, "
         "%.3g ms per cycle) -> %s\n",

@@ -9,15 +9,8 @@
 
 namespace frag::solver {
 
-void check_distributable(const frag::Scene& scene, const frag::Mesh& mesh, bool restart) {
+void check_distributable(const frag::Scene& scene, const frag::Mesh& mesh) {
   const std::string not_yet = " distributed yet (issue #18; solver/README.md, \"Distributed runs (MPI)\")";
-  if (restart)
-    throw input_error("--restart: checkpoints and restarts of a distributed run are not" + not_yet +
-                      "; run without mpirun to restart");
-  const frag::Section& s = scene.section("solver");
-  if (s.number("checkpoint_interval") > 0)
-    throw input_error(s.where() + ", key checkpoint_interval: checkpoints of a distributed run are not" + not_yet +
-                      "; set it to 0 under mpirun");
   // Damage and the distortion criteria, as the solver reads them.
   const SolverSetup su = setup_from_scene(scene, mesh);
   const FractureParams& fp = su.params.fracture;

@@ -419,9 +419,15 @@ std::string xdmf_path(const std::string& output) {
   return frag::side_file_path(output, "", ".xmf");
 }
 
+// Distributed: a collective (the state gathered to rank 0, which writes the
+// file as one process would); io is rank 0.
 void write_checkpoint_file(const std::string& path, const Simulation& sim, const History& hist,
                            std::size_t next_snapshot, double next_checkpoint, const std::string& input_sha,
-                           const frag::Scene& scene) {
+                           const frag::Scene& scene, bool io) {
+  if (!io) {
+    sim.write_checkpoint(nullptr);
+    return;
+  }
   frag::AtomicOutput out(path, true, {}, frag::AtomicOutput::Lock::no);  // the work folder is locked with the output
   {
     auto f = frag::h5::File::create(out.temp_path());
@@ -570,7 +576,7 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
   const double wall0 = omp_get_wtime();
   const OutputPlan plan = output_plan(scene);
   // A distributed run refuses what it does not do yet before any work.
-  if (opt.distribute) check_distributable(scene, mesh, opt.restart);
+  if (opt.distribute) check_distributable(scene, mesh);
   // 1. The output is checked now (exists without --force, is the input) so
   //    that a long run does not end in a refusal. Distributed: rank 0 does
   //    all file output, after the partition (a refusal there ends the run,
@@ -604,7 +610,8 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
       a.any = !b.nodes.empty();
       if (a.any)
         for (std::size_t c = 0; c < 3; ++c) a.first[c] = mesh.x[3 * static_cast<std::size_t>(b.nodes.front()) + c];
-      setup.boundary_anchors.push_back(a);
+      if (dom->root()) a.rows = b.nodes;  // the checkpoint's node set (Simulation::write_checkpoint)
+      setup.boundary_anchors.push_back(std::move(a));
     }
   }
   History hist(probe_rings(mesh), dom.get());
@@ -688,7 +695,7 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
   if (opt.restart) {
     auto f = frag::h5::File::open_read(ckpt);
     f.check_schema(kCheckpointSchema, kCheckpointVersion);
-    if (f.attr_string("input_sha256") != input_sha)
+    if (io && f.attr_string("input_sha256") != input_sha)
       throw input_error("--restart: checkpoint '" + ckpt + "' was made from another input than '" + opt.input + "'");
     sim.read_checkpoint(f.open_group("checkpoint"));
     hist.restore(frag::read_run_history(f));
@@ -702,7 +709,7 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
       if (plan.checkpoint_interval > 0)
         for (next_ckpt = plan.checkpoint_interval; next_ckpt <= sim.time();) next_ckpt += plan.checkpoint_interval;
     }
-    for (std::size_t k = 0; k < next_snap; ++k)
+    for (std::size_t k = 0; io && k < next_snap; ++k)
       if (!fs::exists(snapshot_part(work, k), ec))
         throw input_error("--restart: snapshot '" + snapshot_part(work, k) + "' of the checkpoint is missing");
     frag::info("solver: resumed from '" + ckpt + "' at t = " + std::to_string(sim.time() * 1e6) + " us, cycle " +
@@ -740,10 +747,11 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
       write_snapshot(next_snap);
       ++next_snap;
     }
-    if (sim.time() >= next_ckpt && sim.time() < plan.end_time) {  // never distributed (check_distributable)
+    const bool stop = opt.stop_after >= 0 && sim.time() >= opt.stop_after;
+    if ((sim.time() >= next_ckpt || (stop && opt.checkpoint_at_stop)) && sim.time() < plan.end_time) {
       while (next_ckpt <= sim.time()) next_ckpt += plan.checkpoint_interval;
-      write_checkpoint_file(ckpt, sim, hist, next_snap, next_ckpt, input_sha, scene);
-      if (!opt.keep_checkpoints.empty()) {
+      write_checkpoint_file(ckpt, sim, hist, next_snap, next_ckpt, input_sha, scene, io);
+      if (io && !opt.keep_checkpoints.empty()) {
         const fs::path kept = fs::path(opt.keep_checkpoints) / std::to_string(kept_checkpoints++);
         fs::create_directories(kept.parent_path(), ec);
         fs::remove_all(kept, ec);
@@ -755,7 +763,7 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
     std::snprintf(note, sizeof note, "cycle %lld, dt %.3g ns, energy error %.2e", sim.cycle(), sim.dt_last() * 1e9,
                   sim.energy().error);
     progress.update(sim.time(), note);
-    if (opt.stop_after >= 0 && sim.time() >= opt.stop_after) {
+    if (stop) {
       sum.stopped = true;
       sum.cycles = sim.cycle();
       sum.time = sim.time();

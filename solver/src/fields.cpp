@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstring>
+#include <algorithm>
 #include <type_traits>
 
 #include "frag/error.h"
@@ -361,6 +362,86 @@ void read_fields(const h5::Group& g, std::span<const Field<S>> table, S& s, long
         f.ref(s));
   }
 }
+
+template <class S>
+S gather_fields(std::span<const Field<S>> table, const S& s, const Domain& d, bool nodes) {
+  S out;
+  if constexpr (requires { s.npe; }) {
+    out.kind = s.kind;
+    out.npe = s.npe;
+  }
+  for (const auto& f : table) {
+    if (!checkpointed(f.level)) continue;
+    const std::size_t cols = columns(f, s);
+    const FieldRef to = f.ref(out);
+    std::visit(
+        [&](auto* v) {
+          using V = std::remove_pointer_t<decltype(v)>;
+          using T = typename V::value_type;
+          if (d.max(v->empty() ? 0 : 1) == 0) return;  // empty everywhere (the same call on every rank)
+          if constexpr (std::is_same_v<T, CohesiveState>) {
+            throw Error(ExitCode::internal, std::string("checkpoint: field '") + f.name + "' is not distributed");
+          } else {
+            *std::get<V*>(to) = d.gather_rows(*v, cols, nodes);
+          }
+        },
+        f.ref(const_cast<S&>(s)));
+  }
+  return out;
+}
+
+template <class S>
+void read_fields_rows(const h5::Group& g, std::span<const Field<S>> table, S& local, std::size_t whole_rows,
+                      std::span<const std::int64_t> rows) {
+  S whole;
+  if constexpr (requires { local.npe; }) {
+    whole.kind = local.kind;
+    whole.npe = local.npe;
+  }
+  for (const auto& f : table) {  // sized as one process's set-up sizes them
+    if (!checkpointed(f.level)) continue;
+    const std::size_t cols = columns(f, local);
+    const FieldRef to = f.ref(whole);
+    std::visit(
+        [&](auto* v) {
+          using V = std::remove_pointer_t<decltype(v)>;
+          if (!v->empty()) std::get<V*>(to)->resize(whole_rows * cols / Stored<typename V::value_type>::width);
+        },
+        f.ref(local));
+  }
+  read_fields(g, table, whole, kKeepSize);
+  for (const auto& f : table) {
+    if (!checkpointed(f.level)) continue;
+    const std::size_t cols = columns(f, whole);
+    const FieldRef to = f.ref(local);
+    std::visit(
+        [&](auto* v) {
+          using V = std::remove_pointer_t<decltype(v)>;
+          V& out = *std::get<V*>(to);
+          out.clear();
+          if (v->empty()) return;
+          out.resize(rows.size() * cols);
+          for (std::size_t i = 0; i < rows.size(); ++i) {
+            const auto r = static_cast<std::size_t>(rows[i]);
+            if ((r + 1) * cols > v->size())
+              throw Error(ExitCode::internal, std::string("checkpoint: field '") + f.name + "' has no row " +
+                                                  std::to_string(r));
+            std::copy_n(v->begin() + static_cast<std::ptrdiff_t>(r * cols), cols,
+                        out.begin() + static_cast<std::ptrdiff_t>(i * cols));
+          }
+        },
+        f.ref(whole));
+  }
+}
+
+#define FRAG_FIELD_SCATTER(S)                                                                     \
+  template S gather_fields<S>(std::span<const Field<S>>, const S&, const Domain&, bool);         \
+  template void read_fields_rows<S>(const h5::Group&, std::span<const Field<S>>, S&, std::size_t,                 \
+                                     std::span<const std::int64_t>);
+FRAG_FIELD_SCATTER(Nodes)
+FRAG_FIELD_SCATTER(Elements)
+FRAG_FIELD_SCATTER(ElementState)
+#undef FRAG_FIELD_SCATTER
 
 #define FRAG_FIELD_IO(S)                                                                                 \
   template void write_fields<S>(const h5::Group&, std::span<const Field<S>>, const S&, long long); \

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <unordered_map>
@@ -819,53 +820,133 @@ std::vector<ScalarField> Simulation::scalar_fields() {
 // current and half_step, one group per structure, the cycle's scalars and
 // the energy terms as attributes. What is not in it is rebuilt below
 // (read_checkpoint) from what is, or is constant or scratch.
-void Simulation::write_checkpoint(const h5::Group& g) const {
+//
+// Distributed: the node, element and element-state tables gathered to rank 0
+// in the whole mesh's rows (each row from its owner; the connectivity
+// renumbered to the whole mesh's nodes), the constrained nodes likewise, the
+// boundary node sets as the whole mesh has them (a distributed run changes
+// neither: no cracks, check_distributable), and the element that sets the
+// step as its mesh row. The particle, contact, SPH and crack tables are empty
+// there (nothing converts, nothing cracks) and written as rank 0 has them.
+void Simulation::write_checkpoint(const h5::Group* g) const {
   auto& self = const_cast<Simulation&>(*this);
+  const Nodes* nodes = &nodes_;
+  const Elements* el = &el_;
+  const ElementState* st = &cur_;
+  const NodeConstraints* bc = &bc_;
+  std::int64_t dt_element = dt_elem_;
+  Nodes g_nodes;
+  Elements g_el;
+  ElementState g_st;
+  NodeConstraints g_bc;
+  if (dom_) {
+    if (particles_.n > 0 || crack_.on || !crack_.pair_face.empty())
+      throw Error(ExitCode::internal, "checkpoint: particles or cracks in a distributed run");
+    g_nodes = gather_fields(node_fields(), nodes_, *dom_, true);
+    {
+      Elements whole_conn = el_;  // the connectivity in the whole mesh's node rows
+      for (auto& c : whole_conn.conn) c = static_cast<std::int32_t>(dom_->node_row[static_cast<std::size_t>(c)]);
+      g_el = gather_fields(element_fields(), whole_conn, *dom_, false);
+    }
+    g_st = gather_fields(element_state_fields(), cur_, *dom_, false);
+    {
+      // The owned constrained nodes, by mesh row (the order of one process: increasing node).
+      struct Row {
+        std::int64_t row;
+        std::uint8_t nplanes, prescribed;
+        double dir[9], vpres[3];
+      };
+      std::vector<Row> mine;
+      for (std::size_t k = 0; k < bc_.node.size(); ++k) {
+        const auto i = static_cast<std::size_t>(bc_.node[k]);
+        if (!dom_->node_owned[i]) continue;
+        Row r{dom_->node_row[i], bc_.nplanes[k], bc_.prescribed[k], {}, {}};
+        std::copy_n(bc_.dir.begin() + static_cast<std::ptrdiff_t>(9 * k), 9, r.dir);
+        std::copy_n(bc_.vpres.begin() + static_cast<std::ptrdiff_t>(3 * k), 3, r.vpres);
+        mine.push_back(r);
+      }
+      const auto bytes = dom_->gather_concat(mine.data(), mine.size() * sizeof(Row));
+      std::vector<Row> all(bytes.size() / sizeof(Row));
+      if (!bytes.empty()) std::memcpy(static_cast<void*>(all.data()), bytes.data(), bytes.size());
+      std::sort(all.begin(), all.end(), [](const Row& a, const Row& b) { return a.row < b.row; });
+      for (const Row& r : all) {
+        g_bc.node.push_back(static_cast<std::int32_t>(r.row));
+        g_bc.nplanes.push_back(r.nplanes);
+        g_bc.prescribed.push_back(r.prescribed);
+        g_bc.dir.insert(g_bc.dir.end(), r.dir, r.dir + 9);
+        g_bc.vpres.insert(g_bc.vpres.end(), r.vpres, r.vpres + 3);
+      }
+    }
+    double unused = 0;
+    dt_element = dt_elem_ >= 0 ? dom_->element_row[static_cast<std::size_t>(dt_elem_)] : -1;
+    dom_->max_loc(unused, dt_element);  // the same element on every rank that holds it
+    nodes = &g_nodes;
+    el = &g_el;
+    st = &g_st;
+    bc = &g_bc;
+    if (!dom_->root()) return;
+  }
+  if (!g) throw Error(ExitCode::internal, "checkpoint: no group to write into");
   for (const auto& f : self.scalar_fields())
     std::visit(
         [&](auto* v) {
           using T = std::remove_pointer_t<decltype(v)>;
-          if constexpr (std::is_same_v<T, double>) g.set_attr(f.name, *v);
-          else g.set_attr(f.name, static_cast<long long>(*v));
+          if constexpr (std::is_same_v<T, double>) {
+            g->set_attr(f.name, *v);
+          } else {
+            auto x = static_cast<long long>(*v);
+            if constexpr (std::is_same_v<T, std::int64_t>)
+              if (v == &self.dt_elem_) x = static_cast<long long>(dt_element);
+            g->set_attr(f.name, x);
+          }
         },
         f.ref);
-  g.set_attr("num_nodes", static_cast<long long>(nodes_.size()));
-  g.set_attr("num_elements", static_cast<long long>(el_.size()));
-  g.set_attr("num_particles", static_cast<long long>(particles_.n));
+  g->set_attr("num_nodes", dom_ ? static_cast<long long>(dom_->global_nodes) : static_cast<long long>(nodes_.size()));
+  g->set_attr("num_elements",
+              dom_ ? static_cast<long long>(dom_->global_elements) : static_cast<long long>(el_.size()));
+  g->set_attr("num_particles", static_cast<long long>(particles_.n));
   {
-    const auto eg = g.create_group("energy");
+    const auto eg = g->create_group("energy");
     for (const auto& t : energy_terms()) eg.set_attr(t.name, energy_.*t.member);
   }
-  write_fields(g.create_group("nodes"), node_fields(), nodes_);
-  write_fields(g.create_group("elements"), element_fields(), el_);
-  write_fields(g.create_group("element_state"), element_state_fields(), cur_);
+  write_fields(g->create_group("nodes"), node_fields(), *nodes);
+  write_fields(g->create_group("elements"), element_fields(), *el);
+  write_fields(g->create_group("element_state"), element_state_fields(), *st);
   // Particles: the real ones (the pair fields' ghost entries are rebuilt every step).
-  write_fields(g.create_group("particles"), particle_fields(), particles_, static_cast<long long>(particles_.n));
+  write_fields(g->create_group("particles"), particle_fields(), particles_, static_cast<long long>(particles_.n));
   // The particle-sized arrays of the contact and the SPH step as they are
   // (shorter than the particles when particles were appended since the last
   // evaluation or step: those entries are started there).
-  write_fields(g.create_group("contact"), contact_spring_fields(), contact_.springs);
-  write_fields(g.create_group("sph"), sph_work_fields(), sph_work_);
+  write_fields(g->create_group("contact"), contact_spring_fields(), contact_.springs);
+  write_fields(g->create_group("sph"), sph_work_fields(), sph_work_);
   // The resolved boundary conditions and node sets (cracks append the copies
   // of split nodes), and the crack state (empty unless faces mode).
-  write_fields(g.create_group("constraints"), constraint_fields(), bc_);
+  write_fields(g->create_group("constraints"), constraint_fields(), *bc);
   {
-    const auto bg = g.create_group("boundaries");
+    const auto bg = g->create_group("boundaries");
     bg.set_attr("count", static_cast<long long>(setup_.boundaries.size()));
     for (std::size_t k = 0; k < setup_.boundaries.size(); ++k) {
       const auto b = bg.create_group(std::to_string(k));
       b.set_attr("name", setup_.boundaries[k].name);
-      write_fields(b, boundary_fields(), setup_.boundaries[k]);
+      if (!dom_) {
+        write_fields(b, boundary_fields(), setup_.boundaries[k]);
+        continue;
+      }
+      BoundaryCondition whole = setup_.boundaries[k];
+      whole.nodes = setup_.boundary_anchors.at(k).rows;
+      write_fields(b, boundary_fields(), whole);
     }
   }
-  write_fields(g.create_group("crack"), crack_fields(), crack_);
+  write_fields(g->create_group("crack"), crack_fields(), crack_);
 }
 
 void Simulation::read_checkpoint(const h5::Group& g) {
   // Faces mode: cracks may have added nodes to the mesh's (the copies follow them).
-  const long long nn = g.attr_int("num_nodes"), nn0 = static_cast<long long>(nodes_.size());
+  // Distributed: the checkpoint is in the whole mesh's rows (write_checkpoint).
+  const long long nn = g.attr_int("num_nodes"), nn0 = dom_ ? dom_->global_nodes : static_cast<long long>(nodes_.size());
+  const long long ne0 = dom_ ? dom_->global_elements : static_cast<long long>(el_.size());
   if ((crack_.on ? nn < nn0 || nn > std::numeric_limits<std::int32_t>::max() / 8 : nn != nn0) ||
-      g.attr_int("num_elements") != static_cast<long long>(el_.size()))
+      g.attr_int("num_elements") != ne0)
     throw input_error(g.where("") + ": checkpoint is for another mesh (node or element count differs)");
   for (const auto& f : scalar_fields())
     std::visit(
@@ -876,16 +957,39 @@ void Simulation::read_checkpoint(const h5::Group& g) {
           else *v = static_cast<T>(g.attr_int(f.name));
         },
         f.ref);
+  if (dom_) {
+    if (dt_elem_ < -1 || dt_elem_ >= ne0) throw input_error(g.where("") + ": dt_element is out of range");
+    dt_elem_ = dt_elem_ >= 0 ? dom_->local_element(dt_elem_) : -1;
+  }
   {
     const auto eg = g.open_group("energy");
     for (const auto& t : energy_terms()) energy_.*t.member = eg.attr_double(t.name);
   }
   const long long np = g.attr_int("num_particles");
   if (np < 0) throw input_error(g.where("") + ": num_particles is negative");
-  read_fields(g.open_group("nodes"), node_fields(), nodes_, nn);
-  read_fields(g.open_group("elements"), element_fields(), el_);
+  if (dom_ && np > 0)
+    throw input_error(g.where("") + ": the checkpoint has " + std::to_string(np) +
+                      " particles; a distributed run does not hold particles yet (issue #18): resume it without "
+                      "mpirun");
+  if (!dom_) {
+    read_fields(g.open_group("nodes"), node_fields(), nodes_, nn);
+    read_fields(g.open_group("elements"), element_fields(), el_);
+  } else {
+    // Every rank reads the whole tables and keeps its rows.
+    read_fields_rows(g.open_group("nodes"), node_fields(), nodes_, static_cast<std::size_t>(nn), dom_->node_row);
+    read_fields_rows(g.open_group("elements"), element_fields(), el_, static_cast<std::size_t>(ne0),
+                     dom_->element_row);
+    for (auto& c : el_.conn) {
+      const std::int64_t i = dom_->local_node(c);
+      if (i < 0)
+        throw input_error(g.where("elements/conn") + ": node " + std::to_string(c) +
+                          " is not a node of this rank's elements (the connectivity differs from the mesh's)");
+      c = static_cast<std::int32_t>(i);
+    }
+  }
+  const long long nl = static_cast<long long>(nodes_.size());  // this process's nodes
   for (auto c : el_.conn)
-    if (c < 0 || c >= nn) throw input_error(g.where("elements/conn") + ": node " + std::to_string(c) + " out of range");
+    if (c < 0 || c >= nl) throw input_error(g.where("elements/conn") + ": node " + std::to_string(c) + " out of range");
   {
     read_fields(g.open_group("constraints"), constraint_fields(), bc_, kAnyRows);
     const std::size_t m = bc_.node.size();
@@ -894,6 +998,21 @@ void Simulation::read_checkpoint(const h5::Group& g) {
     for (std::size_t k = 0; k < m; ++k)
       if (bc_.node[k] < 0 || bc_.node[k] >= nn || bc_.nplanes[k] > 3)
         throw input_error(g.where("constraints") + ": row " + std::to_string(k) + " is out of range");
+    if (dom_) {  // this rank's constrained nodes, in the same (increasing) order
+      NodeConstraints mine;
+      for (std::size_t k = 0; k < m; ++k) {
+        const std::int64_t i = dom_->local_node(bc_.node[k]);
+        if (i < 0) continue;
+        mine.node.push_back(static_cast<std::int32_t>(i));
+        mine.nplanes.push_back(bc_.nplanes[k]);
+        mine.prescribed.push_back(bc_.prescribed[k]);
+        mine.dir.insert(mine.dir.end(), bc_.dir.begin() + static_cast<std::ptrdiff_t>(9 * k),
+                        bc_.dir.begin() + static_cast<std::ptrdiff_t>(9 * k + 9));
+        mine.vpres.insert(mine.vpres.end(), bc_.vpres.begin() + static_cast<std::ptrdiff_t>(3 * k),
+                          bc_.vpres.begin() + static_cast<std::ptrdiff_t>(3 * k + 3));
+      }
+      bc_ = std::move(mine);
+    }
     const auto bg = g.open_group("boundaries");
     if (bg.attr_int("count") != static_cast<long long>(setup_.boundaries.size()))
       throw input_error(g.where("boundaries") + ": another number of boundary conditions than the mesh's");
@@ -905,6 +1024,14 @@ void Simulation::read_checkpoint(const h5::Group& g) {
       read_fields(b, boundary_fields(), bcond, kAnyRows);
       for (auto i : bcond.nodes)
         if (i < 0 || i >= nn) throw input_error(b.where("nodes") + ": node " + std::to_string(i) + " out of range");
+      if (dom_) {  // this rank's nodes of the set, in the set's order
+        std::vector<std::int32_t> mine;
+        for (auto row : bcond.nodes) {
+          const std::int64_t i = dom_->local_node(row);
+          if (i >= 0) mine.push_back(static_cast<std::int32_t>(i));
+        }
+        bcond.nodes = std::move(mine);
+      }
     }
   }
   {
@@ -926,7 +1053,12 @@ void Simulation::read_checkpoint(const h5::Group& g) {
       ok = c.waiting[k] >= 0 && static_cast<std::size_t>(c.waiting[k]) < P;
     if (!ok) throw input_error(g.where("crack") + ": the crack state does not fit the mesh's face table or nodes");
   }
-  read_fields(g.open_group("element_state"), element_state_fields(), cur_);
+  if (!dom_) {
+    read_fields(g.open_group("element_state"), element_state_fields(), cur_);
+  } else {
+    read_fields_rows(g.open_group("element_state"), element_state_fields(), cur_, static_cast<std::size_t>(ne0),
+                     dom_->element_row);
+  }
   particles_ = frag::sph::Particles{};
   read_fields(g.open_group("particles"), particle_fields(), particles_, np);
   particles_.n = static_cast<std::size_t>(np);
@@ -951,7 +1083,7 @@ void Simulation::read_checkpoint(const h5::Group& g) {
   // face list (from the element status), the spring energy of the last evaluation.
   // The node-sized scratch and derived arrays at the checkpoint's node count.
   {
-    const auto n = static_cast<std::size_t>(nn);
+    const auto n = static_cast<std::size_t>(nl);
     nodes_.f.assign(3 * n, 0.0);
     if (!nodes_.amass.empty()) nodes_.amass.assign(n, 0.0);
     build_node_element_map(nodes_, el_);

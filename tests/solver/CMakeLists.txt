@@ -178,6 +178,20 @@ if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
                            FIXTURES_REQUIRED mpi_${model} ENVIRONMENT "${_menv}")
     endforeach()
   endforeach()
+  # Checkpoints across rank counts: written on N ranks (stopped with --stop-at; the checkpoint
+  # equals one process's), resumed on M, the run file equals the one-process run never stopped.
+  foreach(case "damage;2;3;12 us" "damage;1;2;12 us" "damage;3;1;12 us" "walls;2;3;5 us" "axisymmetric;2;3;5 us")
+    list(GET case 0 _model)
+    list(GET case 1 _n)
+    list(GET case 2 _mm)
+    list(GET case 3 _stop)
+    add_test(NAME solver.MpiRestart_${_model}_${_n}RanksTo${_mm}
+             COMMAND ${_mc} restart ${_n} ${_mm} ${CMAKE_CURRENT_BINARY_DIR}/mpi_${_model} $<TARGET_FILE:solver>
+                     ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_${_model}.toml ${MPIEXEC_EXECUTABLE} /usr/bin/python3
+                     ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py "${_stop}")
+    set_tests_properties(solver.MpiRestart_${_model}_${_n}RanksTo${_mm} PROPERTIES LABELS "unit" TIMEOUT 60
+                         FIXTURES_REQUIRED mpi_${_model} ENVIRONMENT "${_menv}")
+  endforeach()
   add_test(NAME solver.Mpi_damage_SerialRunIsDamaged
            COMMAND ${_mc} damaged ${CMAKE_CURRENT_BINARY_DIR}/mpi_damage /usr/bin/python3)
   set_tests_properties(solver.Mpi_damage_SerialRunIsDamaged PROPERTIES LABELS "unit" TIMEOUT 60

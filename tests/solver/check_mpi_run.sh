@@ -8,6 +8,12 @@
 #                                                           into particles, and one with cracks along
 #                                                           faces, are refused under mpirun, naming
 #                                                           the key (exit code 3)
+#   check_mpi_run.sh restart N M DIR SOLVER SCENE MPIEXEC PYTHON COMPARE STOP
+#                                                           a run on N ranks (1: one process) stopped
+#                                                           at STOP (--stop-at) leaves a checkpoint equal
+#                                                           to one process's, dataset by dataset; resumed
+#                                                           on M ranks (--restart), the run file equals
+#                                                           the one-process run never stopped
 #   check_mpi_run.sh damaged DIR PYTHON                     the one-process run of DIR has damage to
 #                                                           compare: above 1 in some casing element,
 #                                                           above 0 in most, a factor per element
@@ -44,6 +50,24 @@ case "$1" in
     cat "$dir/refused.err"
     test $rc -eq 3 && grep -q '\[fracture\], key mode' "$dir/refused.err" && test ! -e "$dir/refused.h5"
     ;;
+  restart)
+    n=$2 m=$3 dir=$4 solver=$5 scene=$6 mpiexec=$7 python=$8 compare=$9 stop=${10}
+    on() {  # on K ARGS...: the solver on K ranks, one process for K = 1
+      k=$1
+      shift
+      if [ "$k" -eq 1 ]; then "$solver" "$@"; else "$mpiexec" -n "$k" "$solver" "$@"; fi
+    }
+    out="$dir/restart_${n}_to_$m.h5" one="$dir/stopped_${n}_to_$m.h5"
+    rm -f "$out"  # a stopped run writes none
+    on "$n" "$dir/mesh.h5" --scene "$scene" -o "$out" --force --quiet --threads 1 --stop-at "$stop" &&
+      test -f "$out.work/checkpoint.h5" && test ! -e "$out" || exit 1
+    if [ "$n" -ne 1 ]; then
+      "$solver" "$dir/mesh.h5" --scene "$scene" -o "$one" --force --quiet --threads 1 --stop-at "$stop" &&
+        "$python" "$compare" "$one.work/checkpoint.h5" "$out.work/checkpoint.h5" || exit 1
+    fi
+    on "$m" "$dir/mesh.h5" --scene "$scene" -o "$out" --quiet --threads 1 --restart &&
+      "$python" "$compare" "$dir/serial.h5" "$out"
+    ;;
   damaged)
     dir=$2 python=$3
     "$python" - "$dir/serial.h5" <<'EOF'
@@ -60,7 +84,7 @@ sys.exit(0 if d.max() > 1 and (d > 0).mean() > 0.5 and factors == casing.sum() e
 EOF
     ;;
   *)
-    echo "usage: check_mpi_run.sh setup|ranks|refuse|damaged ..." >&2
+    echo "usage: check_mpi_run.sh setup|ranks|refuse|restart|damaged ..." >&2
     exit 2
     ;;
 esac

@@ -12,13 +12,14 @@
 namespace frag::solver {
 
 // What a distributed run does not do yet is refused before any work, with
-// an input error naming the scene key (or option): damage, conversion into
-// particles and cracks ([fracture] enabled, the distortion criteria with
-// convert_distorted or convert_products), checkpoints ([solver]
-// checkpoint_interval) and --restart. Burn, strength, symmetry planes, rigid
-// walls, prescribed velocities, probes and the 2D models (the axis
-// constraint included) are distributed.
-void check_distributable(const frag::Scene& scene, const frag::Mesh& mesh, bool restart);
+// an input error naming the scene key: damage's conversion into particles
+// and cracks ([fracture] convert_on_damage, failure_pressure, mode =
+// "faces", the distortion criteria with convert_distorted or
+// convert_products). Burn, strength, damage itself, symmetry planes, rigid
+// walls, prescribed velocities, probes, the 2D models (the axis constraint
+// included), checkpoints and restarts (on any number of ranks, one process
+// included: the checkpoint is in the whole mesh's rows) are distributed.
+void check_distributable(const frag::Scene& scene, const frag::Mesh& mesh);
 
 // The rank's local mesh: its elements and nodes (Domain::element_row,
 // node_row) in the whole mesh's row order, connectivity renumbered, the node

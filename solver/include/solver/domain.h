@@ -20,7 +20,10 @@
 //                   of lowest mesh row among equal ones
 //   min             the first failure of a try (lowest row), so that every
 //                   rank retries or fails alike
-//   gather          the snapshots' rows to rank 0, in the mesh's order
+//   gather          the snapshots' and checkpoints' rows to rank 0, in the
+//                   mesh's order
+//   gather_concat   lists of any length (the constrained nodes of a
+//                   checkpoint) to rank 0, in rank order
 // Every sum counts each element and node once, on its owner
 // (element_owned, node_owned), so that the results are those of one process
 // bit for bit.
@@ -69,6 +72,10 @@ class Domain {
   // element of this rank, in local order: all ranks' at rank 0, in the
   // mesh's row order (global rows x row_bytes); empty on the other ranks.
   virtual std::vector<unsigned char> gather(const void* local, std::size_t row_bytes, bool nodes) const = 0;
+
+  // bytes bytes from every rank, concatenated in rank order at rank 0 (empty
+  // on the other ranks). A collective.
+  virtual std::vector<unsigned char> gather_concat(const void* local, std::size_t bytes) const = 0;
 
   // gather() of a vector with `comps` values per row.
   template <class T>

@@ -90,7 +90,9 @@ struct RunOptions {
   bool force = false;
   bool restart = false;
   bool quiet = false;
-  double stop_after = -1;              // test hook: stop (as if killed) after this simulated time [s]; < 0 never
+  double stop_after = -1;              // stop (as if killed) at the first cycle ending at or after this simulated
+                                       // time [s]: the work folder stays, no output; < 0 never
+  bool checkpoint_at_stop = false;     // write a checkpoint there first (--stop-at: a run split into jobs)
   std::string keep_checkpoints;        // test hook: after the k-th checkpoint (k = 0, 1, ...) the work folder is
                                        // copied to keep_checkpoints/<k> (a run killed just then); "" never
   // A distributed run (MPI, solver/README.md, "Distributed runs (MPI)"): makes this

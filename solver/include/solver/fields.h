@@ -45,6 +45,7 @@
 #include "frag/run_file.h"
 #include "solver/cohesive.h"
 #include "solver/crack_phase.h"
+#include "solver/domain.h"
 #include "solver/particle_phase.h"
 #include "solver/sph.h"
 #include "solver/sph_axi.h"
@@ -153,5 +154,24 @@ void write_fields(const h5::Group& g, std::span<const Field<S>> table, const S& 
 inline constexpr long long kKeepSize = -1, kAnyRows = -2;
 template <class S>
 void read_fields(const h5::Group& g, std::span<const Field<S>> table, S& s, long long rows = kKeepSize);
+
+// Distributed runs (domain.h): the checkpointed fields of a per-node
+// (nodes = true) or per-element table of this rank's s, gathered to rank 0
+// in the whole mesh's rows, each row from its owner (a collective; the
+// other ranks get empty vectors). A field that is empty on every rank stays
+// empty. Values are copied as they are: fields that hold local node indices
+// (the connectivity) must be renumbered first.
+template <class S>
+S gather_fields(std::span<const Field<S>> table, const S& s, const Domain& d, bool nodes);
+
+// The reverse on reading such a checkpoint: every checkpointed field of the
+// table in g, in the whole mesh's whole_rows rows, of which `local` takes
+// the rows `rows` (the whole mesh's rows of the local entities,
+// Domain::node_row or element_row). A field that set-up left empty in
+// `local` must be empty in g, any other must have whole_rows rows (as
+// read_fields with kKeepSize checks one process's).
+template <class S>
+void read_fields_rows(const h5::Group& g, std::span<const Field<S>> table, S& local, std::size_t whole_rows,
+                      std::span<const std::int64_t> rows);
 
 }  // namespace frag::solver

@@ -45,9 +45,12 @@ struct SolverSetup {
   // Distributed runs: per boundary condition, whether its node set has nodes
   // in the whole mesh and the position of its first one (a rigid wall's
   // plane point, the same on every rank). Empty: from the local nodes.
+  // At rank 0 also the node set in the whole mesh's rows, in its order (what
+  // a checkpoint holds, as one process writes it).
   struct BoundaryAnchor {
     bool any = false;
     std::array<double, 3> first{0, 0, 0};  // [m]
+    std::vector<std::int32_t> rows;        // rank 0 only [index]
   };
   std::vector<BoundaryAnchor> boundary_anchors;
 };
@@ -146,7 +149,13 @@ class Simulation {
   // continues bit for bit): the fields of the tables of fields.h whose level
   // is current or half_step, the scalars of scalar_fields() and the energy
   // terms. Written into / read from the group given.
-  void write_checkpoint(const h5::Group& g) const;
+  // Distributed (domain.h): write_checkpoint is a collective that gathers
+  // the state to rank 0 in the whole mesh's rows, so that the checkpoint is
+  // the one a single process writes (g is used on rank 0 only, null on the
+  // others); read_checkpoint takes every rank's rows from such a checkpoint,
+  // whatever the number of ranks that wrote it (one process included).
+  void write_checkpoint(const h5::Group* g) const;
+  void write_checkpoint(const h5::Group& g) const { write_checkpoint(&g); }
   void read_checkpoint(const h5::Group& g);
 
  private:

@@ -138,6 +138,28 @@ class MpiDomain final : public Domain {
     return out;
   }
 
+  std::vector<unsigned char> gather_concat(const void* local, std::size_t bytes) const override {
+    if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      throw Error(ExitCode::internal, "MPI gather: more than 2 GB from one rank");
+    const int mine = static_cast<int>(bytes);
+    std::vector<int> counts(root() ? static_cast<std::size_t>(ranks) : 0), displs(counts.size());
+    check(MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
+    std::vector<unsigned char> all;
+    if (root()) {
+      std::size_t off = 0;
+      for (std::size_t r = 0; r < counts.size(); ++r) {
+        displs[r] = static_cast<int>(off);
+        off += static_cast<std::size_t>(counts[r]);
+        if (off > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+          throw Error(ExitCode::internal, "MPI gather: more than 2 GB at rank 0");
+      }
+      all.resize(off);
+    }
+    check(MPI_Gatherv(local, mine, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0, MPI_COMM_WORLD),
+          "MPI_Gatherv");
+    return all;
+  }
+
  private:
   static constexpr int kTag = 18;
   mutable std::vector<double> sbuf_, rbuf_;
