@@ -15,7 +15,7 @@
 //   recv_msgs, send_msgs    messages per cycle: the neighbouring ranks
 // plus, for every rank, the collectives of a cycle: the global minimum of the
 // step (with the element's global id, 16 B) and the exact energy sums (frag/exact_sum.h:
-// kEnergyTerms accumulators of ExactSum::kLimbs 8-byte limbs).
+// kEnergyTerms accumulators of sizeof(ExactSum) bytes, reduced with ExactSum::merge).
 //
 // The partition and the layouts are the distributed solver's own
 // (solver/partition.h, library solver_partition: partition_elements,
@@ -127,7 +127,7 @@ int main(int argc, char** argv) {
     const frag::Mesh m = f.has("mesh") ? frag::read_mesh(f.open_group("mesh")) : frag::read_mesh(f);
     std::printf("mesh %s: %zu %s elements, %zu nodes\n", path.c_str(), m.num_elements(), frag::to_string(m.type),
                 m.num_nodes());
-    const std::size_t collective_bytes = 16 + kEnergyTerms * frag::ExactSum::kLimbs * sizeof(std::int64_t);
+    const std::size_t collective_bytes = 16 + kEnergyTerms * sizeof(frag::ExactSum);
     std::printf("collectives per cycle, every rank: 2 allreduce (dt min 16 B; %d exact energy sums %zu B)\n",
                 kEnergyTerms, collective_bytes - 16);
     std::ofstream out;

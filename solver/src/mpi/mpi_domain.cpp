@@ -35,6 +35,13 @@ bool launched_by_mpirun() {
 
 static_assert(std::is_trivially_copyable_v<frag::ExactSum>, "accumulators travel as bytes");
 
+// The reduction of Domain::sum: inout[i] += in[i], exactly.
+void merge_sums(void* in, void* inout, int* len, MPI_Datatype*) {
+  const auto* a = static_cast<const frag::ExactSum*>(in);
+  auto* b = static_cast<frag::ExactSum*>(inout);
+  for (int i = 0; i < *len; ++i) b[i].merge(a[i]);
+}
+
 class MpiDomain final : public Domain {
  public:
   struct Link {
@@ -84,18 +91,24 @@ class MpiDomain final : public Domain {
   }
 
   void sum(std::span<frag::ExactSum> acc) const override {
-    // The accumulators' states (their bytes: the same type on every rank),
-    // merged in rank order (any order gives the same sums).
-    const std::size_t bytes = acc.size() * sizeof(frag::ExactSum);
-    std::vector<frag::ExactSum> all(acc.size() * static_cast<std::size_t>(ranks));
-    check(MPI_Allgather(acc.data(), static_cast<int>(bytes), MPI_BYTE, all.data(), static_cast<int>(bytes), MPI_BYTE,
-                        MPI_COMM_WORLD),
-          "MPI_Allgather");
-    for (std::size_t k = 0; k < acc.size(); ++k) {
-      frag::ExactSum t;
-      for (int r = 0; r < ranks; ++r) t.merge(all[static_cast<std::size_t>(r) * acc.size() + k]);
-      acc[k] = t;
-    }
+    // The accumulators' states merged by a reduction whose operation is
+    // ExactSum::merge (exact: any order and grouping of the ranks gives the
+    // same sums), so that each rank sends and receives about log2(ranks)
+    // times the states, not every rank's (an all-gather: ranks x 552 B per
+    // accumulator).
+    static const MPI_Datatype type = [] {
+      MPI_Datatype t;
+      check(MPI_Type_contiguous(static_cast<int>(sizeof(frag::ExactSum)), MPI_BYTE, &t), "MPI_Type_contiguous");
+      check(MPI_Type_commit(&t), "MPI_Type_commit");
+      return t;
+    }();
+    static const MPI_Op op = [] {
+      MPI_Op o;
+      check(MPI_Op_create(&merge_sums, 1, &o), "MPI_Op_create");
+      return o;
+    }();
+    check(MPI_Allreduce(MPI_IN_PLACE, acc.data(), static_cast<int>(acc.size()), type, op, MPI_COMM_WORLD),
+          "MPI_Allreduce");
   }
 
   void min_loc(double& value, std::int64_t& key) const override { extremum(value, key, MPI_MIN); }
