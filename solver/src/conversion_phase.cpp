@@ -77,7 +77,8 @@ frag::Criterion element_criterion(const Params& prm, const MaterialModel& mm, co
           !((hex ? hex8::edge_aspect_ratio(x, y, z) : quad4::edge_aspect_ratio(x, y)) <= f.max_aspect_ratio))
         return Criterion::aspect_ratio;
       if (f.min_scaled_jacobian > 0 &&
-          !((hex ? hex8::min_scaled_jacobian(x, y, z) : quad4::min_scaled_jacobian(x, y)) >= f.min_scaled_jacobian))
+          !(hex ? hex8::min_scaled_jacobian_at_least(x, y, z, f.min_scaled_jacobian)
+                : quad4::min_scaled_jacobian(x, y) >= f.min_scaled_jacobian))
         return Criterion::skew;
     }
     if (f.min_time_step > 0) {

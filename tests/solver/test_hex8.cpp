@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "solver/hex8.h"
 #include "solver/phases.h"
@@ -124,6 +125,42 @@ TEST(Hex8, InvertedElementHasNegativeCornerJacobian) {
   EXPECT_NEAR(hex8::min_corner_jacobian(x, y, z), 8.0, 1e-12);
   std::swap(z[0], z[4]);  // fold a corner through the opposite face
   EXPECT_LT(hex8::min_corner_jacobian(x, y, z), 0);
+}
+
+// The distortion criterion's shortcut (hex8::min_scaled_jacobian_at_least)
+// gives the answer of min_scaled_jacobian(...) >= thr in every case: random
+// distortions from none to inverted, sizes from 1 um to 1 m, thresholds at
+// the element's own value and one ulp above it, collapsed edges and NaN.
+TEST(Hex8, ScaledJacobianThresholdEqualsTheMinimumCompared) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  long checked = 0, at_value = 0;
+  for (int n = 0; n < 200000; ++n) {
+    const double size = std::pow(10.0, -6 + 6 * (0.5 + 0.5 * u(rng)));
+    const double amp = std::pow(10.0, -4 + 4 * (0.5 + 0.5 * u(rng)));  // 1e-4 to 1 of the size
+    double x[8], y[8], z[8];
+    for (int a = 0; a < 8; ++a) {
+      x[a] = size * (0.5 * kXi[a][0] + amp * u(rng));
+      y[a] = size * (0.5 * kXi[a][1] + amp * u(rng));
+      z[a] = size * (0.5 * kXi[a][2] + amp * u(rng));
+    }
+    if (n % 1000 == 0) x[1] = x[0], y[1] = y[0], z[1] = z[0];  // a collapsed edge
+    if (n % 1000 == 1) y[3] = NAN;
+    const double m = hex8::min_scaled_jacobian(x, y, z);
+    std::vector<double> thresholds{0.05, 0.2, 0.5, 0.9, 1e-300};
+    if (m > 0 && std::isfinite(m)) {
+      thresholds.push_back(m);                  // exactly at the element's value: passes
+      thresholds.push_back(std::nextafter(m, 2.0));  // one ulp above: fails
+      at_value += 2;
+    }
+    for (double t : thresholds) {
+      ASSERT_EQ(hex8::min_scaled_jacobian_at_least(x, y, z, t), m >= t)
+          << "element " << n << ", min scaled Jacobian " << m << ", threshold " << t;
+      ++checked;
+    }
+  }
+  EXPECT_GT(at_value, 100000);
+  EXPECT_GT(checked, 1000000);
 }
 
 TEST(Patch, LinearVelocityGivesExactUniformStrainRate) {

@@ -163,6 +163,27 @@ inline double min_scaled_jacobian(const double* x, const double* y, const double
   return m;
 }
 
+// min_scaled_jacobian(x, y, z) >= thr, for thr > 0, without the square root
+// and the division at corners that pass by a wide margin: a corner whose
+// det > 0 and det^2 >= thr^2 (1 + 1e-12) |a|^2 |b|^2 |c|^2 has, in floating
+// point, det / sqrt(|a|^2 |b|^2 |c|^2) >= thr (the margin covers the
+// roundings of both forms, about 10 units in the last place, by 1e-12);
+// every other corner is computed as min_scaled_jacobian computes it. The
+// same answer in every case, NaN corners included (the minimum skips them).
+inline bool min_scaled_jacobian_at_least(const double* x, const double* y, const double* z, double thr) {
+  const double thr2 = thr * thr * (1.0 + 1e-12);
+  for (int k = 0; k < 8; ++k) {
+    const CornerEdges<double> e = corner_edges(x, y, z, k);
+    auto n2 = [](const double* v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; };
+    const double p = n2(e.a) * n2(e.b) * n2(e.c);
+    if (e.det > 0 && p > 0 && e.det * e.det >= thr2 * p) continue;
+    const double l = std::sqrt(p);
+    const double j = l > 0 ? e.det / l : -1.0;
+    if (j < thr) return false;
+  }
+  return true;
+}
+
 // Edge aspect ratio: longest of the 12 edges over the shortest [-] (inf for a collapsed edge).
 inline double edge_aspect_ratio(const double* x, const double* y, const double* z) {
   double lo = INFINITY, hi = 0;
