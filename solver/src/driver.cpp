@@ -722,6 +722,19 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
     }
   }
 
+  // Where the cycles' wall time went (printed also with --quiet, like the
+  // summary), at the end and where --stop-at stops the run.
+  auto print_phases = [&] {
+    const PhaseTimes& ph = sim.phase_times();
+    const double T = ph.total() > 0 ? ph.total() : 1.0;
+    std::printf("solver: phases [s wall, %% of %.1f s]: forces %.1f (%.0f), assembly %.1f (%.0f), nodes %.1f (%.0f), "
+                "kinematics %.1f (%.0f), materials %.1f (%.0f), particles and contact %.1f (%.0f), conversion %.1f "
+                "(%.0f), step %.1f (%.0f), energy %.1f (%.0f), cracks %.1f (%.0f)\n",
+                ph.total(), ph.forces, 100 * ph.forces / T, ph.assemble, 100 * ph.assemble / T, ph.nodes,
+                100 * ph.nodes / T, ph.kinematics, 100 * ph.kinematics / T, ph.materials, 100 * ph.materials / T,
+                ph.particles, 100 * ph.particles / T, ph.conversion, 100 * ph.conversion / T, ph.dt, 100 * ph.dt / T,
+                ph.energy, 100 * ph.energy / T, ph.cracks, 100 * ph.cracks / T);
+  };
   // 3. The run.
   RunSummary sum;
   frag::Progress progress("solver", plan.end_time, opt.quiet || !io);
@@ -764,6 +777,7 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
                   sim.energy().error);
     progress.update(sim.time(), note);
     if (stop) {
+      if (io) print_phases();
       sum.stopped = true;
       sum.cycles = sim.cycle();
       sum.time = sim.time();
@@ -772,18 +786,7 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
   }
   if (hist.last_cycle() != sim.cycle()) hist.record(sim);
   progress.finish();
-  {
-    // Where the cycles' wall time went (printed also with --quiet, like the summary).
-    const PhaseTimes& ph = sim.phase_times();
-    const double T = ph.total() > 0 ? ph.total() : 1.0;
-    std::printf("solver: phases [s wall, %% of %.1f s]: forces %.1f (%.0f), assembly %.1f (%.0f), nodes %.1f (%.0f), "
-                "kinematics %.1f (%.0f), materials %.1f (%.0f), particles and contact %.1f (%.0f), conversion %.1f "
-                "(%.0f), step %.1f (%.0f), energy %.1f (%.0f), cracks %.1f (%.0f)\n",
-                ph.total(), ph.forces, 100 * ph.forces / T, ph.assemble, 100 * ph.assemble / T, ph.nodes,
-                100 * ph.nodes / T, ph.kinematics, 100 * ph.kinematics / T, ph.materials, 100 * ph.materials / T,
-                ph.particles, 100 * ph.particles / T, ph.conversion, 100 * ph.conversion / T, ph.dt, 100 * ph.dt / T,
-                ph.energy, 100 * ph.energy / T, ph.cracks, 100 * ph.cracks / T);
-  }
+  if (io) print_phases();  // rank 0 speaks for the run
   if (sim.crack().on) {
     const CrackPhase& cr = sim.crack();
     char line[768];
