@@ -168,17 +168,19 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
   st.normal.resize(3 * np);
   // 0. faces binned in a uniform grid, each in the cells its box grown by
   //    rbin overlaps; (cell, face) pairs sorted: the faces of a cell in
-  //    increasing index. rbin is the radius of the 99th percentile particle:
-  //    a particle of radius r <= rbin finds every face whose box grown by r
-  //    holds its centre in its own cell; the few larger ones (converted
-  //    charge reaches ten times the median radius) scan the cells within
-  //    r - rbin of it. Growing every box by the largest radius instead made
-  //    the cells hold a large share of all faces (87% of a late Test 2
-  //    cycle in this function).
+  //    increasing index. rbin is the median particle radius: a particle of
+  //    radius r <= rbin finds every face whose box grown by r holds its
+  //    centre in its own cell; the larger ones (converted charge reaches ten
+  //    times the median radius) scan the cells within r - rbin of it.
+  //    Growing every box by the largest radius instead made the cells hold a
+  //    large share of all faces (87% of a late Test 2 cycle in this
+  //    function); by the 99th percentile radius, the particles and contact
+  //    phase of the full Test 2 from 300 to 310 us took 32.1 s against 28.0 s
+  //    with the median (the 3 mm sector to 400 us: 7% less), the same results.
   double rbin = 0;
   if (np > 0) {
     std::vector<double> rs(p.radius.begin(), p.radius.end());
-    const auto q = rs.begin() + static_cast<std::ptrdiff_t>((99 * (rs.size() - 1)) / 100);
+    const auto q = rs.begin() + static_cast<std::ptrdiff_t>((rs.size() - 1) / 2);
     std::nth_element(rs.begin(), q, rs.end());
     rbin = *q;
   }

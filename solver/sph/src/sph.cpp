@@ -731,17 +731,33 @@ double accelerations(const Params& prm, Particles& p, Work& w) {
 }
 
 Totals totals(const Particles& p) {
-  // Each sum exactly (frag/exact_sum.h): the same in any particle order.
+  // Each sum exactly (frag/exact_sum.h): the same in any particle order, so
+  // the threads' partial sums merge into the same totals on any thread count.
   frag::ExactSum mass, momentum[3], abs_momentum, kinetic, internal;
-  for (std::size_t i = 0; i < p.n; ++i) {
-    const double m = p.mass[i];
-    const double* v = &p.velocity[3 * i];
-    mass.add(m);
-    for (int k = 0; k < 3; ++k) momentum[k].add(m * v[k]);
-    const double v2 = dot3(v, v);
-    abs_momentum.add(m * std::sqrt(v2));
-    kinetic.add(0.5 * m * v2);
-    internal.add(m * p.internal_energy[i]);
+  const auto n = static_cast<std::int64_t>(p.n);
+#pragma omp parallel if (n > 8192)
+  {
+    frag::ExactSum pm, pq[3], pa, pk, pi;
+#pragma omp for schedule(static) nowait
+    for (std::int64_t j = 0; j < n; ++j) {
+      const auto i = static_cast<std::size_t>(j);
+      const double m = p.mass[i];
+      const double* v = &p.velocity[3 * i];
+      pm.add(m);
+      for (int k = 0; k < 3; ++k) pq[k].add(m * v[k]);
+      const double v2 = dot3(v, v);
+      pa.add(m * std::sqrt(v2));
+      pk.add(0.5 * m * v2);
+      pi.add(m * p.internal_energy[i]);
+    }
+#pragma omp critical(frag_sph_totals)
+    {
+      mass.merge(pm);
+      for (int k = 0; k < 3; ++k) momentum[k].merge(pq[k]);
+      abs_momentum.merge(pa);
+      kinetic.merge(pk);
+      internal.merge(pi);
+    }
   }
   Totals t;
   t.mass = mass.value();
