@@ -261,9 +261,21 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       st.cell_start.push_back(q);
     }
   st.cell_start.push_back(st.bins.size());
-  // 1. each particle: the face it penetrates most (ties: the lower index), and its force
-#pragma omp parallel for schedule(static)
+  // 1. each particle: the face it penetrates most (ties: the lower index), and its force.
+  //    The particles are visited cell by cell (their storage order is that
+  //    of their conversion, scattered in space), so that the faces of a cell
+  //    are read once for all its particles; each particle's result is its
+  //    own, so the order changes nothing.
+  st.order.resize(static_cast<std::size_t>(np));
   for (std::int64_t i = 0; i < np; ++i) {
+    const double* x = &p.position[3 * i];
+    st.order[static_cast<std::size_t>(i)] = {
+        nf > 0 ? key(cell_index(x[0], 0), cell_index(x[1], 1), cell_index(x[2], 2)) : 0, i};
+  }
+  sort_cell_face_pairs(st.order, st.bins_scratch, nc[0] * nc[1] * nc[2] - 1);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t j = 0; j < np; ++j) {
+    const std::int64_t i = st.order[static_cast<std::size_t>(j)].second;
     const double* x = &p.position[3 * i];
     const double r = p.radius[i];
     std::int64_t best = -1;

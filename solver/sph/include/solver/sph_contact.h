@@ -123,6 +123,7 @@ struct ContactState {
   std::vector<double> box;           // scratch: per face the bounds of its nodes, lo x y z then hi x y z [m]
   std::vector<std::int64_t> cell_key;    // scratch: the occupied cells of bins, increasing [-]
   std::vector<std::size_t> cell_start;   // scratch: per occupied cell its first entry in bins, one more at the end [-]
+  std::vector<std::pair<std::int64_t, std::int64_t>> order;  // scratch: (grid cell, particle), sorted: the search's visiting order [-]
 };
 
 // Initial penetration (gap_offset given): a particle that enters the reach of
