@@ -273,7 +273,9 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
         nf > 0 ? key(cell_index(x[0], 0), cell_index(x[1], 1), cell_index(x[2], 2)) : 0, i};
   }
   sort_cell_face_pairs(st.order, st.bins_scratch, nc[0] * nc[1] * nc[2] - 1);
-#pragma omp parallel for schedule(static)
+  // Dynamic chunks: in cell order the work per particle varies along the
+  // list (dense cells together), and static halves left one thread waiting.
+#pragma omp parallel for schedule(dynamic, 1024)
   for (std::int64_t j = 0; j < np; ++j) {
     const std::int64_t i = st.order[static_cast<std::size_t>(j)].second;
     const double* x = &p.position[3 * i];
