@@ -363,75 +363,68 @@ void read_fields(const h5::Group& g, std::span<const Field<S>> table, S& s, long
   }
 }
 
+// For each checkpointed field of the table, fn(f, cols, a's vector, b's
+// vector of the same field), cols the field's values per row (from a).
+template <class S, class A, class Fn>
+void for_each_field_pair(std::span<const Field<S>> table, A& a, S& b, Fn fn) {
+  for (const auto& f : table) {
+    if (!checkpointed(f.level)) continue;
+    const std::size_t cols = columns(f, a);
+    const FieldRef to = f.ref(b);
+    std::visit([&](auto* v) { fn(f, cols, *v, *std::get<std::remove_pointer_t<decltype(v)>*>(to)); },
+               f.ref(const_cast<S&>(a)));
+  }
+}
+
+// An empty S with the formulation of s (Elements: kind and npe).
 template <class S>
-S gather_fields(std::span<const Field<S>> table, const S& s, const Domain& d, bool nodes) {
+S like(const S& s) {
   S out;
   if constexpr (requires { s.npe; }) {
     out.kind = s.kind;
     out.npe = s.npe;
   }
-  for (const auto& f : table) {
-    if (!checkpointed(f.level)) continue;
-    const std::size_t cols = columns(f, s);
-    const FieldRef to = f.ref(out);
-    std::visit(
-        [&](auto* v) {
-          using V = std::remove_pointer_t<decltype(v)>;
-          using T = typename V::value_type;
-          if (d.max(v->empty() ? 0 : 1) == 0) return;  // empty everywhere (the same call on every rank)
-          if constexpr (std::is_same_v<T, CohesiveState>) {
-            throw Error(ExitCode::internal, std::string("checkpoint: field '") + f.name + "' is not distributed");
-          } else {
-            *std::get<V*>(to) = d.gather_rows(*v, cols, nodes);
-          }
-        },
-        f.ref(const_cast<S&>(s)));
-  }
+  return out;
+}
+
+template <class S>
+S gather_fields(std::span<const Field<S>> table, const S& s, const Domain& d, bool nodes) {
+  S out = like(s);
+  for_each_field_pair(table, s, out, [&](const Field<S>& f, std::size_t cols, const auto& v, auto& to) {
+    using T = typename std::remove_cvref_t<decltype(v)>::value_type;
+    if (d.max(v.empty() ? 0 : 1) == 0) return;  // empty everywhere (the same call on every rank)
+    if constexpr (std::is_same_v<T, CohesiveState>)
+      throw Error(ExitCode::internal, std::string("checkpoint: field '") + f.name + "' is not distributed");
+    else
+      to = d.gather_rows(v, cols, nodes);
+  });
   return out;
 }
 
 template <class S>
 void read_fields_rows(const h5::Group& g, std::span<const Field<S>> table, S& local, std::size_t whole_rows,
                       std::span<const std::int64_t> rows) {
-  S whole;
-  if constexpr (requires { local.npe; }) {
-    whole.kind = local.kind;
-    whole.npe = local.npe;
-  }
-  for (const auto& f : table) {  // sized as one process's set-up sizes them
-    if (!checkpointed(f.level)) continue;
-    const std::size_t cols = columns(f, local);
-    const FieldRef to = f.ref(whole);
-    std::visit(
-        [&](auto* v) {
-          using V = std::remove_pointer_t<decltype(v)>;
-          if (!v->empty()) std::get<V*>(to)->resize(whole_rows * cols / Stored<typename V::value_type>::width);
-        },
-        f.ref(local));
-  }
+  // The whole tables, sized as one process's set-up sizes them, read as one process reads them.
+  S whole = like(local);
+  for_each_field_pair(table, local, whole, [&](const Field<S>&, std::size_t cols, const auto& v, auto& to) {
+    using T = typename std::remove_cvref_t<decltype(v)>::value_type;
+    if (!v.empty()) to.resize(whole_rows * cols / Stored<T>::width);
+  });
   read_fields(g, table, whole, kKeepSize);
-  for (const auto& f : table) {
-    if (!checkpointed(f.level)) continue;
-    const std::size_t cols = columns(f, whole);
-    const FieldRef to = f.ref(local);
-    std::visit(
-        [&](auto* v) {
-          using V = std::remove_pointer_t<decltype(v)>;
-          V& out = *std::get<V*>(to);
-          out.clear();
-          if (v->empty()) return;
-          out.resize(rows.size() * cols);
-          for (std::size_t i = 0; i < rows.size(); ++i) {
-            const auto r = static_cast<std::size_t>(rows[i]);
-            if ((r + 1) * cols > v->size())
-              throw Error(ExitCode::internal, std::string("checkpoint: field '") + f.name + "' has no row " +
-                                                  std::to_string(r));
-            std::copy_n(v->begin() + static_cast<std::ptrdiff_t>(r * cols), cols,
-                        out.begin() + static_cast<std::ptrdiff_t>(i * cols));
-          }
-        },
-        f.ref(whole));
-  }
+  // This rank's rows of them.
+  for_each_field_pair(table, whole, local, [&](const Field<S>& f, std::size_t cols, const auto& v, auto& out) {
+    out.clear();
+    if (v.empty()) return;
+    out.resize(rows.size() * cols);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const auto r = static_cast<std::size_t>(rows[i]);
+      if ((r + 1) * cols > v.size())
+        throw Error(ExitCode::internal, std::string("checkpoint: field '") + f.name + "' has no row " +
+                                            std::to_string(r));
+      std::copy_n(v.begin() + static_cast<std::ptrdiff_t>(r * cols), cols,
+                  out.begin() + static_cast<std::ptrdiff_t>(i * cols));
+    }
+  });
 }
 
 #define FRAG_FIELD_SCATTER(S)                                                                     \

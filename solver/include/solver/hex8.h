@@ -148,6 +148,17 @@ FRAG_LANES_INLINE T min_corner_jacobian(const T* x, const T* y, const T* z) {
   return m;
 }
 
+// A corner's product of its three squared edge lengths, and its scaled
+// Jacobian from it: det / sqrt(product), -1 for a collapsed corner.
+inline double corner_edge_product(const CornerEdges<double>& e) {
+  auto n2 = [](const double* v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; };
+  return n2(e.a) * n2(e.b) * n2(e.c);
+}
+inline double corner_scaled_jacobian(const CornerEdges<double>& e, double product) {
+  const double l = std::sqrt(product);
+  return l > 0 ? e.det / l : -1.0;
+}
+
 // Smallest scaled corner Jacobian (the corner's triple product over the
 // product of its three edge lengths): 1 for a right-angled corner, 0 for a
 // flat one, negative for an inverted one [-].
@@ -155,9 +166,7 @@ inline double min_scaled_jacobian(const double* x, const double* y, const double
   double m = INFINITY;
   for (int k = 0; k < 8; ++k) {
     const CornerEdges<double> e = corner_edges(x, y, z, k);
-    auto n2 = [](const double* v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; };
-    const double l = std::sqrt(n2(e.a) * n2(e.b) * n2(e.c));
-    const double j = l > 0 ? e.det / l : -1.0;
+    const double j = corner_scaled_jacobian(e, corner_edge_product(e));
     m = j < m ? j : m;
   }
   return m;
@@ -174,12 +183,9 @@ inline bool min_scaled_jacobian_at_least(const double* x, const double* y, const
   const double thr2 = thr * thr * (1.0 + 1e-12);
   for (int k = 0; k < 8; ++k) {
     const CornerEdges<double> e = corner_edges(x, y, z, k);
-    auto n2 = [](const double* v) { return v[0] * v[0] + v[1] * v[1] + v[2] * v[2]; };
-    const double p = n2(e.a) * n2(e.b) * n2(e.c);
+    const double p = corner_edge_product(e);
     if (e.det > 0 && p > 0 && e.det * e.det >= thr2 * p) continue;
-    const double l = std::sqrt(p);
-    const double j = l > 0 ? e.det / l : -1.0;
-    if (j < thr) return false;
+    if (corner_scaled_jacobian(e, p) < thr) return false;
   }
   return true;
 }

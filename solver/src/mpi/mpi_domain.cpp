@@ -35,6 +35,34 @@ bool launched_by_mpirun() {
 
 static_assert(std::is_trivially_copyable_v<frag::ExactSum>, "accumulators travel as bytes");
 
+// `bytes` bytes from every rank, concatenated in rank order at rank 0 (empty
+// elsewhere); counts, if given, gets each rank's byte count at rank 0.
+std::vector<unsigned char> gather_bytes(const void* local, std::size_t bytes, std::vector<int>* counts = nullptr) {
+  int rank = 0, ranks = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+  if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    throw Error(ExitCode::internal, "MPI gather: more than 2 GB from one rank");
+  const int mine = static_cast<int>(bytes);
+  std::vector<int> n(rank == 0 ? static_cast<std::size_t>(ranks) : 0), displs(n.size());
+  check(MPI_Gather(&mine, 1, MPI_INT, n.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
+  std::vector<unsigned char> all;
+  if (rank == 0) {
+    std::size_t off = 0;
+    for (std::size_t r = 0; r < n.size(); ++r) {
+      displs[r] = static_cast<int>(off);
+      off += static_cast<std::size_t>(n[r]);
+      if (off > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+        throw Error(ExitCode::internal, "MPI gather: more than 2 GB at rank 0");
+    }
+    all.resize(off);
+  }
+  check(MPI_Gatherv(local, mine, MPI_BYTE, all.data(), n.data(), displs.data(), MPI_BYTE, 0, MPI_COMM_WORLD),
+        "MPI_Gatherv");
+  if (counts) *counts = std::move(n);
+  return all;
+}
+
 // The reduction of Domain::sum: inout[i] += in[i], exactly.
 void merge_sums(void* in, void* inout, int* len, MPI_Datatype*) {
   const auto* a = static_cast<const frag::ExactSum*>(in);
@@ -152,25 +180,7 @@ class MpiDomain final : public Domain {
   }
 
   std::vector<unsigned char> gather_concat(const void* local, std::size_t bytes) const override {
-    if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-      throw Error(ExitCode::internal, "MPI gather: more than 2 GB from one rank");
-    const int mine = static_cast<int>(bytes);
-    std::vector<int> counts(root() ? static_cast<std::size_t>(ranks) : 0), displs(counts.size());
-    check(MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
-    std::vector<unsigned char> all;
-    if (root()) {
-      std::size_t off = 0;
-      for (std::size_t r = 0; r < counts.size(); ++r) {
-        displs[r] = static_cast<int>(off);
-        off += static_cast<std::size_t>(counts[r]);
-        if (off > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-          throw Error(ExitCode::internal, "MPI gather: more than 2 GB at rank 0");
-      }
-      all.resize(off);
-    }
-    check(MPI_Gatherv(local, mine, MPI_BYTE, all.data(), counts.data(), displs.data(), MPI_BYTE, 0, MPI_COMM_WORLD),
-          "MPI_Gatherv");
-    return all;
+    return gather_bytes(local, bytes);
   }
 
  private:
@@ -306,22 +316,12 @@ std::shared_ptr<const Domain> make_domain(const frag::Mesh& mesh) {
     std::vector<std::int64_t> mine;
     for (std::size_t k = 0; k < rows.size(); ++k)
       if (owned[k]) mine.push_back(rows[k]);
-    const int count = static_cast<int>(mine.size());
-    if (d->root()) of.resize(P);
-    check(MPI_Gather(&count, 1, MPI_INT, of.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
-    std::vector<int> displs;
-    if (d->root()) {
-      displs.resize(P);
-      int off = 0;
-      for (std::size_t r = 0; r < P; ++r) {
-        displs[r] = off;
-        off += of[r];
-      }
-      all.resize(static_cast<std::size_t>(off));
-    }
-    check(MPI_Gatherv(mine.data(), count, MPI_INT64_T, all.data(), of.data(), displs.data(), MPI_INT64_T, 0,
-                      MPI_COMM_WORLD),
-          "MPI_Gatherv");
+    std::vector<int> bytes;
+    const std::vector<unsigned char> b = gather_bytes(mine.data(), mine.size() * sizeof(std::int64_t), &bytes);
+    of.clear();
+    for (int c : bytes) of.push_back(c / static_cast<int>(sizeof(std::int64_t)));
+    all.resize(b.size() / sizeof(std::int64_t));
+    if (!b.empty()) std::memcpy(all.data(), b.data(), b.size());
     if (!d->root()) return;
     std::vector<std::uint8_t> seen(n, 0);
     for (auto r : all)
