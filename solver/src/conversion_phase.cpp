@@ -138,7 +138,8 @@ std::vector<std::int32_t> tangled_elements(const Nodes& nodes, const Elements& e
 std::size_t convert_failed_elements(const Params& prm, const std::vector<MaterialModel>& models,
                                     const ConversionList& list, Nodes& nodes, Elements& el, ElementState& st,
                                     ElementState& other, std::span<std::int32_t> active_per_node,
-                                    frag::sph::Particles& particles, double time) {
+                                    frag::sph::Particles& particles, double time,
+                                    std::span<const std::uint8_t> keep) {
   (void)models;
   // Serial, in increasing global element id.
   std::vector<std::size_t> order(list.size());
@@ -174,7 +175,7 @@ std::size_t convert_failed_elements(const Params& prm, const std::vector<Materia
       gather_x(nodes, el, e, x, y, z);
       np.h = prm.fracture.particle_h_factor * std::sqrt(quad4::gradients(x, y, bx, by));
     }
-    frag::sph::append(particles, np);
+    if (keep.empty() || keep[e]) frag::sph::append(particles, np);
     el.status[e] = static_cast<std::uint8_t>(frag::ElementStatus::converted);
     el.criterion[e] = static_cast<std::uint8_t>(list.criterion[k]);
     copy_element(st, other, e);

@@ -1,7 +1,9 @@
 // A distributed run on the driver's side (solver/distributed.h).
 #include "solver/distributed.h"
 
+#include <algorithm>
 #include <cstdio>
+#include <cstring>
 #include <string>
 
 #include "frag/error.h"
@@ -11,32 +13,15 @@ namespace frag::solver {
 
 void check_distributable(const frag::Scene& scene, const frag::Mesh& mesh) {
   const std::string not_yet = " distributed yet (issue #18; solver/README.md, \"Distributed runs (MPI)\")";
-  // Damage and the distortion criteria, as the solver reads them.
   const SolverSetup su = setup_from_scene(scene, mesh);
   const FractureParams& fp = su.params.fracture;
   const frag::Section& f = scene.section("fracture");
-  // Damage itself (Johnson-Cook accumulation, the Weibull factors by global
-  // id) is element-local and distributed; what it leads to is not yet.
+  // Damage, the conversions into particles and the particles themselves
+  // (every rank holds them all) are distributed; cracks along faces are not.
   if (fp.enabled && fp.mode == FractureMode::faces)
     throw input_error(f.where() + ", key mode: cracks along faces are not" + not_yet +
-                      "; use mode = \"conversion\" with convert_on_damage = false (damage accumulated, nothing "
-                      "converted), or enabled = false, under mpirun");
-  if (fp.enabled && fp.convert_on_damage)
-    throw input_error(f.where() + ", key convert_on_damage: the conversion of failed elements into particles is not" +
-                      not_yet + "; set convert_on_damage = false (the damage is accumulated and written, nothing "
-                      "converted) or enabled = false under mpirun");
-  if (fp.enabled && fp.failure_pressure > 0)
-    throw input_error(f.where() + ", key failure_pressure: the conversion of spalled elements into particles is not" +
-                      not_yet + "; set it to 0 under mpirun");
-  if ((fp.convert_distorted || fp.convert_products) && fp.distortion_criteria()) {
-    std::string keys;
-    for (const char* k : {"max_volume_ratio", "min_volume_ratio", "max_aspect_ratio", "min_scaled_jacobian",
-                          "min_time_step"})
-      if (f.number(k) > 0) keys += (keys.empty() ? "" : ", ") + std::string(k);
-    throw input_error(f.where() + ", key " + keys + ": the conversion of distorted elements into particles is not" +
-                      not_yet + "; set " + (keys.find(',') == std::string::npos ? "it" : "them") +
-                      " to 0, or convert_distorted = false and convert_products = false, under mpirun");
-  }
+                      "; use mode = \"conversion\" (the paper's method: failed elements become particles) under "
+                      "mpirun, or run without mpirun");
 }
 
 frag::Mesh local_mesh(const frag::Mesh& m, const Domain& d) {
@@ -92,12 +77,26 @@ frag::Mesh local_mesh(const frag::Mesh& m, const Domain& d) {
 }
 
 frag::Snapshot gather_snapshot(const frag::Snapshot& s, const Domain& d) {
-  if (!s.node_id.empty() || !s.conn.empty() || !s.crack_face.empty() || s.particles.size() > 0)
-    throw Error(ExitCode::internal, "gather_snapshot: split nodes, cracks or particles are not distributed");
+  if (!s.node_id.empty() || !s.conn.empty() || !s.crack_face.empty())
+    throw Error(ExitCode::internal, "gather_snapshot: split nodes or cracks are not distributed");
   frag::Snapshot g;
   g.time = s.time;
   g.cycle = s.cycle;
   g.has_particles = s.has_particles;
+  // Every rank holds every particle; the row of each one's element is known
+  // where that element is held (-1 elsewhere): the largest over the ranks.
+  const auto& src = s.particles.source_element;
+  const std::vector<unsigned char> rows = d.gather_concat(src.data(), src.size() * sizeof(std::int64_t));
+  if (d.root()) {
+    g.particles = s.particles;
+    const std::size_t n = src.size();
+    for (std::size_t k = 0; n > 0 && k < rows.size() / (n * sizeof(std::int64_t)); ++k)
+      for (std::size_t i = 0; i < n; ++i) {
+        std::int64_t r;
+        std::memcpy(&r, rows.data() + (k * n + i) * sizeof r, sizeof r);
+        g.particles.source_element[i] = std::max(g.particles.source_element[i], r);
+      }
+  }
   g.x = d.gather_rows(s.x, 3, true);
   g.v = d.gather_rows(s.v, 3, true);
   // Every element field, each where some rank has it (all ranks write the same list).

@@ -47,8 +47,9 @@ void advance_cycle(Simulation& sim, double t_stop) {
     if (fi.reason == Failure::jacobian) {
       // Tangled elements that the geometric criteria catch become particles
       // at the start-of-cycle state (found at the try's x^(n+1)).
+      // (distributed: each rank its own; every rank converts when some rank has one)
       const std::vector<std::int32_t> tangled = sim.tangled_to_convert(dt);
-      if (!tangled.empty()) {
+      if (sim.on_any_rank(!tangled.empty())) {
         sim.reject_cycle();
         sim.convert_tangled(tangled);
         continue;
@@ -357,9 +358,13 @@ frag::Snapshot make_snapshot(const Simulation& sim, const std::vector<std::strin
   }
   // Particles: the converted elements (positions and velocities at t^(n+1)).
   const frag::sph::Particles& pp = sim.particles();
-  std::unordered_map<std::int64_t, std::int64_t> row;  // global element id -> row of /mesh/elements
+  // global element id -> row of /mesh/elements (distributed: of this rank's
+  // elements; gather_snapshot takes each particle's row from the rank that has it)
+  std::unordered_map<std::int64_t, std::int64_t> row;
+  const Domain* dom = sim.domain();
   if (pp.n > 0)
-    for (std::size_t e = 0; e < ne; ++e) row.emplace(sim.elements().id[e], static_cast<std::int64_t>(e));
+    for (std::size_t e = 0; e < ne; ++e)
+      row.emplace(sim.elements().id[e], dom ? dom->element_row[e] : static_cast<std::int64_t>(e));
   frag::Particles& P = s.particles;
   P.resize(pp.n);
   for (std::size_t i = 0; i < pp.n; ++i) {

@@ -427,6 +427,71 @@ void read_fields_rows(const h5::Group& g, std::span<const Field<S>> table, S& lo
   });
 }
 
+// The fields that migrate (kMigrates), each fn(f, cols, vector).
+template <class S, class Fn>
+void for_each_migrating(std::span<const Field<S>> table, S& s, Fn fn) {
+  for (const auto& f : table) {
+    if (!(f.flags & kMigrates)) continue;
+    const std::size_t cols = columns(f, s);
+    std::visit([&](auto* v) { fn(f, cols, *v); }, f.ref(s));
+  }
+}
+
+template <class S>
+std::size_t migrating_row_bytes(std::span<const Field<S>> table) {
+  S s;
+  std::size_t b = 0;
+  for_each_migrating(table, s, [&](const Field<S>&, std::size_t cols, auto& v) {
+    b += cols * sizeof(typename std::remove_cvref_t<decltype(v)>::value_type);
+  });
+  return b;
+}
+
+template <class S>
+std::vector<unsigned char> pack_migrating_rows(std::span<const Field<S>> table, const S& s, std::size_t first,
+                                               std::size_t last) {
+  const std::size_t rb = migrating_row_bytes(table);
+  std::vector<unsigned char> out(rb * (last - first));
+  std::size_t off = 0;  // each field's place in a row
+  for_each_migrating(table, const_cast<S&>(s), [&](const Field<S>& f, std::size_t cols, auto& v) {
+    using T = typename std::remove_cvref_t<decltype(v)>::value_type;
+    if (v.size() < last * cols)
+      throw Error(ExitCode::internal, std::string("migrating rows: field '") + f.name + "' has too few rows");
+    for (std::size_t i = first; i < last; ++i)
+      std::memcpy(out.data() + (i - first) * rb + off, v.data() + i * cols, cols * sizeof(T));
+    off += cols * sizeof(T);
+  });
+  return out;
+}
+
+template <class S>
+void append_migrating_rows(std::span<const Field<S>> table, S& s, const unsigned char* rows, std::size_t count) {
+  const std::size_t rb = migrating_row_bytes(table);
+  std::size_t off = 0;
+  for_each_migrating(table, s, [&](const Field<S>&, std::size_t cols, auto& v) {
+    using T = typename std::remove_cvref_t<decltype(v)>::value_type;
+    const std::size_t at = v.size();
+    v.resize(at + count * cols);
+    for (std::size_t i = 0; i < count; ++i) std::memcpy(v.data() + at + i * cols, rows + i * rb + off, cols * sizeof(T));
+    off += cols * sizeof(T);
+  });
+}
+
+template <class S>
+void truncate_migrating_rows(std::span<const Field<S>> table, S& s, std::size_t rows) {
+  for_each_migrating(table, s, [&](const Field<S>&, std::size_t cols, auto& v) {
+    if (v.size() > rows * cols) v.resize(rows * cols);
+  });
+}
+
+template std::size_t migrating_row_bytes<frag::sph::Particles>(std::span<const Field<frag::sph::Particles>>);
+template std::vector<unsigned char> pack_migrating_rows<frag::sph::Particles>(
+    std::span<const Field<frag::sph::Particles>>, const frag::sph::Particles&, std::size_t, std::size_t);
+template void append_migrating_rows<frag::sph::Particles>(std::span<const Field<frag::sph::Particles>>,
+                                                          frag::sph::Particles&, const unsigned char*, std::size_t);
+template void truncate_migrating_rows<frag::sph::Particles>(std::span<const Field<frag::sph::Particles>>,
+                                                            frag::sph::Particles&, std::size_t);
+
 #define FRAG_FIELD_SCATTER(S)                                                                     \
   template S gather_fields<S>(std::span<const Field<S>>, const S&, const Domain&, bool);         \
   template void read_fields_rows<S>(const h5::Group&, std::span<const Field<S>>, S&, std::size_t,                 \

@@ -77,8 +77,10 @@ void build_particle_contact(const Elements& el, std::size_t num_nodes,
   c.dirty = true;
 }
 
-void update_contact_faces(const Elements& el, ParticleContact& c) {
+void update_contact_faces(const Elements& el, ParticleContact& c, const Domain* dom) {
   c.face_nodes.clear();  // capacity kept: every face of every element reserved
+  c.face_key.clear();
+  c.face_searched.clear();
   const std::size_t ne = el.size();
   const std::size_t fpe = static_cast<std::size_t>(c.faces_per_element);
   for (std::size_t e = 0; e < ne; ++e) {
@@ -87,13 +89,20 @@ void update_contact_faces(const Elements& el, ParticleContact& c) {
       const std::int32_t a = c.across[fpe * e + f];
       if (a == -2 || (a >= 0 && !el.status[static_cast<std::size_t>(a)])) continue;
       for (int k = 0; k < c.nodes_per_face; ++k) c.face_nodes.push_back(face_node(el, e, static_cast<int>(f), k));
+      if (dom) {
+        // A ghost's face with no element across may have its neighbour on no
+        // rank's list here (beyond the ghost layer): not searched, only
+        // found by key, which a true boundary face alone can be.
+        c.face_key.push_back(dom->element_row[e] * static_cast<std::int64_t>(fpe) + static_cast<std::int64_t>(f));
+        c.face_searched.push_back(dom->element_owned[e]);
+      }
     }
   }
   c.dirty = false;
 }
 
 std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, const Nodes& nodes, double dt,
-                             double motion_dt, ParticleContact& c) {
+                             double motion_dt, ParticleContact& c, const Domain* dom) {
   const std::size_t n = p.n;
   ContactSprings& sp = c.springs;
   sp.radius.resize(n);
@@ -103,7 +112,14 @@ std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, con
 #pragma omp parallel for schedule(static)
     for (std::int64_t k = 0; k < m; ++k) c.node_force[static_cast<std::size_t>(k)] = 0.0;
   }
-  if (n == 0 || c.face_nodes.empty()) {
+  // Distributed: no face on any rank is one process's empty list; a rank
+  // with no face of its own while others have some takes part in the merge.
+  bool no_faces = c.face_nodes.empty();
+  if (dom && n > 0) {
+    const bool mine = std::find(c.face_searched.begin(), c.face_searched.end(), 1) != c.face_searched.end();
+    no_faces = dom->max(mine ? 1 : 0) == 0;
+  }
+  if (n == 0 || no_faces) {
     c.state.energy = 0;
     return c.state.contacts = 0;
   }
@@ -126,6 +142,13 @@ std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, con
   cf.changed = c.changed;
   cf.motion_dt = motion_dt;
   cf.nodes_per_face = c.nodes_per_face;
+  if (dom) {
+    cf.face_key = c.face_key;
+    cf.searched = c.face_searched;
+    cf.merge = [dom](std::span<frag::sph::ContactHit> hits) {
+      dom->min_records(hits.data(), hits.size(), sizeof(frag::sph::ContactHit));
+    };
+  }
   c.changed = false;
   frag::sph::particle_face_contact(c.prm, cp, cf, dt, c.state, c.particle_force, c.node_force);
   if (!nodes.amass.empty() && c.state.contacts > 0) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <numeric>
 #include <limits>
 #include <map>
 #include <unordered_map>
@@ -285,20 +286,21 @@ void Simulation::build(frag::Mesh& mesh) {
   // walls that reflect only (particle_phase.h), the axis always.
   const bool axi = el_.kind == ElementKind::quad_axisymmetric;
   {
-    double cen[3] = {0, 0, 0};
-    for (std::size_t i = 0; i < nn; ++i)
-      for (int c = 0; c < 3; ++c) cen[c] += nodes_.x[3 * i + c] / static_cast<double>(nn);
-    for (const auto& b : setup_.boundaries) {
-      if (b.kind == BcKind::velocity || b.nodes.empty()) continue;
+    // A plane's point is the first node of its set in the whole mesh and its
+    // side that of the body's centre (above), so that every rank of a
+    // distributed run, which holds every particle, has the same planes.
+    for (std::size_t k = 0; k < setup_.boundaries.size(); ++k) {
+      const BoundaryCondition& b = setup_.boundaries[k];
+      if (b.kind == BcKind::velocity || (anchors.empty() ? b.nodes.empty() : !anchors[k].any)) continue;
       frag::sph::SymmetryPlane pl;
-      const double* x0 = &nodes_.x[3 * static_cast<std::size_t>(b.nodes.front())];
+      const double* x0 = anchors.empty() ? &nodes_.x[3 * static_cast<std::size_t>(b.nodes.front())] : anchors[k].first.data();
       double len = 0, side = 0;
       for (int c = 0; c < 3; ++c) len += b.normal[c] * b.normal[c];
       len = std::sqrt(len);
       for (int c = 0; c < 3; ++c) {
         pl.point[static_cast<std::size_t>(c)] = x0[c];
         pl.normal[static_cast<std::size_t>(c)] = b.normal[c] / len;
-        side += (cen[c] - x0[c]) * pl.normal[static_cast<std::size_t>(c)];
+        side += (centre[c] - x0[c]) * pl.normal[static_cast<std::size_t>(c)];
       }
       if (side < 0)
         for (auto& c : pl.normal) c = -c;
@@ -600,9 +602,7 @@ void Simulation::convert_tangled(const std::vector<std::int32_t>& tangled) {
   cl.element = tangled;
   cl.criterion.assign(tangled.size(), prm.fracture.min_scaled_jacobian > 0 ? frag::Criterion::skew
                                                                          : frag::Criterion::volume_ratio);
-  const std::size_t first = particles_.n;
-  convert_failed_elements(prm, setup_.models, cl, nodes_, el_, cur_, next_, active_per_node_, particles_, t_);
-  new_particles_limit(first);
+  convert_list(cl, cur_, next_, t_);
   contact_.dirty = contact_.changed = true;
   forces_current_ = false;
   gradients_stale_ = true;
@@ -627,12 +627,7 @@ void Simulation::finish_cycle(double t_stop, double dt, double dt_planned, const
   lap(times_.cracks);
   if (prm.fracture.converts()) {
     const ConversionList cl = find_failed_elements(prm, setup_.models, nodes_, el_, next_);
-    if (cl.size() > 0) {
-      const std::size_t first = particles_.n;
-      convert_failed_elements(prm, setup_.models, cl, nodes_, el_, next_, cur_, active_per_node_, particles_, t_ + dt);
-      new_particles_limit(first);
-      contact_.dirty = contact_.changed = true;
-    }
+    if (cl.size() > 0 || dom_) convert_list(cl, next_, cur_, t_ + dt);  // distributed: a collective
   }
   lap(times_.conversion);
 
@@ -679,8 +674,8 @@ void Simulation::step(double t_stop) { advance_cycle(*this, t_stop); }
 
 void Simulation::contact_forces(double dt) {
   if (contact_.across.empty() || particles_.n == 0) return;
-  if (contact_.dirty) update_contact_faces(el_, contact_);
-  evaluate_contact(sph_params_.h_factor, particles_, nodes_, dt, dt_prev_, contact_);
+  if (contact_.dirty) update_contact_faces(el_, contact_, dom_);
+  evaluate_contact(sph_params_.h_factor, particles_, nodes_, dt, dt_prev_, contact_, dom_);
   add_contact_reactions(contact_, nodes_);
   // springs released by the contact (sph_contact.h ContactState::heat) heat their particle
   const auto& heat = contact_.state.heat;
@@ -752,19 +747,61 @@ void Simulation::refresh_energy(double dt_avg, const Trial* trial) {
 // New particles take the longitudinal sound speed of their element; with SPH
 // motion every particle gets the accelerations of the present state, and
 // the particles' next step is bounded by its stable step.
-void Simulation::new_particles_limit(std::size_t first) {
-  if (particles_.n == first) return;
-  std::unordered_map<std::int64_t, std::size_t> row;
-  for (std::size_t e = 0; e < el_.size(); ++e)
-    if (el_.status[e]) row.emplace(el_.id[e], e);
-  for (std::size_t i = first; i < particles_.n; ++i) {
-    const auto it = row.find(particles_.source_element[i]);
-    if (it != row.end()) particles_.sound_speed[i] = cur_.c[it->second];
+std::size_t Simulation::new_particles(std::size_t first) {
+  if (particles_.n > first) {
+    std::unordered_map<std::int64_t, std::size_t> row;
+    for (std::size_t e = 0; e < el_.size(); ++e)
+      if (el_.status[e]) row.emplace(el_.id[e], e);
+    for (std::size_t i = first; i < particles_.n; ++i) {
+      const auto it = row.find(particles_.source_element[i]);
+      if (it != row.end()) particles_.sound_speed[i] = cur_.c[it->second];
+    }
   }
+  const std::size_t made = dom_ ? share_new_particles(first) : particles_.n - first;
+  if (made == 0) return 0;
   // The accelerations of the present state, the new particles' pair forces
   // included (sph.h accelerations: else their first kick misses them).
   if (setup_.params.fracture.particle_motion == ParticleMotion::sph)
     sph_dt_ = std::min(sph_dt_, particle_accelerations(el_.kind, sph_params_, particles_, sph_work_));
+  return made;
+}
+
+// Every rank holds every particle (solver/README.md, "Distributed runs
+// (MPI)"): the particles of each rank's owned elements, converted this
+// cycle, go to every rank, and each appends them all in increasing source
+// element id, the order in which one process converts them. Each particle
+// travels as its migrating fields (fields.h kMigrates).
+std::size_t Simulation::share_new_particles(std::size_t first) {
+  const auto table = particle_fields();
+  const std::vector<unsigned char> mine = pack_migrating_rows(table, particles_, first, particles_.n);
+  const std::vector<unsigned char> all = dom_->all_gather_concat(mine.data(), mine.size());
+  const std::size_t rb = migrating_row_bytes(table), count = all.size() / rb;
+  if (count == 0) return 0;
+  frag::sph::Particles made;  // every rank's, to read their source elements
+  append_migrating_rows(table, made, all.data(), count);
+  std::vector<std::size_t> order(count);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return made.source_element[a] < made.source_element[b]; });
+  std::vector<unsigned char> sorted(all.size());
+  for (std::size_t k = 0; k < count; ++k) std::memcpy(sorted.data() + k * rb, all.data() + order[k] * rb, rb);
+  // append() drops the ghosts' entries of the pair fields first: so here
+  particles_.drop_ghosts();
+  truncate_migrating_rows(table, particles_, first);
+  append_migrating_rows(table, particles_, sorted.data(), count);
+  particles_.n = first + count;
+  return count;
+}
+
+std::size_t Simulation::convert_list(const ConversionList& cl, ElementState& st, ElementState& other, double time) {
+  const std::size_t first = particles_.n;
+  const std::span<const std::uint8_t> keep = dom_ ? std::span<const std::uint8_t>(dom_->element_owned)
+                                                  : std::span<const std::uint8_t>();
+  convert_failed_elements(setup_.params, setup_.models, cl, nodes_, el_, st, other, active_per_node_, particles_,
+                          time, keep);
+  const std::size_t made = new_particles(first);
+  if (made > 0) contact_.dirty = contact_.changed = true;
+  return made;
 }
 
 void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Criterion c) {
@@ -775,10 +812,7 @@ void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Cr
     cl.element.push_back(e);
     cl.criterion.push_back(c);
   }
-  const std::size_t first = particles_.n;
-  convert_failed_elements(setup_.params, setup_.models, cl, nodes_, el_, cur_, next_, active_per_node_, particles_,
-                          t_);
-  new_particles_limit(first);
+  convert_list(cl, cur_, next_, t_);
   contact_.dirty = contact_.changed = true;
   dt_next_ = std::min(dt_next_, sph_dt_);
   refresh_energy(0.0, nullptr);
@@ -826,8 +860,9 @@ std::vector<ScalarField> Simulation::scalar_fields() {
 // renumbered to the whole mesh's nodes), the constrained nodes likewise, the
 // boundary node sets as the whole mesh has them (a distributed run changes
 // neither: no cracks, check_distributable), and the element that sets the
-// step as its mesh row. The particle, contact, SPH and crack tables are empty
-// there (nothing converts, nothing cracks) and written as rank 0 has them.
+// step as its mesh row. The particle, contact and SPH tables are written as
+// rank 0 has them: every rank holds every particle, and every rank reads
+// them all back; the crack tables are empty (nothing cracks).
 void Simulation::write_checkpoint(const h5::Group* g) const {
   auto& self = const_cast<Simulation&>(*this);
   const Nodes* nodes = &nodes_;
@@ -840,8 +875,8 @@ void Simulation::write_checkpoint(const h5::Group* g) const {
   ElementState g_st;
   NodeConstraints g_bc;
   if (dom_) {
-    if (particles_.n > 0 || crack_.on || !crack_.pair_face.empty())
-      throw Error(ExitCode::internal, "checkpoint: particles or cracks in a distributed run");
+    if (crack_.on || !crack_.pair_face.empty())
+      throw Error(ExitCode::internal, "checkpoint: cracks in a distributed run");
     g_nodes = gather_fields(node_fields(), nodes_, *dom_, true);
     {
       Elements whole_conn = el_;  // the connectivity in the whole mesh's node rows
@@ -967,10 +1002,6 @@ void Simulation::read_checkpoint(const h5::Group& g) {
   }
   const long long np = g.attr_int("num_particles");
   if (np < 0) throw input_error(g.where("") + ": num_particles is negative");
-  if (dom_ && np > 0)
-    throw input_error(g.where("") + ": the checkpoint has " + std::to_string(np) +
-                      " particles; a distributed run does not hold particles yet (issue #18): resume it without "
-                      "mpirun");
   if (!dom_) {
     read_fields(g.open_group("nodes"), node_fields(), nodes_, nn);
     read_fields(g.open_group("elements"), element_fields(), el_);

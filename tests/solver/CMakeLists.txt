@@ -140,10 +140,12 @@ endif()
 # process bit for bit, every dataset but the provenance (compare_runs.py), and
 # so do its 2D versions (mpi_axisymmetric, mpi_plane_strain) and the Gurney
 # sector between rigid walls (mpi_walls) and damage without conversion
-# (mpi_damage) on 2 and 3 ranks;
-# under mpirun a scene with damage converting into particles, or with cracks along faces, is
-# refused, naming the key. One test per
-# case (a second or less each), the mesh and the one-process run a fixture.
+# (mpi_damage) on 2 and 3 ranks; the default scene (scenes/default.toml: conversion into
+# particles, the particle-mesh contact) to 100 us on 1, 2, 3 and 4 ranks, and the 2D scenes
+# with conversion into SPH particles (mpi_particles_*) on 2 and 3 ranks;
+# under mpirun a scene with cracks along faces is refused, naming the key. One test per
+# case (a second or less each; the default scene's 10-15 s), the mesh and the one-process
+# run a fixture.
 if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
   set(_m ${CMAKE_CURRENT_BINARY_DIR}/mpi_sector)
   set(_ms ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_sector.toml)
@@ -159,13 +161,30 @@ if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
     set_tests_properties(solver.MpiRunEqualsSerialOn${n}Ranks PROPERTIES LABELS "unit" TIMEOUT 60
                          FIXTURES_REQUIRED mpi_sector ENVIRONMENT "${_menv}")
   endforeach()
-  add_test(NAME solver.MpiRefusesDamage COMMAND ${_mc} refuse ${_m} $<TARGET_FILE:solver> ${_ms} ${MPIEXEC_EXECUTABLE})
-  set_tests_properties(solver.MpiRefusesDamage PROPERTIES LABELS "unit" TIMEOUT 60 FIXTURES_REQUIRED mpi_sector
-                       ENVIRONMENT "${_menv}")
+  add_test(NAME solver.MpiRefusesCracksAlongFaces
+           COMMAND ${_mc} refuse ${_m} $<TARGET_FILE:solver> ${_ms} ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(solver.MpiRefusesCracksAlongFaces PROPERTIES LABELS "unit" TIMEOUT 60
+                       FIXTURES_REQUIRED mpi_sector ENVIRONMENT "${_menv}")
+  # The default scene as the README's first command runs it, stopped at 100 us (13,005
+  # hexahedra; by then 4,951 elements have become particles, most of the charge, and the
+  # contact has acted in 1,132 cycles), snapshots at 50 and 100 us.
+  set(_dd ${CMAKE_CURRENT_BINARY_DIR}/mpi_default)
+  add_test(NAME solver.Mpi_default_SerialRun
+           COMMAND ${_mc} setup ${_dd} $<TARGET_FILE:mesher> $<TARGET_FILE:solver> ${CMAKE_SOURCE_DIR}/scenes/default.toml
+                   /usr/bin/python3 ${CMAKE_SOURCE_DIR}/pipelines/scene_with.py "solver.end_time=\"100 us\""
+                   "solver.output_times=[\"50 us\", \"100 us\"]")
+  set_tests_properties(solver.Mpi_default_SerialRun PROPERTIES LABELS "unit" TIMEOUT 120 FIXTURES_SETUP mpi_default)
+  foreach(n 1 2 3 4)
+    add_test(NAME solver.MpiRunEqualsSerial_default_On${n}Ranks
+             COMMAND ${_mc} ranks ${n} ${_dd} $<TARGET_FILE:solver> ${_dd}/scene.toml ${MPIEXEC_EXECUTABLE}
+                     /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py)
+    set_tests_properties(solver.MpiRunEqualsSerial_default_On${n}Ranks PROPERTIES LABELS "unit" TIMEOUT 120
+                         FIXTURES_REQUIRED mpi_default ENVIRONMENT "${_menv}")
+  endforeach()
   # The 2D models: the same scene axisymmetric (270 quads) and in plane strain (48 quads); rigid
   # walls: the Gurney sector to 10 us (816 hexahedra); damage without conversion (the sector lit
   # at the casing, to 24 us: damage above 1, a Weibull factor per element); on 2 and 3 ranks.
-  foreach(model axisymmetric plane_strain walls damage)
+  foreach(model axisymmetric plane_strain walls damage particles_axisymmetric particles_plane_strain)
     set(_d ${CMAKE_CURRENT_BINARY_DIR}/mpi_${model})
     set(_s ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_${model}.toml)
     add_test(NAME solver.Mpi_${model}_SerialRun COMMAND ${_mc} setup ${_d} $<TARGET_FILE:mesher> $<TARGET_FILE:solver> ${_s})
@@ -180,16 +199,23 @@ if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
   endforeach()
   # Checkpoints across rank counts: written on N ranks (stopped with --stop-at; the checkpoint
   # equals one process's), resumed on M, the run file equals the one-process run never stopped.
-  foreach(case "damage;2;3;12 us" "damage;1;2;12 us" "damage;3;1;12 us" "walls;2;3;5 us" "axisymmetric;2;3;5 us")
+  # With particles (the default scene at 60 us: 2,500 particles, their contact springs):
+  # 2 ranks to 3; the 2D SPH particles likewise (axisymmetric at 30 us).
+  foreach(case "damage;2;3;12 us" "damage;1;2;12 us" "damage;3;1;12 us" "walls;2;3;5 us" "axisymmetric;2;3;5 us"
+               "default;2;3;60 us" "particles_axisymmetric;2;3;30 us")
     list(GET case 0 _model)
     list(GET case 1 _n)
     list(GET case 2 _mm)
     list(GET case 3 _stop)
+    set(_sc ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_${_model}.toml)
+    if(_model STREQUAL "default")
+      set(_sc ${_dd}/scene.toml)
+    endif()
     add_test(NAME solver.MpiRestart_${_model}_${_n}RanksTo${_mm}
              COMMAND ${_mc} restart ${_n} ${_mm} ${CMAKE_CURRENT_BINARY_DIR}/mpi_${_model} $<TARGET_FILE:solver>
-                     ${CMAKE_CURRENT_SOURCE_DIR}/data/mpi_${_model}.toml ${MPIEXEC_EXECUTABLE} /usr/bin/python3
-                     ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py "${_stop}")
-    set_tests_properties(solver.MpiRestart_${_model}_${_n}RanksTo${_mm} PROPERTIES LABELS "unit" TIMEOUT 60
+                     ${_sc} ${MPIEXEC_EXECUTABLE} /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.py
+                     "${_stop}")
+    set_tests_properties(solver.MpiRestart_${_model}_${_n}RanksTo${_mm} PROPERTIES LABELS "unit" TIMEOUT 120
                          FIXTURES_REQUIRED mpi_${_model} ENVIRONMENT "${_menv}")
   endforeach()
   add_test(NAME solver.Mpi_damage_SerialRunIsDamaged

@@ -1,13 +1,14 @@
 #!/bin/sh
 # The distributed solver against one process (issue #18), one ctest per case:
-#   check_mpi_run.sh setup   DIR MESHER SOLVER SCENE          mesh and the one-process run (a fixture)
+#   check_mpi_run.sh setup   DIR MESHER SOLVER SCENE [PYTHON SCENE_WITH EDIT...]
+#                                                           mesh and the one-process run (a fixture);
+#                                                           with edits, of DIR/scene.toml, the scene
+#                                                           with them (pipelines/scene_with.py)
 #   check_mpi_run.sh ranks N DIR SOLVER SCENE MPIEXEC PYTHON COMPARE
 #                                                           mpirun -np N: the run file equals the
 #                                                           one-process one, every dataset (compare_runs.py)
-#   check_mpi_run.sh refuse DIR SOLVER SCENE MPIEXEC       a scene with damage on and its conversion
-#                                                           into particles, and one with cracks along
-#                                                           faces, are refused under mpirun, naming
-#                                                           the key (exit code 3)
+#   check_mpi_run.sh refuse DIR SOLVER SCENE MPIEXEC       a scene with cracks along faces is refused
+#                                                           under mpirun, naming the key (exit code 3)
 #   check_mpi_run.sh restart N M DIR SOLVER SCENE MPIEXEC PYTHON COMPARE STOP
 #                                                           a run on N ranks (1: one process) stopped
 #                                                           at STOP (--stop-at) leaves a checkpoint equal
@@ -24,8 +25,14 @@ set -u
 case "$1" in
   setup)
     dir=$2 mesher=$3 solver=$4 scene=$5
-    mkdir -p "$dir" &&
-      "$mesher" "$scene" -o "$dir/mesh.h5" --force --quiet &&
+    mkdir -p "$dir" || exit 1
+    if [ $# -gt 5 ]; then
+      python=$6 scene_with=$7
+      shift 7
+      "$python" "$scene_with" "$scene" "$@" > "$dir/scene.toml" || exit 1
+      scene=$dir/scene.toml
+    fi
+    "$mesher" "$scene" -o "$dir/mesh.h5" --force --quiet &&
       "$solver" "$dir/mesh.h5" --scene "$scene" -o "$dir/serial.h5" --force --quiet --threads 2
     ;;
   ranks)
@@ -35,14 +42,6 @@ case "$1" in
     ;;
   refuse)
     dir=$2 solver=$3 scene=$4 mpiexec=$5
-    sed 's/^enabled = false/enabled = true/' "$scene" > "$dir/damage.toml"
-    "$mpiexec" -n 2 "$solver" "$dir/mesh.h5" --scene "$dir/damage.toml" -o "$dir/refused.h5" --force --quiet \
-      2> "$dir/refused.err"
-    rc=$?
-    cat "$dir/refused.err"
-    test $rc -eq 3 && grep -q '\[fracture\], key convert_on_damage' "$dir/refused.err" && test ! -e "$dir/refused.h5" ||
-      exit 1
-    # the cracks along faces, likewise
     sed 's/^enabled = false/enabled = true\nmode = "faces"/' "$scene" > "$dir/faces.toml"
     "$mpiexec" -n 2 "$solver" "$dir/mesh.h5" --scene "$dir/faces.toml" -o "$dir/refused.h5" --force --quiet \
       2> "$dir/refused.err"

@@ -5,7 +5,9 @@ distributed run against the one-process run of the same mesh and scene).
 Usage: compare_runs.py A.h5 B.h5
 
 Every dataset of either file must be in both, with the same shape, type and
-values (numpy.array_equal; NaN nowhere expected), and every attribute the
+values bit for bit (numeric datasets compared as their bytes, so that NaN,
+which marks the contact springs not in contact, equals NaN, and -0 is not
++0), and every attribute the
 same, except the provenance: the /provenance group (wall times, dates, the
 command line, thread and rank counts) and the root attributes that name
 the run (its command line, time). Exit 0 when equal, 1 with the differences
@@ -30,6 +32,21 @@ def walk(f):
 
     f.visititems(visit)
     return items
+
+
+def bits(v):
+    """Numeric values as unsigned integers of their width (bitwise comparison)."""
+    v = np.asarray(v)
+    if v.dtype.kind in "fciub" and v.dtype.itemsize in (1, 2, 4, 8):
+        return v.view("u%d" % v.dtype.itemsize)
+    return v
+
+
+def same_values(a, b):
+    a, b = np.asarray(a), np.asarray(b)
+    if a.dtype.kind in "fciub":
+        return a.dtype == b.dtype and a.shape == b.shape and a.tobytes() == b.tobytes()
+    return np.array_equal(a, b)
 
 
 def same_attrs(a, b):
@@ -70,8 +87,8 @@ def main():
                     problems.append("%s: shape/type %s %s vs %s %s" % (name, a.shape, a.dtype, b.shape, b.dtype))
                     continue
                 va, vb = a[()], b[()]
-                if not np.array_equal(va, vb):
-                    n = int(np.count_nonzero(va != vb)) if va.shape else 1
+                if not same_values(va, vb):
+                    n = int(np.count_nonzero(bits(va) != bits(vb))) if va.shape else 1
                     problems.append("%s: %d values differ" % (name, n))
         root = [k for k in set(fa.attrs.keys()) | set(fb.attrs.keys())]
         for k in root:

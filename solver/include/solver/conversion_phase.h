@@ -50,9 +50,13 @@ std::vector<std::int32_t> tangled_elements(const Nodes& nodes, const Elements& e
 // element's mass shares (nodes.mass); active_per_node is kept up to date.
 // The element's state in st is copied into `other` (the second time level),
 // so that both hold the state at conversion. Returns the number converted.
+// keep (per element; empty: all): a distributed run converts its ghost
+// elements too, as their owner does, but appends only its owned elements'
+// particles (the driver then shares them, Simulation::new_particles).
 std::size_t convert_failed_elements(const Params& prm, const std::vector<MaterialModel>& models,
                                     const ConversionList& list, Nodes& nodes, Elements& el, ElementState& st,
                                     ElementState& other, std::span<std::int32_t> active_per_node,
-                                    frag::sph::Particles& particles, double time);
+                                    frag::sph::Particles& particles, double time,
+                                    std::span<const std::uint8_t> keep = {});
 
 }  // namespace frag::solver

@@ -174,4 +174,19 @@ template <class S>
 void read_fields_rows(const h5::Group& g, std::span<const Field<S>> table, S& local, std::size_t whole_rows,
                       std::span<const std::int64_t> rows);
 
+// Rows of the fields that migrate (kMigrates) as bytes, row after row, each
+// row its fields in the table's order (a particle as it travels between
+// ranks): the bytes of a row; rows [first, last) of s packed; count packed
+// rows appended to s's vectors; s's vectors cut to `rows` rows. The entity
+// counts (Particles::n) are the caller's.
+template <class S>
+std::size_t migrating_row_bytes(std::span<const Field<S>> table);
+template <class S>
+std::vector<unsigned char> pack_migrating_rows(std::span<const Field<S>> table, const S& s, std::size_t first,
+                                               std::size_t last);
+template <class S>
+void append_migrating_rows(std::span<const Field<S>> table, S& s, const unsigned char* rows, std::size_t count);
+template <class S>
+void truncate_migrating_rows(std::span<const Field<S>> table, S& s, std::size_t rows);
+
 }  // namespace frag::solver

@@ -73,6 +73,7 @@
 #include <span>
 #include <vector>
 
+#include "solver/domain.h"
 #include "solver/sph.h"
 #include "solver/sph_axi.h"
 #include "solver/sph_contact.h"
@@ -108,6 +109,12 @@ struct ParticleContact {
   int faces_per_element = 6;             // 6 (hex8) or 4 (quad4 edges) [-]
   int nodes_per_face = 4;                // 4 (hex8 faces) or 2 (quad4 edges) [-]
   std::vector<std::int64_t> face_nodes;  // nodes_per_face nodes per current boundary face, outward normal [index]
+  // A distributed run (Domain): per boundary face its key, mesh row x
+  // faces_per_element + face (increasing, the order of one process's list),
+  // and whether this rank searches it (a face of an owned element; the
+  // ghosts' faces only take their share of the reactions). Empty otherwise.
+  std::vector<std::int64_t> face_key;
+  std::vector<std::uint8_t> face_searched;
   bool dirty = true;                     // rebuild face_nodes before the next evaluation (checkpointed; a
                                          // restart rebuilds the list anyway: a function of the element status)
   frag::sph::ContactParams prm;
@@ -131,8 +138,9 @@ struct ParticleContact {
 void build_particle_contact(const Elements& el, std::size_t num_nodes,
                             const std::vector<BoundaryCondition>& boundaries, ParticleContact& c);
 
-// The boundary faces of the active elements into c.face_nodes (no allocation).
-void update_contact_faces(const Elements& el, ParticleContact& c);
+// The boundary faces of the active elements into c.face_nodes (no allocation);
+// with a domain, their keys and search flags too (see ParticleContact).
+void update_contact_faces(const Elements& el, ParticleContact& c, const Domain* dom = nullptr);
 
 // Contact forces at the current positions (particles p, nodes) for a step dt:
 // c.particle_force and c.node_force (zeroed first); returns the particles in
@@ -141,8 +149,12 @@ void update_contact_faces(const Elements& el, ParticleContact& c);
 // the last evaluation (positions moved with the velocities nodes.v and p's),
 // which tells the springs whose surface jumped at a conversion from those
 // whose surface only moved (sph_contact.h).
+// Distributed (dom given): every rank holds every particle; each searches
+// the faces of its owned elements and the hits are merged over the ranks
+// (Domain::min_records), so that every rank computes every particle's force
+// as one process does and adds the reactions of the faces it holds.
 std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, const Nodes& nodes, double dt,
-                             double motion_dt, ParticleContact& c);
+                             double motion_dt, ParticleContact& c, const Domain* dom = nullptr);
 
 // nodes.f += c.node_force.
 void add_contact_reactions(const ParticleContact& c, Nodes& nodes);

@@ -17,6 +17,7 @@
 #include "solver/domain.h"
 #include "solver/fields.h"
 #include "solver/crack_phase.h"
+#include "solver/conversion_phase.h"
 #include "solver/particle_phase.h"
 #include "solver/phases.h"
 #include "solver/sph.h"
@@ -121,6 +122,9 @@ class Simulation {
   // After a Jacobian failure, at the try's x^(n+1): the tangled elements that a
   // distortion criterion of their material catches (empty when none or when off).
   std::vector<std::int32_t> tangled_to_convert(double dt) const;
+  // Whether `any` holds on some rank (a collective in a distributed run): the
+  // driver converts tangled elements when some rank has them.
+  bool on_any_rank(bool any) const { return dom_ ? dom_->max(any ? 1 : 0) != 0 : any; }
   // Converts them at the start-of-cycle state (after reject_cycle); the next
   // try recomputes the gradients and forces at x^n.
   void convert_tangled(const std::vector<std::int32_t>& tangled);
@@ -176,7 +180,17 @@ class Simulation {
   // The first failure of a try over all ranks: the lowest phase (kinematics
   // 0, materials 1), then the lowest mesh row, as one process finds it.
   FailureInfo global_failure(const FailureInfo& local, int phase) const;
-  void new_particles_limit(std::size_t first);
+  // After a conversion appended particles from `first` on: their sound
+  // speeds from their elements; distributed, every rank's new particles to
+  // every rank in one process's order (share_new_particles); with SPH the
+  // accelerations of the present state. Returns the new particles of all
+  // ranks (a collective in a distributed run).
+  std::size_t new_particles(std::size_t first);
+  std::size_t share_new_particles(std::size_t first);
+  // convert_failed_elements of a list (this rank's elements) with the
+  // particles kept of owned elements only, then new_particles; the contact's
+  // face list is stale when any rank converted. Returns the particles made.
+  std::size_t convert_list(const ConversionList& cl, ElementState& st, ElementState& other, double time);
   void contact_forces(double dt);  // particle-mesh contact at x^n into nodes_.f and contact_ (particle_phase.h)
   [[noreturn]] void fail_particle(std::int64_t i, double t) const;
   // The scalars carried from one cycle to the next (the checkpoint's attributes):

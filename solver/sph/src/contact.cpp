@@ -163,6 +163,9 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     throw std::invalid_argument("particle_face_contact: nodes_per_face is " + std::to_string(npf) + ", expected 2 or 4");
   const std::int64_t nf = static_cast<std::int64_t>(f.face_nodes.size()) / npf;
   st.face.resize(np);
+  st.dist2.resize(static_cast<std::size_t>(np));
+  st.face_mass.resize(static_cast<std::size_t>(np));
+  st.face_speed.resize(static_cast<std::size_t>(np));
   st.gap.resize(np);
   st.weights.resize(4 * np);
   st.normal.resize(3 * np);
@@ -208,37 +211,44 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       bhi[k] = b[3 + k] + rbin;
     }
   };
-  st.extent.resize(static_cast<std::size_t>(nf));
+  // The faces searched here (ContactFaces::searched: a partition's own; all without).
+  const bool all_searched = f.searched.empty();
+  auto searched = [&](std::int64_t e) { return all_searched || f.searched[static_cast<std::size_t>(e)] != 0; };
+  st.extent.clear();
   for (std::int64_t e = 0; e < nf; ++e) {
+    if (!searched(e)) continue;
     double blo[3], bhi[3];
     face_box(e, blo, bhi);
     double ext = 0;
+    const bool first = st.extent.empty();
     for (int k = 0; k < 3; ++k) {
-      lo[k] = e == 0 ? blo[k] : std::min(lo[k], blo[k]);
-      hi[k] = e == 0 ? bhi[k] : std::max(hi[k], bhi[k]);
+      lo[k] = first ? blo[k] : std::min(lo[k], blo[k]);
+      hi[k] = first ? bhi[k] : std::max(hi[k], bhi[k]);
       ext = std::max(ext, bhi[k] - blo[k]);
     }
-    st.extent[static_cast<std::size_t>(e)] = ext;
+    st.extent.push_back(ext);
   }
+  const auto ns = static_cast<std::int64_t>(st.extent.size());  // faces searched
   // Cells of the median grown face box: a face larger than that is binned in
   // every cell its box overlaps, so each particle still finds every face
   // within reach in its own cell. (Cells of the largest face, as before, put
   // hundreds of faces in a cell once a few charge elements had stretched
   // across the products: Test 2 in a sector spent 0.7 s a cycle here.)
-  if (nf > 0) {
-    const auto mid = st.extent.begin() + nf / 2;
+  if (ns > 0) {
+    const auto mid = st.extent.begin() + ns / 2;
     std::nth_element(st.extent.begin(), mid, st.extent.end());
     edge = *mid;
   }
   const double cell = edge > 0 ? edge : 1.0;
   std::int64_t nc[3];
-  for (int k = 0; k < 3; ++k) nc[k] = nf > 0 ? static_cast<std::int64_t>(std::floor((hi[k] - lo[k]) / cell)) + 1 : 1;
+  for (int k = 0; k < 3; ++k) nc[k] = ns > 0 ? static_cast<std::int64_t>(std::floor((hi[k] - lo[k]) / cell)) + 1 : 1;
   auto cell_index = [&](double x, int k) {
     return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x - lo[k]) / cell)), 0, nc[k] - 1);
   };
   auto key = [&](std::int64_t a, std::int64_t b, std::int64_t c) { return a + nc[0] * (b + nc[1] * c); };
   st.bins.clear();
   for (std::int64_t e = 0; e < nf; ++e) {
+    if (!searched(e)) continue;
     double blo[3], bhi[3];
     face_box(e, blo, bhi);
     std::int64_t c0[3], c1[3];
@@ -270,7 +280,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
   for (std::int64_t i = 0; i < np; ++i) {
     const double* x = &p.position[3 * i];
     st.order[static_cast<std::size_t>(i)] = {
-        nf > 0 ? key(cell_index(x[0], 0), cell_index(x[1], 1), cell_index(x[2], 2)) : 0, i};
+        ns > 0 ? key(cell_index(x[0], 0), cell_index(x[1], 1), cell_index(x[2], 2)) : 0, i};
   }
   sort_cell_face_pairs(st.order, st.bins_scratch, nc[0] * nc[1] * nc[2] - 1);
   // Dynamic chunks: in cell order the work per particle varies along the
@@ -284,7 +294,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     FaceHit hb;
     // the cells within reach: its own (r <= rbin), else those within r - rbin
     const double reach = r > rbin ? r - rbin : 0.0;
-    bool inside = nf > 0;
+    bool inside = ns > 0;
     for (int k = 0; k < 3; ++k) inside = inside && x[k] + reach >= lo[k] && x[k] - reach <= hi[k];
     std::int64_t q0[3] = {0, 0, 0}, q1[3] = {-1, -1, -1};
     if (inside)
@@ -317,11 +327,60 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
           const auto j = static_cast<std::size_t>(ck - st.cell_key.begin());
           for (std::size_t q = st.cell_start[j]; q < st.cell_start[j + 1]; ++q) visit(st.bins[q].second);
         }
-    st.face[i] = best;
+    st.face[i] = best < 0 ? -1 : f.face_key.empty() ? best : f.face_key[static_cast<std::size_t>(best)];
+    st.dist2[static_cast<std::size_t>(i)] = hb.dist2;
     st.gap[i] = best >= 0 ? hb.s - r : 0.0;
     for (int a = 0; a < 4; ++a) st.weights[4 * i + a] = best >= 0 ? hb.w[a] : 0.0;
     for (int k = 0; k < 3; ++k) st.normal[3 * i + k] = hb.n[k];
+    // what the force needs of the face: its nodes' mass (m*) and largest speed (jumped, below)
+    double mf = 0, vmax = 0;
+    bool fixed = false;
+    for (int a = 0; best >= 0 && a < npf; ++a) {
+      const std::int64_t nd = f.face_nodes[npf * best + a];
+      const double m = f.node_mass[nd];
+      fixed = fixed || !(m > 0) || std::isinf(m);
+      mf += m;
+      if (!f.node_velocity.empty()) {
+        const double* u = &f.node_velocity[3 * nd];
+        vmax = std::max(vmax, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
+      }
+    }
+    st.face_mass[static_cast<std::size_t>(i)] = fixed ? std::numeric_limits<double>::infinity() : mf;
+    st.face_speed[static_cast<std::size_t>(i)] = vmax;
   }
+  // A partition: every particle's hit, the lowest over the ranks (ContactFaces::merge).
+  if (f.merge) {
+    st.hits.resize(static_cast<std::size_t>(np));
+    for (std::int64_t i = 0; i < np; ++i) {
+      ContactHit& h = st.hits[static_cast<std::size_t>(i)];
+      h = ContactHit{};  // no face: every other member 0, the same on every rank
+      h.dist2 = std::numeric_limits<double>::infinity();
+      if (st.face[i] < 0) continue;
+      h.dist2 = st.dist2[static_cast<std::size_t>(i)];
+      h.key = st.face[i];
+      h.gap = st.gap[i];
+      for (int a = 0; a < 4; ++a) h.w[a] = st.weights[4 * i + a];
+      for (int k = 0; k < 3; ++k) h.n[k] = st.normal[3 * i + k];
+      h.face_mass = st.face_mass[static_cast<std::size_t>(i)];
+      h.face_speed = st.face_speed[static_cast<std::size_t>(i)];
+    }
+    f.merge(st.hits);
+    for (std::int64_t i = 0; i < np; ++i) {
+      const ContactHit& h = st.hits[static_cast<std::size_t>(i)];
+      st.face[i] = h.key;
+      st.gap[i] = h.gap;
+      for (int a = 0; a < 4; ++a) st.weights[4 * i + a] = h.w[a];
+      for (int k = 0; k < 3; ++k) st.normal[3 * i + k] = h.n[k];
+      st.face_mass[static_cast<std::size_t>(i)] = h.face_mass;
+      st.face_speed[static_cast<std::size_t>(i)] = h.face_speed;
+    }
+  }
+  // The face of this list with key k (the reactions' nodes), -1 when it is another rank's.
+  auto local_face = [&](std::int64_t k) -> std::int64_t {
+    if (f.face_key.empty()) return k;
+    const auto it = std::lower_bound(f.face_key.begin(), f.face_key.end(), k);
+    return it != f.face_key.end() && *it == k ? it - f.face_key.begin() : -1;
+  };
   // 2. forces, reactions added in particle order (thread-count independent)
   st.contacts = 0;
   frag::ExactSum energy;  // the springs' energy, the same in any particle order (frag/exact_sum.h)
@@ -330,14 +389,10 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
   const bool springs = forgive && !p.stiffness.empty() && !p.side.empty();
   // Did the surface under particle i jump since the last evaluation (its gap
   // changed by more than the motion of the particle and of face e's nodes allows)?
-  auto jumped = [&](std::int64_t i, std::int64_t e, double gap) {
+  auto jumped = [&](std::int64_t i, double gap) {
     if (!(f.motion_dt > 0) || p.velocity.empty()) return true;
     const double* v = &p.velocity[3 * i];
-    double vmax = 0;
-    for (int a = 0; a < npf; ++a) {
-      const double* u = &f.node_velocity[3 * f.face_nodes[npf * e + a]];
-      vmax = std::max(vmax, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
-    }
+    const double vmax = st.face_speed[static_cast<std::size_t>(i)];
     const double reach = 1.5 * (std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + vmax) * f.motion_dt;
     return std::abs(gap - p.last_gap[i]) > reach + 1e-9 * p.radius[i];
   };
@@ -387,7 +442,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       } else {
         if (std::isnan(g0)) {
           g0 = std::min(0.0, gap);  // entering: the penetration it comes with is forgiven
-        } else if (f.changed && !p.last_gap.empty() && jumped(i, e, gap)) {
+        } else if (f.changed && !p.last_gap.empty() && jumped(i, gap)) {
           g0 = std::min(0.0, gap - std::min(0.0, p.last_gap[i] - g0));  // new surface: the spring kept
         }
         g0 = std::min(0.0, std::max(g0, gap));
@@ -414,15 +469,9 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     }
     if (e < 0) continue;
     ++st.contacts;
-    double mf = 0;
-    bool fixed = false;
-    for (int a = 0; a < npf; ++a) {
-      const double m = f.node_mass[f.face_nodes[npf * e + a]];
-      fixed = fixed || !(m > 0) || std::isinf(m);
-      mf += m;
-    }
+    const double mf = st.face_mass[static_cast<std::size_t>(i)];
     const double mi = p.mass[i];
-    const double mstar = fixed ? mi : mi * mf / (mi + mf);
+    const double mstar = std::isinf(mf) ? mi : mi * mf / (mi + mf);
     const double tau = p.time_scale.empty() ? dt : p.time_scale[i];
     double k = prm.penalty_scale * mstar / (tau * tau);
     if (!p.stiffness.empty()) {  // the spring of a contact keeps its stiffness
@@ -431,10 +480,11 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     }
     const double fmag = -k * gap;
     energy.add(0.5 * k * gap * gap);
+    const std::int64_t le = local_face(e);  // -1: the face and its nodes are another rank's
     for (int c = 0; c < 3; ++c) {
       const double F = fmag * st.normal[3 * i + c];
       particle_force[3 * i + c] += F;
-      for (int a = 0; a < npf; ++a) node_force[3 * f.face_nodes[npf * e + a] + c] -= F * st.weights[4 * i + a];
+      for (int a = 0; le >= 0 && a < npf; ++a) node_force[3 * f.face_nodes[npf * le + a] + c] -= F * st.weights[4 * i + a];
     }
   }
   st.energy = energy.value();

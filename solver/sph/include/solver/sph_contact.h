@@ -67,11 +67,26 @@
 // the same positions, call particle_face_contact; add particle_force / m to
 // Work::accel and node_force to the nodal forces, before the next kick.
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <utility>
 #include <vector>
 
 namespace frag::sph {
+
+// One particle's closest face as the search found it: what the force and the
+// reactions need of it, so that in a distributed run (the solver's MPI
+// domain) the faces searched on one rank can act on a particle that every
+// rank holds (ContactFaces::merge). Plain data, trivially copyable.
+struct ContactHit {
+  double dist2 = 0;            // squared distance of the centre to the closest point; +inf none [m^2]
+  std::int64_t key = -1;       // the face's key (ContactFaces::face_key), -1 none [-]
+  double gap = 0;              // signed distance minus the radius, s - r [m]
+  double w[4] = {0, 0, 0, 0};  // weights of the closest point on the face's nodes [-]
+  double n[3] = {0, 0, 0};     // unit vector from the closest point to the centre [-]
+  double face_mass = 0;        // sum of the face's nodal masses; +inf when a node is fixed (mass 0 or +inf) [kg]
+  double face_speed = 0;       // largest speed of the face's nodes [m/s]
+};
 
 struct ContactParams {
   double penalty_scale = 0.1;  // k = scale m* / dt^2 [-]
@@ -88,6 +103,17 @@ struct ContactFaces {
   double motion_dt = 0;  // time since the last evaluation, over which positions moved with the velocities
                          // given [s]; 0: every loaded spring is re-based when the faces changed
   int nodes_per_face = 4;  // 4: quadrilaterals (3D), 2: segments of the (x, y) plane (2D) [-]
+  // A partition of the faces (a distributed run; all three empty: none). The
+  // search visits the faces with `searched` 1 only; each particle's hit
+  // (the lowest (dist2, key) of them, ties at equal distance to the lower
+  // key) goes through `merge`, which makes it the lowest over every rank's
+  // hits; the reactions then go to the faces of this list with the merged
+  // key (found by face_key, increasing), the others' nodes being another
+  // rank's. With one list of all faces and key = index this is the search
+  // without a partition, bit for bit.
+  std::span<const std::int64_t> face_key = {};   // per face, increasing: its key across the partition [-]
+  std::span<const std::uint8_t> searched = {};   // per face: 1 searched here, 0 reactions only [flag]
+  std::function<void(std::span<ContactHit>)> merge;  // the hits of every particle, merged in place
 };
 
 // The particles, as the contact sees them.
@@ -107,7 +133,7 @@ struct ContactParticles {
 
 // Scratch and result of one evaluation (one entry per particle; only grows).
 struct ContactState {
-  std::vector<std::int64_t> face;    // face of the closest point, -1 none within reach [-]
+  std::vector<std::int64_t> face;    // key of the face of the closest point (ContactFaces::face_key; its index without), -1 none within reach [-]
   std::vector<double> gap;           // the gap g = s - r (< 0 in contact) [m]
   std::vector<double> weights;       // weights of the closest point on the face's nodes, 4 per particle
                                      // (a segment's in the first 2) [-]
@@ -124,6 +150,10 @@ struct ContactState {
   std::vector<std::int64_t> cell_key;    // scratch: the occupied cells of bins, increasing [-]
   std::vector<std::size_t> cell_start;   // scratch: per occupied cell its first entry in bins, one more at the end [-]
   std::vector<std::pair<std::int64_t, std::int64_t>> order;  // scratch: (grid cell, particle), sorted: the search's visiting order [-]
+  std::vector<double> dist2;         // scratch: per particle the squared distance of the hit [m^2]
+  std::vector<double> face_mass;     // scratch: per particle ContactHit::face_mass of its face [kg]
+  std::vector<double> face_speed;    // scratch: per particle ContactHit::face_speed of its face [m/s]
+  std::vector<ContactHit> hits;      // scratch: the hits as they travel to ContactFaces::merge [-]
 };
 
 // Initial penetration (gap_offset given): a particle that enters the reach of
