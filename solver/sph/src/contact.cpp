@@ -21,7 +21,9 @@ void sort_cell_face_pairs(std::vector<std::pair<std::int64_t, std::int64_t>>& v,
   }
   constexpr int kBits = 16;
   constexpr std::size_t kBuckets = std::size_t{1} << kBits;
-  std::vector<std::size_t> count(kBuckets);
+  // kept from call to call (512 kB: allocated and freed each time, it was
+  // mapped and unmapped by malloc, page faults every cycle)
+  static thread_local std::vector<std::size_t> count(kBuckets);
   tmp.resize(v.size());
   for (int shift = 0; shift < 64 && (max_key >> shift) > 0; shift += kBits) {
     std::fill(count.begin(), count.end(), 0);
@@ -229,38 +231,69 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     st.extent.push_back(ext);
   }
   const auto ns = static_cast<std::int64_t>(st.extent.size());  // faces searched
-  // Cells of the median grown face box: a face larger than that is binned in
-  // every cell its box overlaps, so each particle still finds every face
-  // within reach in its own cell. (Cells of the largest face, as before, put
-  // hundreds of faces in a cell once a few charge elements had stretched
-  // across the products: Test 2 in a sector spent 0.7 s a cycle here.)
+  // A hierarchical grid: level l has cubic cells of edge cell 4^l, cell the
+  // median grown face box's largest side. A face goes to the lowest level
+  // whose edge is at least half its grown box's largest side, and into every
+  // cell of that level its grown box overlaps (at most 4 a side), so that
+  // each particle still finds every face within reach in its own cell of
+  // each level. (One level, every face binned in every cell of the median's
+  // size it overlaps: once the charge's products had stretched their
+  // elements to tens of cells, the default scene spent 96% of its cycles in
+  // the contact, most of it binning and sorting (cell, face) pairs; cells of
+  // the largest face, before that, put hundreds of faces in a cell: Test 2 in
+  // a sector spent 0.7 s a cycle here.)
   if (ns > 0) {
     const auto mid = st.extent.begin() + ns / 2;
     std::nth_element(st.extent.begin(), mid, st.extent.end());
     edge = *mid;
   }
   const double cell = edge > 0 ? edge : 1.0;
-  std::int64_t nc[3];
-  for (int k = 0; k < 3; ++k) nc[k] = ns > 0 ? static_cast<std::int64_t>(std::floor((hi[k] - lo[k]) / cell)) + 1 : 1;
-  auto cell_index = [&](double x, int k) {
-    return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x - lo[k]) / cell)), 0, nc[k] - 1);
+  constexpr int kMaxLevels = 16;
+  double ledge[kMaxLevels];  // edge of each level's cells [m]
+  std::int64_t nc[kMaxLevels][3], base[kMaxLevels + 1];
+  int levels = 1;
+  {
+    double emax = 0;
+    for (double x : st.extent) emax = std::max(emax, x);
+    ledge[0] = cell;
+    while (levels < kMaxLevels && emax > 2.0 * ledge[levels - 1]) {
+      ledge[levels] = 4.0 * ledge[levels - 1];
+      ++levels;
+    }
+  }
+  base[0] = 0;
+  for (int l = 0; l < levels; ++l) {
+    for (int k = 0; k < 3; ++k)
+      nc[l][k] = ns > 0 ? static_cast<std::int64_t>(std::floor((hi[k] - lo[k]) / ledge[l])) + 1 : 1;
+    base[l + 1] = base[l] + nc[l][0] * nc[l][1] * nc[l][2];
+  }
+  auto cell_at = [&](double x, int k, int l) {
+    return std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor((x - lo[k]) / ledge[l])), 0, nc[l][k] - 1);
   };
-  auto key = [&](std::int64_t a, std::int64_t b, std::int64_t c) { return a + nc[0] * (b + nc[1] * c); };
+  auto key = [&](int l, std::int64_t a, std::int64_t b, std::int64_t c) {
+    return base[l] + a + nc[l][0] * (b + nc[l][1] * c);
+  };
+  bool used[kMaxLevels] = {};  // levels that hold a face
   st.bins.clear();
   for (std::int64_t e = 0; e < nf; ++e) {
     if (!searched(e)) continue;
     double blo[3], bhi[3];
     face_box(e, blo, bhi);
+    double ext = 0;
+    for (int k = 0; k < 3; ++k) ext = std::max(ext, bhi[k] - blo[k]);
+    int l = 0;
+    while (l + 1 < levels && ext > 2.0 * ledge[l]) ++l;
+    used[l] = true;
     std::int64_t c0[3], c1[3];
     for (int k = 0; k < 3; ++k) {
-      c0[k] = cell_index(blo[k], k);
-      c1[k] = cell_index(bhi[k], k);
+      c0[k] = cell_at(blo[k], k, l);
+      c1[k] = cell_at(bhi[k], k, l);
     }
     for (std::int64_t c = c0[2]; c <= c1[2]; ++c)
       for (std::int64_t b = c0[1]; b <= c1[1]; ++b)
-        for (std::int64_t a = c0[0]; a <= c1[0]; ++a) st.bins.push_back({key(a, b, c), e});
+        for (std::int64_t a = c0[0]; a <= c1[0]; ++a) st.bins.push_back({key(l, a, b, c), e});
   }
-  sort_cell_face_pairs(st.bins, st.bins_scratch, nc[0] * nc[1] * nc[2] - 1);
+  sort_cell_face_pairs(st.bins, st.bins_scratch, base[levels] - 1);
   // The occupied cells, increasing, and where each one's faces start in bins
   // (one search per cell a particle looks at, instead of two over all entries).
   st.cell_key.clear();
@@ -280,9 +313,9 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
   for (std::int64_t i = 0; i < np; ++i) {
     const double* x = &p.position[3 * i];
     st.order[static_cast<std::size_t>(i)] = {
-        ns > 0 ? key(cell_index(x[0], 0), cell_index(x[1], 1), cell_index(x[2], 2)) : 0, i};
+        ns > 0 ? key(0, cell_at(x[0], 0, 0), cell_at(x[1], 1, 0), cell_at(x[2], 2, 0)) : 0, i};
   }
-  sort_cell_face_pairs(st.order, st.bins_scratch, nc[0] * nc[1] * nc[2] - 1);
+  sort_cell_face_pairs(st.order, st.bins_scratch, base[1] - 1);
   // Dynamic chunks: in cell order the work per particle varies along the
   // list (dense cells together), and static halves left one thread waiting.
 #pragma omp parallel for schedule(dynamic, 1024)
@@ -292,16 +325,10 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     const double r = p.radius[i];
     std::int64_t best = -1;
     FaceHit hb;
-    // the cells within reach: its own (r <= rbin), else those within r - rbin
+    // the cells within reach at each level: its own (r <= rbin), else those within r - rbin
     const double reach = r > rbin ? r - rbin : 0.0;
     bool inside = ns > 0;
     for (int k = 0; k < 3; ++k) inside = inside && x[k] + reach >= lo[k] && x[k] - reach <= hi[k];
-    std::int64_t q0[3] = {0, 0, 0}, q1[3] = {-1, -1, -1};
-    if (inside)
-      for (int k = 0; k < 3; ++k) {
-        q0[k] = cell_index(x[k] - reach, k);
-        q1[k] = cell_index(x[k] + reach, k);
-      }
     // face e, if the particle is within r of its nodes' bounds
     auto visit = [&](std::int64_t e) {
       const double* b = &st.box[6 * static_cast<std::size_t>(e)];
@@ -318,15 +345,23 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
         hb = h;
       }
     };
-    for (std::int64_t c = q0[2]; c <= q1[2]; ++c)
-      for (std::int64_t b = q0[1]; b <= q1[1]; ++b)
-        for (std::int64_t a = q0[0]; a <= q1[0]; ++a) {
-          const std::int64_t kk = key(a, b, c);
-          const auto ck = std::lower_bound(st.cell_key.begin(), st.cell_key.end(), kk);
-          if (ck == st.cell_key.end() || *ck != kk) continue;
-          const auto j = static_cast<std::size_t>(ck - st.cell_key.begin());
-          for (std::size_t q = st.cell_start[j]; q < st.cell_start[j + 1]; ++q) visit(st.bins[q].second);
-        }
+    for (int l = 0; inside && l < levels; ++l) {
+      if (!used[l]) continue;
+      std::int64_t q0[3], q1[3];
+      for (int k = 0; k < 3; ++k) {
+        q0[k] = cell_at(x[k] - reach, k, l);
+        q1[k] = cell_at(x[k] + reach, k, l);
+      }
+      for (std::int64_t c = q0[2]; c <= q1[2]; ++c)
+        for (std::int64_t b = q0[1]; b <= q1[1]; ++b)
+          for (std::int64_t a = q0[0]; a <= q1[0]; ++a) {
+            const std::int64_t kk = key(l, a, b, c);
+            const auto ck = std::lower_bound(st.cell_key.begin(), st.cell_key.end(), kk);
+            if (ck == st.cell_key.end() || *ck != kk) continue;
+            const auto j = static_cast<std::size_t>(ck - st.cell_key.begin());
+            for (std::size_t q = st.cell_start[j]; q < st.cell_start[j + 1]; ++q) visit(st.bins[q].second);
+          }
+    }
     st.face[i] = best < 0 ? -1 : f.face_key.empty() ? best : f.face_key[static_cast<std::size_t>(best)];
     st.dist2[static_cast<std::size_t>(i)] = hb.dist2;
     st.gap[i] = best >= 0 ? hb.s - r : 0.0;

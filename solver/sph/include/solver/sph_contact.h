@@ -57,10 +57,13 @@
 //
 // Threads: each particle finds its face on its own (a parallel loop); the
 // nodal reactions are then added in particle order, so the result is the same
-// on any thread count. Face search: a uniform grid whose cells are as large
-// as the median face box grown by the largest radius; each face is binned in
-// the cells its grown box overlaps, each particle tests the faces of its own
-// cell (a bounding-box test, then the closest point).
+// on any thread count. Face search: a hierarchical grid, cells of edge
+// c 4^l at level l, c the median face box grown by the median radius; each
+// face is binned at the lowest level whose edge is at least half its grown
+// box, in the cells that box overlaps (at most 4 a side); each particle
+// tests the faces of its own cell of each level, and the cells within reach
+// when its radius is above the median (a bounding-box test, then the closest
+// point). The result is the closest face of all, whatever the grid.
 //
 // Use in the solver's cycle: after sph::step (which leaves the particles'
 // accelerations of t_{n+1} in Work::accel) and the mesh's force evaluation at
