@@ -316,13 +316,24 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
         ns > 0 ? key(0, cell_at(x[0], 0, 0), cell_at(x[1], 1, 0), cell_at(x[2], 2, 0)) : 0, i};
   }
   sort_cell_face_pairs(st.order, st.bins_scratch, base[1] - 1);
+  // Their centres and radii gathered in that order: a loop of independent
+  // loads (the misses overlap), where the search's own loads of them, one
+  // particle at a time at the head of a long iteration, stalled on each
+  // (34% of the search's samples on the late full Test 2).
+  st.order_hits.resize(static_cast<std::size_t>(np));
+  st.order_x.resize(3 * static_cast<std::size_t>(np));
+  st.order_r.resize(static_cast<std::size_t>(np));
+  for (std::int64_t j = 0; j < np; ++j) {
+    const std::int64_t i = st.order[static_cast<std::size_t>(j)].second;
+    for (int k = 0; k < 3; ++k) st.order_x[3 * static_cast<std::size_t>(j) + k] = p.position[3 * i + k];
+    st.order_r[static_cast<std::size_t>(j)] = p.radius[i];
+  }
   // Dynamic chunks: in cell order the work per particle varies along the
   // list (dense cells together), and static halves left one thread waiting.
 #pragma omp parallel for schedule(dynamic, 1024)
   for (std::int64_t j = 0; j < np; ++j) {
-    const std::int64_t i = st.order[static_cast<std::size_t>(j)].second;
-    const double* x = &p.position[3 * i];
-    const double r = p.radius[i];
+    const double* x = &st.order_x[3 * static_cast<std::size_t>(j)];
+    const double r = st.order_r[static_cast<std::size_t>(j)];
     std::int64_t best = -1;
     FaceHit hb;
     // the cells within reach at each level: its own (r <= rbin), else those within r - rbin
@@ -362,15 +373,20 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
             for (std::size_t q = st.cell_start[j]; q < st.cell_start[j + 1]; ++q) visit(st.bins[q].second);
           }
     }
-    st.face[i] = best < 0 ? -1 : f.face_key.empty() ? best : f.face_key[static_cast<std::size_t>(best)];
-    st.dist2[static_cast<std::size_t>(i)] = hb.dist2;
-    st.gap[i] = best >= 0 ? hb.s - r : 0.0;
-    for (int a = 0; a < 4; ++a) st.weights[4 * i + a] = best >= 0 ? hb.w[a] : 0.0;
-    for (int k = 0; k < 3; ++k) st.normal[3 * i + k] = hb.n[k];
+    // the hit in the search's order (stores in a row; scattered to the particles below)
+    ContactHit& h = st.order_hits[static_cast<std::size_t>(j)];
+    h = ContactHit{};  // no face: dist2 +inf, key -1, every other member 0 (the same on every rank)
+    h.dist2 = std::numeric_limits<double>::infinity();
+    if (best < 0) continue;
+    h.dist2 = hb.dist2;
+    h.key = f.face_key.empty() ? best : f.face_key[static_cast<std::size_t>(best)];
+    h.gap = hb.s - r;
+    for (int a = 0; a < 4; ++a) h.w[a] = hb.w[a];
+    for (int k = 0; k < 3; ++k) h.n[k] = hb.n[k];
     // what the force needs of the face: its nodes' mass (m*) and largest speed (jumped, below)
     double mf = 0, vmax = 0;
     bool fixed = false;
-    for (int a = 0; best >= 0 && a < npf; ++a) {
+    for (int a = 0; a < npf; ++a) {
       const std::int64_t nd = f.face_nodes[npf * best + a];
       const double m = f.node_mass[nd];
       fixed = fixed || !(m > 0) || std::isinf(m);
@@ -380,35 +396,23 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
         vmax = std::max(vmax, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
       }
     }
-    st.face_mass[static_cast<std::size_t>(i)] = fixed ? std::numeric_limits<double>::infinity() : mf;
-    st.face_speed[static_cast<std::size_t>(i)] = vmax;
+    h.face_mass = fixed ? std::numeric_limits<double>::infinity() : mf;
+    h.face_speed = vmax;
   }
+  st.hits.resize(static_cast<std::size_t>(np));
+  for (std::int64_t j = 0; j < np; ++j)
+    st.hits[static_cast<std::size_t>(st.order[static_cast<std::size_t>(j)].second)] = st.order_hits[static_cast<std::size_t>(j)];
   // A partition: every particle's hit, the lowest over the ranks (ContactFaces::merge).
-  if (f.merge) {
-    st.hits.resize(static_cast<std::size_t>(np));
-    for (std::int64_t i = 0; i < np; ++i) {
-      ContactHit& h = st.hits[static_cast<std::size_t>(i)];
-      h = ContactHit{};  // no face: every other member 0, the same on every rank
-      h.dist2 = std::numeric_limits<double>::infinity();
-      if (st.face[i] < 0) continue;
-      h.dist2 = st.dist2[static_cast<std::size_t>(i)];
-      h.key = st.face[i];
-      h.gap = st.gap[i];
-      for (int a = 0; a < 4; ++a) h.w[a] = st.weights[4 * i + a];
-      for (int k = 0; k < 3; ++k) h.n[k] = st.normal[3 * i + k];
-      h.face_mass = st.face_mass[static_cast<std::size_t>(i)];
-      h.face_speed = st.face_speed[static_cast<std::size_t>(i)];
-    }
-    f.merge(st.hits);
-    for (std::int64_t i = 0; i < np; ++i) {
-      const ContactHit& h = st.hits[static_cast<std::size_t>(i)];
-      st.face[i] = h.key;
-      st.gap[i] = h.gap;
-      for (int a = 0; a < 4; ++a) st.weights[4 * i + a] = h.w[a];
-      for (int k = 0; k < 3; ++k) st.normal[3 * i + k] = h.n[k];
-      st.face_mass[static_cast<std::size_t>(i)] = h.face_mass;
-      st.face_speed[static_cast<std::size_t>(i)] = h.face_speed;
-    }
+  if (f.merge) f.merge(st.hits);
+  for (std::int64_t i = 0; i < np; ++i) {
+    const ContactHit& h = st.hits[static_cast<std::size_t>(i)];
+    st.face[i] = h.key;
+    st.dist2[static_cast<std::size_t>(i)] = h.dist2;
+    st.gap[i] = h.gap;
+    for (int a = 0; a < 4; ++a) st.weights[4 * i + a] = h.w[a];
+    for (int k = 0; k < 3; ++k) st.normal[3 * i + k] = h.n[k];
+    st.face_mass[static_cast<std::size_t>(i)] = h.face_mass;
+    st.face_speed[static_cast<std::size_t>(i)] = h.face_speed;
   }
   // The face of this list with key k (the reactions' nodes), -1 when it is another rank's.
   auto local_face = [&](std::int64_t k) -> std::int64_t {

@@ -153,10 +153,13 @@ struct ContactState {
   std::vector<std::int64_t> cell_key;    // scratch: the occupied cells of bins, increasing [-]
   std::vector<std::size_t> cell_start;   // scratch: per occupied cell its first entry in bins, one more at the end [-]
   std::vector<std::pair<std::int64_t, std::int64_t>> order;  // scratch: (grid cell, particle), sorted: the search's visiting order [-]
+  std::vector<double> order_x;       // scratch: the particles' centres in the search's order, 3 each [m]
+  std::vector<double> order_r;       // scratch: their radii in that order [m]
   std::vector<double> dist2;         // scratch: per particle the squared distance of the hit [m^2]
   std::vector<double> face_mass;     // scratch: per particle ContactHit::face_mass of its face [kg]
   std::vector<double> face_speed;    // scratch: per particle ContactHit::face_speed of its face [m/s]
-  std::vector<ContactHit> hits;      // scratch: the hits as they travel to ContactFaces::merge [-]
+  std::vector<ContactHit> order_hits;  // scratch: the search's hits in its order [-]
+  std::vector<ContactHit> hits;      // scratch: the hits per particle (as they travel to ContactFaces::merge) [-]
 };
 
 // Initial penetration (gap_offset given): a particle that enters the reach of
