@@ -727,7 +727,7 @@ void Simulation::refresh_energy(double dt_avg, const Trial* trial) {
     energy_.boundary_work += wb;
     energy_.friction_work += wall_friction.value();
   }
-  const frag::sph::Totals pt = frag::sph::totals(particles_);
+  const frag::sph::Totals pt = frag::sph::totals(particles_, true);
   energy_.particle_kinetic = pt.kinetic;
   energy_.particle_internal = pt.internal;
   energy_.contact = contact_.state.energy;

@@ -730,7 +730,7 @@ double accelerations(const Params& prm, Particles& p, Work& w) {
   return compute_stable_dt(prm, p, w.mu_max);
 }
 
-Totals totals(const Particles& p) {
+Totals totals(const Particles& p, bool energies_only) {
   // Each sum exactly (frag/exact_sum.h): the same in any particle order, so
   // the threads' partial sums merge into the same totals on any thread count.
   frag::ExactSum mass, momentum[3], abs_momentum, kinetic, internal;
@@ -743,12 +743,13 @@ Totals totals(const Particles& p) {
       const auto i = static_cast<std::size_t>(j);
       const double m = p.mass[i];
       const double* v = &p.velocity[3 * i];
-      pm.add(m);
-      for (int k = 0; k < 3; ++k) pq[k].add(m * v[k]);
       const double v2 = dot3(v, v);
-      pa.add(m * std::sqrt(v2));
       pk.add(0.5 * m * v2);
       pi.add(m * p.internal_energy[i]);
+      if (energies_only) continue;
+      pm.add(m);
+      for (int k = 0; k < 3; ++k) pq[k].add(m * v[k]);
+      pa.add(m * std::sqrt(v2));
     }
 #pragma omp critical(frag_sph_totals)
     {

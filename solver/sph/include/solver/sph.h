@@ -259,7 +259,9 @@ struct Totals {
   double internal = 0;        // sum m e [J]
 };
 // Over the real particles, each sum exact (frag/exact_sum.h): the same in any order.
-Totals totals(const Particles& p);
+// energies_only: kinetic and internal alone (the solver's energy balance,
+// every cycle; the others stay 0), two exact sums per particle instead of seven.
+Totals totals(const Particles& p, bool energies_only = false);
 
 // The first real particle with a non-finite position, velocity, density,
 // pressure, sound speed, energy or deviatoric stress; -1 when all are finite.
