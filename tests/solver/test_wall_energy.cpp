@@ -30,7 +30,7 @@ TEST(RigidWall, InitialKineticEnergyTheWallRemovesIsBoundaryWork) {
   EXPECT_LT(sim.energy().error, 1e-12);
   // What follows is reported, not asserted: the first cycles of an impact
   // start the leapfrog from a velocity jump at the wall and their energy
-  // error is a start-up error of the scheme (issue 15, section 3, open).
+  // error is a start-up error of the scheme (issue 15, section 3: measured, not bounded here).
   double worst = 0;
   while (sim.time() < prm.end_time) {
     sim.step(prm.end_time);

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "solver/phases.h"
 #include "solver_test_util.h"
@@ -24,7 +25,8 @@ struct Bounce {
 // An elastic column (uniaxial strain: symmetry planes on its sides) moving
 // onto a wall at its low end: 3D hexahedra along z, or axisymmetric quads
 // along z ((x, y) = (r, z), the wall at y = 0, the sides r = R a symmetry plane).
-Bounce bounce(bool axisymmetric, BcKind wall_kind, double h) {
+Bounce bounce(bool axisymmetric, BcKind wall_kind, double h,
+              const std::function<void(const Simulation&)>& each_cycle = {}) {
   const auto d = solver_test::load_data("walls.toml");
   const double v = solver_test::num(d, "bounce.impact_speed"), L = solver_test::num(d, "bounce.length");
   const double c = solver_test::num(d, "bounce.speed");
@@ -63,6 +65,7 @@ Bounce bounce(bool axisymmetric, BcKind wall_kind, double h) {
   bool touching = true;
   while (sim.time() < t_end) {
     sim.step(t_end);
+    if (each_cycle) each_cycle(sim);
     double gmin = 1e30;
     for (std::size_t i = 0; i < sim.nodes().size(); ++i)
       gmin = std::min(gmin, sim.nodes().x[3 * i + static_cast<std::size_t>(ax)]);
@@ -112,6 +115,35 @@ TEST(RigidWall, ElasticColumnBouncesOff) {
     EXPECT_NEAR(b.ke1, b.ke0, solver_test::num(d, "bounce.energy_tolerance") * b.ke0) << (axi ? "axi" : "3D");
     EXPECT_NEAR(b.left_at, 2 * L / c, solver_test::num(d, "bounce.contact_time_tolerance") * 2 * L / c);
   }
+}
+
+// The energy error's scale through an impact (issue #15, section 3): the
+// running maximum of max(released, kinetic), not the kinetic energy of the
+// moment, which falls towards zero while the column is stopped on the wall
+// and would make a healthy run's error grow without bound. At the column's
+// stop its kinetic energy is a small part of the scale, and the scale
+// stays the impact's kinetic energy.
+TEST(RigidWall, EnergyErrorScaleIsTheRunningMaximumThroughAnImpact) {
+  double run_max = 0, ke_min = 1e300, scale_at_min = 0;
+  std::size_t cycles = 0, mismatches = 0;
+  const Bounce b = bounce(false, BcKind::rigid_wall, sizes().front(), [&](const Simulation& sim) {
+    const Energy& e = sim.energy();
+    run_max = std::max(run_max, std::max(e.released, e.kinetic));
+    mismatches += e.scale == run_max ? 0 : 1;
+    if (e.kinetic < ke_min) {
+      ke_min = e.kinetic;
+      scale_at_min = e.scale;
+    }
+    ++cycles;
+  });
+  EXPECT_EQ(mismatches, 0u) << "of " << cycles << " cycles";
+  std::printf("kinetic energy at the column's stop %.4g J, the scale then %.4g J (impact %.4g J)\n", ke_min,
+              scale_at_min, b.ke0);
+  EXPECT_LT(ke_min, 0.2 * scale_at_min) << "the column's kinetic energy at its stop";
+  // the impact's kinetic energy, less what the wall took from the nodes on it at the start
+  EXPECT_GT(scale_at_min, 0.9 * b.ke0);
+  EXPECT_LE(scale_at_min, b.ke0 * (1 + 1e-12));
+  EXPECT_LT(b.energy_error, 1e-2);
 }
 
 // A symmetry plane is bilateral: the same column stays on it (the wave
