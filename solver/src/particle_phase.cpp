@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <array>
+#include <cstring>
 #include <limits>
 
 namespace frag::solver {
@@ -145,8 +146,24 @@ std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, con
   if (dom) {
     cf.face_key = c.face_key;
     cf.searched = c.face_searched;
+    // Only the particles with a face here travel (index and hit), to every
+    // rank, which keeps the lowest (distance, key) of each: the exchange is
+    // the particles near a surface, not all of them.
     cf.merge = [dom](std::span<frag::sph::ContactHit> hits) {
-      dom->min_records(hits.data(), hits.size(), sizeof(frag::sph::ContactHit));
+      struct Found {
+        std::int64_t particle;
+        frag::sph::ContactHit hit;
+      };
+      std::vector<Found> mine;
+      for (std::size_t i = 0; i < hits.size(); ++i)
+        if (hits[i].key >= 0) mine.push_back({static_cast<std::int64_t>(i), hits[i]});
+      const std::vector<unsigned char> all = dom->all_gather_concat(mine.data(), mine.size() * sizeof(Found));
+      for (std::size_t k = 0; k < all.size() / sizeof(Found); ++k) {
+        Found f;
+        std::memcpy(static_cast<void*>(&f), all.data() + k * sizeof(Found), sizeof(Found));
+        frag::sph::ContactHit& h = hits[static_cast<std::size_t>(f.particle)];
+        if (h.key < 0 || f.hit.dist2 < h.dist2 || (f.hit.dist2 == h.dist2 && f.hit.key < h.key)) h = f.hit;
+      }
     };
   }
   c.changed = false;

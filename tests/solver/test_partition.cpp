@@ -39,7 +39,6 @@ struct LayoutDomain final : frag::solver::Domain {
   std::vector<unsigned char> gather(const void*, std::size_t, bool) const override { return {}; }
   std::vector<unsigned char> gather_concat(const void*, std::size_t) const override { return {}; }
   std::vector<unsigned char> all_gather_concat(const void*, std::size_t) const override { return {}; }
-  void min_records(void*, std::size_t, std::size_t) const override {}
 };
 
 void check_layouts(const frag::Mesh& m, int nparts) {

@@ -25,9 +25,8 @@
 //   gather_concat   lists of any length (the constrained nodes of a
 //                   checkpoint) to rank 0, in rank order
 //   all_gather_concat  the same to every rank (the particles a cycle's
-//                   conversions made, which every rank holds)
-//   min_records     per particle, the closest contact face over the ranks
-//                   (each searches its own faces)
+//                   conversions made, which every rank holds; the contact
+//                   faces each rank found for them)
 // Every sum counts each element and node once, on its owner
 // (element_owned, node_owned), so that the results are those of one process
 // bit for bit.
@@ -83,13 +82,6 @@ class Domain {
 
   // The same, concatenated in rank order on every rank. A collective.
   virtual std::vector<unsigned char> all_gather_concat(const void* local, std::size_t bytes) const = 0;
-
-  // count records of record_bytes bytes (the same count and size on every
-  // rank), each starting with a double value and an int64 key: each record
-  // becomes, on every rank, the one of lowest (value, key) among the ranks'
-  // records with key >= 0 (those with key < 0 stand for none and must be
-  // alike on every rank; records of equal key must be equal). A collective.
-  virtual void min_records(void* records, std::size_t count, std::size_t record_bytes) const = 0;
 
   // gather() of a vector with `comps` values per row.
   template <class T>

@@ -151,7 +151,8 @@ void update_contact_faces(const Elements& el, ParticleContact& c, const Domain* 
 // whose surface only moved (sph_contact.h).
 // Distributed (dom given): every rank holds every particle; each searches
 // the faces of its owned elements and the hits are merged over the ranks
-// (Domain::min_records), so that every rank computes every particle's force
+// (each rank's found faces to every rank, the lowest (distance, key) kept),
+// so that every rank computes every particle's force
 // as one process does and adds the reactions of the faces it holds.
 std::size_t evaluate_contact(double h_factor, const frag::sph::Particles& p, const Nodes& nodes, double dt,
                              double motion_dt, ParticleContact& c, const Domain* dom = nullptr);

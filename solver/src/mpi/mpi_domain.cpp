@@ -8,7 +8,6 @@
 #include <cstring>
 #include <cstdlib>
 #include <limits>
-#include <map>
 #include <string>
 #include <thread>
 #include <type_traits>
@@ -69,25 +68,6 @@ void merge_sums(void* in, void* inout, int* len, MPI_Datatype*) {
   const auto* a = static_cast<const frag::ExactSum*>(in);
   auto* b = static_cast<frag::ExactSum*>(inout);
   for (int i = 0; i < *len; ++i) b[i].merge(a[i]);
-}
-
-// The reduction of Domain::min_records: per record the lowest (value, key),
-// keys < 0 (none) last; the record size is the datatype's.
-void min_record(void* in, void* inout, int* len, MPI_Datatype* type) {
-  int bytes = 0;
-  MPI_Type_size(*type, &bytes);
-  auto* a = static_cast<const unsigned char*>(in);
-  auto* b = static_cast<unsigned char*>(inout);
-  for (int i = 0; i < *len; ++i, a += bytes, b += bytes) {
-    double va, vb;
-    std::int64_t ka, kb;
-    std::memcpy(&va, a, sizeof va);
-    std::memcpy(&vb, b, sizeof vb);
-    std::memcpy(&ka, a + sizeof(double), sizeof ka);
-    std::memcpy(&kb, b + sizeof(double), sizeof kb);
-    if (ka < 0) continue;
-    if (kb < 0 || va < vb || (va == vb && ka < kb)) std::memcpy(b, a, static_cast<std::size_t>(bytes));
-  }
 }
 
 class MpiDomain final : public Domain {
@@ -223,32 +203,9 @@ class MpiDomain final : public Domain {
     return all;
   }
 
-  void min_records(void* records, std::size_t count, std::size_t record_bytes) const override {
-    if (record_bytes < sizeof(double) + sizeof(std::int64_t))
-      throw Error(ExitCode::internal, "MPI min_records: a record shorter than its value and key");
-    if (count == 0) return;
-    if (count > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-      throw Error(ExitCode::internal, "MPI min_records: more than 2^31 records");
-    static const MPI_Op op = [] {
-      MPI_Op o;
-      check(MPI_Op_create(&min_record, 1, &o), "MPI_Op_create");
-      return o;
-    }();
-    auto it = record_types_.find(record_bytes);
-    if (it == record_types_.end()) {
-      MPI_Datatype t;
-      check(MPI_Type_contiguous(static_cast<int>(record_bytes), MPI_BYTE, &t), "MPI_Type_contiguous");
-      check(MPI_Type_commit(&t), "MPI_Type_commit");
-      it = record_types_.emplace(record_bytes, t).first;
-    }
-    const MPI_Datatype t = it->second;
-    check(MPI_Allreduce(MPI_IN_PLACE, records, static_cast<int>(count), t, op, MPI_COMM_WORLD), "MPI_Allreduce");
-  }
-
  private:
   static constexpr int kTag = 18;
   mutable std::vector<double> sbuf_, rbuf_;
-  mutable std::map<std::size_t, MPI_Datatype> record_types_;  // min_records' types, by record size
 
   void extremum(double& value, std::int64_t& key, MPI_Op op) const {
     double g = value;
