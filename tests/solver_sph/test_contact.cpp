@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <cstdint>
 #include <random>
 #include <utility>
@@ -236,18 +237,18 @@ TEST(SphContact, ParticleAndFreeSegmentConserveMomentum) {
   EXPECT_NEAR(r.vz_after, 60.0, 1.5);
 }
 
-// The face grid finds, for every particle, the same face as testing every
-// face one by one (the closest of those in reach; a wavy surface of 20 x 20 faces, 400 particles at
-// heights across the contact range, some on shared edges), and the forces
-// on particles and nodes sum to zero (momentum to round-off).
-TEST(SphContact, FaceGridSameAsEveryFace) {
-  const int m = 20;
-  const double a = 1e-3;
+namespace {
+
+// The face grid against every face one by one, on a wavy surface of m x m
+// faces whose node lines are at xs (in x and y); particles of radius r(k).
+void check_grid_against_every_face(const std::vector<double>& xs, const std::function<double(int)>& radius) {
+  const int m = static_cast<int>(xs.size()) - 1;
+  const double a = 1e-3, span = xs.back();
   std::vector<double> X;
   for (int j = 0; j <= m; ++j)
     for (int i = 0; i <= m; ++i) {
-      X.push_back(i * a);
-      X.push_back(j * a);
+      X.push_back(xs[static_cast<std::size_t>(i)]);
+      X.push_back(xs[static_cast<std::size_t>(j)]);
       X.push_back(0.2 * a * std::sin(0.7 * i) * std::cos(0.5 * j));
     }
   std::vector<std::int64_t> faces;
@@ -265,11 +266,11 @@ TEST(SphContact, FaceGridSameAsEveryFace) {
   };
   for (int k = 0; k < 400; ++k) {
     const bool edge = k % 10 == 0;
-    px.push_back(edge ? (1 + k % 17) * a : rnd() * m * a);
-    px.push_back(rnd() * m * a);
+    px.push_back(edge ? xs[static_cast<std::size_t>(1 + k % (m - 1))] : rnd() * span);
+    px.push_back(rnd() * span);
     px.push_back((rnd() * 0.8 - 0.3) * a);
     pm.push_back(1e-4);
-    pr.push_back(0.25e-3);
+    pr.push_back(radius(k));
   }
   const std::size_t np = pm.size();
   ContactParams prm;
@@ -304,6 +305,28 @@ TEST(SphContact, FaceGridSameAsEveryFace) {
     }
   }
   omp_set_num_threads(threads);
+}
+
+}  // namespace
+
+// The face grid finds, for every particle, the same face as testing every
+// face one by one (the closest of those in reach; a wavy surface of 20 x 20 faces, 400 particles at
+// heights across the contact range, some on shared edges), and the forces
+// on particles and nodes sum to zero (momentum to round-off).
+TEST(SphContact, FaceGridSameAsEveryFace) {
+  std::vector<double> xs;
+  for (int i = 0; i <= 20; ++i) xs.push_back(i * 1e-3);
+  check_grid_against_every_face(xs, [](int) { return 0.25e-3; });
+}
+
+// The same with faces of very different sizes (node lines 1 mm apart, and
+// every fifth gap 40 mm: faces 1-40 mm a side and 40 x 40 mm, in three levels
+// of the hierarchical grid) and radii from 0.1 to 2.5 mm (some above the
+// median, which scan the cells within reach).
+TEST(SphContact, FaceGridSameAsEveryFaceWithStretchedFaces) {
+  std::vector<double> xs{0.0};
+  for (int i = 1; i <= 20; ++i) xs.push_back(xs.back() + (i % 5 == 0 ? 40e-3 : 1e-3));
+  check_grid_against_every_face(xs, [](int k) { return k % 7 == 0 ? 2.5e-3 : k % 3 == 0 ? 0.1e-3 : 0.25e-3; });
 }
 
 // The contact gives the same bits on 1 and 2 threads (each particle finds its
