@@ -164,13 +164,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
   if (npf != 2 && npf != 4)
     throw std::invalid_argument("particle_face_contact: nodes_per_face is " + std::to_string(npf) + ", expected 2 or 4");
   const std::int64_t nf = static_cast<std::int64_t>(f.face_nodes.size()) / npf;
-  st.face.resize(np);
-  st.dist2.resize(static_cast<std::size_t>(np));
-  st.face_mass.resize(static_cast<std::size_t>(np));
-  st.face_speed.resize(static_cast<std::size_t>(np));
   st.gap.resize(np);
-  st.weights.resize(4 * np);
-  st.normal.resize(3 * np);
   // 0. faces binned in a uniform grid, each in the cells its box grown by
   //    rbin overlaps; (cell, face) pairs sorted: the faces of a cell in
   //    increasing index. rbin is the median particle radius: a particle of
@@ -373,10 +367,10 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
             for (std::size_t q = st.cell_start[j]; q < st.cell_start[j + 1]; ++q) visit(st.bins[q].second);
           }
     }
-    // the hit in the search's order (stores in a row; scattered to the particles below)
+    // the hit in the search's order (stores in a row; those with a face
+    // scattered to the particles below, the others only marked)
     ContactHit& h = st.order_hits[static_cast<std::size_t>(j)];
-    h = ContactHit{};  // no face: dist2 +inf, key -1, every other member 0 (the same on every rank)
-    h.dist2 = std::numeric_limits<double>::infinity();
+    h.key = -1;
     if (best < 0) continue;
     h.dist2 = hb.dist2;
     h.key = f.face_key.empty() ? best : f.face_key[static_cast<std::size_t>(best)];
@@ -399,20 +393,29 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     h.face_mass = fixed ? std::numeric_limits<double>::infinity() : mf;
     h.face_speed = vmax;
   }
-  st.hits.resize(static_cast<std::size_t>(np));
-  for (std::int64_t j = 0; j < np; ++j)
-    st.hits[static_cast<std::size_t>(st.order[static_cast<std::size_t>(j)].second)] = st.order_hits[static_cast<std::size_t>(j)];
-  // A partition: every particle's hit, the lowest over the ranks (ContactFaces::merge).
-  if (f.merge) f.merge(st.hits);
-  for (std::int64_t i = 0; i < np; ++i) {
-    const ContactHit& h = st.hits[static_cast<std::size_t>(i)];
+  // Each particle's hit: st.face[i] its face (-1 none), st.hits[i] the rest
+  // where it has one (only those are scattered: most particles late in a
+  // run are far from every surface). A partition: the hits of every rank's
+  // faces merged first, every particle's record given (none: dist2 +inf,
+  // key -1, the rest 0, the same on every rank).
+  st.face.assign(static_cast<std::size_t>(np), -1);
+  if (f.merge) {
+    ContactHit none;
+    none.dist2 = std::numeric_limits<double>::infinity();
+    st.hits.assign(static_cast<std::size_t>(np), none);
+  } else {
+    st.hits.resize(static_cast<std::size_t>(np));
+  }
+  for (std::int64_t j = 0; j < np; ++j) {
+    const ContactHit& h = st.order_hits[static_cast<std::size_t>(j)];
+    if (h.key < 0) continue;
+    const auto i = static_cast<std::size_t>(st.order[static_cast<std::size_t>(j)].second);
+    st.hits[i] = h;
     st.face[i] = h.key;
-    st.dist2[static_cast<std::size_t>(i)] = h.dist2;
-    st.gap[i] = h.gap;
-    for (int a = 0; a < 4; ++a) st.weights[4 * i + a] = h.w[a];
-    for (int k = 0; k < 3; ++k) st.normal[3 * i + k] = h.n[k];
-    st.face_mass[static_cast<std::size_t>(i)] = h.face_mass;
-    st.face_speed[static_cast<std::size_t>(i)] = h.face_speed;
+  }
+  if (f.merge) {
+    f.merge(st.hits);
+    for (std::int64_t i = 0; i < np; ++i) st.face[i] = st.hits[static_cast<std::size_t>(i)].key;
   }
   // The face of this list with key k (the reactions' nodes), -1 when it is another rank's.
   auto local_face = [&](std::int64_t k) -> std::int64_t {
@@ -428,28 +431,29 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
   const bool springs = forgive && !p.stiffness.empty() && !p.side.empty();
   // Did the surface under particle i jump since the last evaluation (its gap
   // changed by more than the motion of the particle and of face e's nodes allows)?
-  auto jumped = [&](std::int64_t i, double gap) {
+  auto jumped = [&](std::int64_t i, double gap, double vmax) {
     if (!(f.motion_dt > 0) || p.velocity.empty()) return true;
     const double* v = &p.velocity[3 * i];
-    const double vmax = st.face_speed[static_cast<std::size_t>(i)];
     const double reach = 1.5 * (std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]) + vmax) * f.motion_dt;
     return std::abs(gap - p.last_gap[i]) > reach + 1e-9 * p.radius[i];
   };
   for (std::int64_t i = 0; i < np; ++i) {
     std::int64_t e = st.face[i];
-    double gap = 0, side_i = 1.0;
+    const ContactHit* hit = e >= 0 ? &st.hits[static_cast<std::size_t>(i)] : nullptr;
+    double gap = 0, side_i = 1.0, normal[3] = {0, 0, 0};
+    st.gap[i] = 0.0;
     const bool no_face = e < 0;  // no surface within reach
     bool through = false;        // the centre is more than r behind the surface (below)
     if (e >= 0) {
       // the side of the surface: that of the closest triangle, or, while the
       // spring is loaded, the side it was loaded from (a centre pushed onto
       // the surface is not flipped through it: the energy stays continuous)
-      const double r = p.radius[i], raw = st.gap[i] + r, dist = std::abs(raw);
+      const double r = p.radius[i], raw = hit->gap + r, dist = std::abs(raw);
       const double side = springs && p.stiffness[i] > 0 ? p.side[i] : raw < 0 ? -1.0 : 1.0;
       gap = side * dist - r;
       side_i = side;
       st.gap[i] = gap;
-      for (int k = 0; k < 3; ++k) st.normal[3 * i + k] *= side;
+      for (int k = 0; k < 3; ++k) normal[k] = hit->n[k] * side;
       if (springs) {
         // a relaxed spring that turns to the other side starts anew (its gap jumps by 2 dist)
         if (p.side[i] != side) p.gap_offset[i] = std::numeric_limits<double>::quiet_NaN();
@@ -481,7 +485,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       } else {
         if (std::isnan(g0)) {
           g0 = std::min(0.0, gap);  // entering: the penetration it comes with is forgiven
-        } else if (f.changed && !p.last_gap.empty() && jumped(i, gap)) {
+        } else if (f.changed && !p.last_gap.empty() && jumped(i, gap, hit->face_speed)) {
           g0 = std::min(0.0, gap - std::min(0.0, p.last_gap[i] - g0));  // new surface: the spring kept
         }
         g0 = std::min(0.0, std::max(g0, gap));
@@ -508,7 +512,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     }
     if (e < 0) continue;
     ++st.contacts;
-    const double mf = st.face_mass[static_cast<std::size_t>(i)];
+    const double mf = hit->face_mass;
     const double mi = p.mass[i];
     const double mstar = std::isinf(mf) ? mi : mi * mf / (mi + mf);
     const double tau = p.time_scale.empty() ? dt : p.time_scale[i];
@@ -521,9 +525,9 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     energy.add(0.5 * k * gap * gap);
     const std::int64_t le = local_face(e);  // -1: the face and its nodes are another rank's
     for (int c = 0; c < 3; ++c) {
-      const double F = fmag * st.normal[3 * i + c];
+      const double F = fmag * normal[c];
       particle_force[3 * i + c] += F;
-      for (int a = 0; le >= 0 && a < npf; ++a) node_force[3 * f.face_nodes[npf * le + a] + c] -= F * st.weights[4 * i + a];
+      for (int a = 0; le >= 0 && a < npf; ++a) node_force[3 * f.face_nodes[npf * le + a] + c] -= F * hit->w[a];
     }
   }
   st.energy = energy.value();

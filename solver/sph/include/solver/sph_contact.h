@@ -138,9 +138,6 @@ struct ContactParticles {
 struct ContactState {
   std::vector<std::int64_t> face;    // key of the face of the closest point (ContactFaces::face_key; its index without), -1 none within reach [-]
   std::vector<double> gap;           // the gap g = s - r (< 0 in contact) [m]
-  std::vector<double> weights;       // weights of the closest point on the face's nodes, 4 per particle
-                                     // (a segment's in the first 2) [-]
-  std::vector<double> normal;        // unit vector from the closest point to the centre, 3 per particle [-]
   std::size_t contacts = 0;          // particles in contact [count]
   double energy = 0;                 // energy stored in the springs, sum 1/2 k (g - g0)^2 over the contacts [J]
   std::vector<double> heat;          // spring energy released this evaluation, per particle, to be added to its
@@ -155,11 +152,9 @@ struct ContactState {
   std::vector<std::pair<std::int64_t, std::int64_t>> order;  // scratch: (grid cell, particle), sorted: the search's visiting order [-]
   std::vector<double> order_x;       // scratch: the particles' centres in the search's order, 3 each [m]
   std::vector<double> order_r;       // scratch: their radii in that order [m]
-  std::vector<double> dist2;         // scratch: per particle the squared distance of the hit [m^2]
-  std::vector<double> face_mass;     // scratch: per particle ContactHit::face_mass of its face [kg]
-  std::vector<double> face_speed;    // scratch: per particle ContactHit::face_speed of its face [m/s]
   std::vector<ContactHit> order_hits;  // scratch: the search's hits in its order [-]
-  std::vector<ContactHit> hits;      // scratch: the hits per particle (as they travel to ContactFaces::merge) [-]
+  std::vector<ContactHit> hits;      // per particle its hit where face >= 0 (weights, normal, the face's mass
+                                     // and speed; the others unset, except with ContactFaces::merge) [-]
 };
 
 // Initial penetration (gap_offset given): a particle that enters the reach of
