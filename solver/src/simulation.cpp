@@ -602,8 +602,7 @@ void Simulation::convert_tangled(const std::vector<std::int32_t>& tangled) {
   cl.element = tangled;
   cl.criterion.assign(tangled.size(), prm.fracture.min_scaled_jacobian > 0 ? frag::Criterion::skew
                                                                          : frag::Criterion::volume_ratio);
-  convert_list(cl, cur_, next_, t_);
-  contact_.dirty = contact_.changed = true;
+  convert_list(cl, cur_, next_, t_);  // some rank has a tangled element: particles made, the contact's faces stale
   forces_current_ = false;
   gradients_stale_ = true;
   lap(times_.conversion);
@@ -813,7 +812,6 @@ void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Cr
     cl.criterion.push_back(c);
   }
   convert_list(cl, cur_, next_, t_);
-  contact_.dirty = contact_.changed = true;
   dt_next_ = std::min(dt_next_, sph_dt_);
   refresh_energy(0.0, nullptr);
 }

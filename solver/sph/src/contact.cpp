@@ -377,7 +377,8 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
     h.gap = hb.s - r;
     for (int a = 0; a < 4; ++a) h.w[a] = hb.w[a];
     for (int k = 0; k < 3; ++k) h.n[k] = hb.n[k];
-    // what the force needs of the face: its nodes' mass (m*) and largest speed (jumped, below)
+    // what the force needs of the face: its nodes' mass (m*) and, when the
+    // faces changed, their largest speed (jumped, below; read only then)
     double mf = 0, vmax = 0;
     bool fixed = false;
     for (int a = 0; a < npf; ++a) {
@@ -385,7 +386,7 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
       const double m = f.node_mass[nd];
       fixed = fixed || !(m > 0) || std::isinf(m);
       mf += m;
-      if (!f.node_velocity.empty()) {
+      if (f.changed && !f.node_velocity.empty()) {
         const double* u = &f.node_velocity[3 * nd];
         vmax = std::max(vmax, std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
       }

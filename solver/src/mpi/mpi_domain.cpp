@@ -35,6 +35,20 @@ bool launched_by_mpirun() {
 
 static_assert(std::is_trivially_copyable_v<frag::ExactSum>, "accumulators travel as bytes");
 
+// The displacements of byte counts laid end to end, in rank order (what
+// names the collective in the message when they pass 2 GB).
+std::vector<int> displacements(const std::vector<int>& counts, const char* what) {
+  std::vector<int> displs(counts.size());
+  std::size_t off = 0;
+  for (std::size_t r = 0; r < counts.size(); ++r) {
+    displs[r] = static_cast<int>(off);
+    off += static_cast<std::size_t>(counts[r]);
+    if (off > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+      throw Error(ExitCode::internal, std::string("MPI ") + what + ": more than 2 GB in all");
+  }
+  return displs;
+}
+
 // `bytes` bytes from every rank, concatenated in rank order at rank 0 (empty
 // elsewhere); counts, if given, gets each rank's byte count at rank 0.
 std::vector<unsigned char> gather_bytes(const void* local, std::size_t bytes, std::vector<int>* counts = nullptr) {
@@ -44,19 +58,11 @@ std::vector<unsigned char> gather_bytes(const void* local, std::size_t bytes, st
   if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
     throw Error(ExitCode::internal, "MPI gather: more than 2 GB from one rank");
   const int mine = static_cast<int>(bytes);
-  std::vector<int> n(rank == 0 ? static_cast<std::size_t>(ranks) : 0), displs(n.size());
+  std::vector<int> n(rank == 0 ? static_cast<std::size_t>(ranks) : 0);
   check(MPI_Gather(&mine, 1, MPI_INT, n.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
+  const std::vector<int> displs = displacements(n, "gather");
   std::vector<unsigned char> all;
-  if (rank == 0) {
-    std::size_t off = 0;
-    for (std::size_t r = 0; r < n.size(); ++r) {
-      displs[r] = static_cast<int>(off);
-      off += static_cast<std::size_t>(n[r]);
-      if (off > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-        throw Error(ExitCode::internal, "MPI gather: more than 2 GB at rank 0");
-    }
-    all.resize(off);
-  }
+  if (rank == 0) all.resize(n.empty() ? 0 : static_cast<std::size_t>(displs.back()) + static_cast<std::size_t>(n.back()));
   check(MPI_Gatherv(local, mine, MPI_BYTE, all.data(), n.data(), displs.data(), MPI_BYTE, 0, MPI_COMM_WORLD),
         "MPI_Gatherv");
   if (counts) *counts = std::move(n);
@@ -155,17 +161,13 @@ class MpiDomain final : public Domain {
     std::vector<unsigned char> all;
     const auto& of = nodes ? owned_nodes_of : owned_elements_of;
     if (root()) {
-      counts.resize(static_cast<std::size_t>(ranks));
-      displs.resize(static_cast<std::size_t>(ranks));
-      std::size_t off = 0;
-      for (int r = 0; r < ranks; ++r) {
-        counts[static_cast<std::size_t>(r)] = static_cast<int>(static_cast<std::size_t>(of[static_cast<std::size_t>(r)]) * row_bytes);
-        displs[static_cast<std::size_t>(r)] = static_cast<int>(off);
-        off += static_cast<std::size_t>(counts[static_cast<std::size_t>(r)]);
+      for (int c : of) {
+        if (static_cast<std::size_t>(c) * row_bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+          throw Error(ExitCode::internal, "MPI gather: more than 2 GB from one rank");
+        counts.push_back(static_cast<int>(static_cast<std::size_t>(c) * row_bytes));
       }
-      if (off > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-        throw Error(ExitCode::internal, "MPI gather: more than 2 GB at rank 0");
-      all.resize(off);
+      displs = displacements(counts, "gather");
+      all.resize(counts.empty() ? 0 : static_cast<std::size_t>(displs.back()) + static_cast<std::size_t>(counts.back()));
     }
     check(MPI_Gatherv(local, static_cast<int>(mine * row_bytes), MPI_BYTE, all.data(), counts.data(), displs.data(),
                       MPI_BYTE, 0, MPI_COMM_WORLD),
@@ -187,15 +189,10 @@ class MpiDomain final : public Domain {
     if (bytes > static_cast<std::size_t>(std::numeric_limits<int>::max()))
       throw Error(ExitCode::internal, "MPI all-gather: more than 2 GB from one rank");
     const int mine = static_cast<int>(bytes);
-    std::vector<int> n(static_cast<std::size_t>(ranks)), displs(n.size());
+    std::vector<int> n(static_cast<std::size_t>(ranks));
     check(MPI_Allgather(&mine, 1, MPI_INT, n.data(), 1, MPI_INT, MPI_COMM_WORLD), "MPI_Allgather");
-    std::size_t off = 0;
-    for (std::size_t r = 0; r < n.size(); ++r) {
-      displs[r] = static_cast<int>(off);
-      off += static_cast<std::size_t>(n[r]);
-      if (off > static_cast<std::size_t>(std::numeric_limits<int>::max()))
-        throw Error(ExitCode::internal, "MPI all-gather: more than 2 GB in all");
-    }
+    const std::vector<int> displs = displacements(n, "all-gather");
+    const std::size_t off = static_cast<std::size_t>(displs.back()) + static_cast<std::size_t>(n.back());
     std::vector<unsigned char> all(off);
     if (off == 0) return all;
     check(MPI_Allgatherv(local, mine, MPI_BYTE, all.data(), n.data(), displs.data(), MPI_BYTE, MPI_COMM_WORLD),
