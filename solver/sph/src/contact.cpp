@@ -176,13 +176,19 @@ void particle_face_contact(const ContactParams& prm, const ContactParticles& p, 
   //    function); by the 99th percentile radius, the particles and contact
   //    phase of the full Test 2 from 300 to 310 us took 32.1 s against 28.0 s
   //    with the median (the 3 mm sector to 400 us: 7% less), the same results.
-  double rbin = 0;
-  if (np > 0) {
+  //    Any rbin gives the same result (it sets the cells, not what is
+  //    found), so the median is taken again only when particles were added
+  //    or every 64th evaluation (radii follow h): the selection over every
+  //    radius in every evaluation was 2% of a run (the 3 mm sector).
+  if (np > 0 && (static_cast<std::size_t>(np) != st.rbin_count || ++st.rbin_age >= 64)) {
     std::vector<double> rs(p.radius.begin(), p.radius.end());
     const auto q = rs.begin() + static_cast<std::ptrdiff_t>((rs.size() - 1) / 2);
     std::nth_element(rs.begin(), q, rs.end());
-    rbin = *q;
+    st.rbin = *q;
+    st.rbin_count = static_cast<std::size_t>(np);
+    st.rbin_age = 0;
   }
+  const double rbin = np > 0 ? st.rbin : 0.0;
   // The bounds of each face's nodes, once per evaluation (the grid below
   // grows them by rbin; each particle's box test grows them by its radius).
   st.box.resize(6 * static_cast<std::size_t>(nf));

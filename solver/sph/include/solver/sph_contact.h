@@ -153,6 +153,9 @@ struct ContactState {
   std::vector<double> order_x;       // scratch: the particles' centres in the search's order, 3 each [m]
   std::vector<double> order_r;       // scratch: their radii in that order [m]
   std::vector<ContactHit> order_hits;  // scratch: the search's hits in its order [-]
+  double rbin = 0;                   // the median radius the grid was last sized with [m]
+  std::size_t rbin_count = 0;        // particles then [count]
+  int rbin_age = 0;                  // evaluations since [count]
   std::vector<ContactHit> hits;      // per particle its hit where face >= 0 (weights, normal, the face's mass
                                      // and speed; the others unset, except with ContactFaces::merge) [-]
 };
