@@ -692,6 +692,22 @@ void Simulation::fail_particle(std::int64_t i, double t) const {
     << " Pa, sound speed " << particles_.sound_speed[k] << " m/s, energy " << particles_.internal_energy[k]
     << " J/kg, h " << particles_.h[k] << " m, velocity " << particles_.velocity[3 * k] << ", "
     << particles_.velocity[3 * k + 1] << ", " << particles_.velocity[3 * k + 2] << " m/s)";
+  // Its element's expansion when it converted (the state that element kept;
+  // unknown when another rank holds it).
+  double ratio = 0;
+  for (std::size_t e = 0; e < el_.size(); ++e)
+    if (el_.id[e] == particles_.source_element[k]) {
+      if (el_.status[e] && el_.vol0[e] > 0) ratio = cur_.vol[e] / el_.vol0[e];
+      break;
+    }
+  if (ratio > 0) m << "; its element had V/V0 = " << ratio << " when it converted";
+  // An element of products converted that far expanded becomes a particle
+  // far lighter than the particles round it, whose pair forces throw it off
+  // in one step under SPH motion (solver/README.md, "Not yet").
+  if (ratio > 100 && setup_.params.fracture.particle_motion == ParticleMotion::sph)
+    m << ": an element converted that far expanded becomes a particle far less dense than those round it, "
+         "whose SPH pair forces throw it off; convert the products earlier with [fracture] max_volume_ratio "
+         "(e.g. 50, as scenes/mock_holt_test2.toml does) or move the particles with particle_motion = \"ballistic\"";
   throw numerical_error(m.str());
 }
 

@@ -58,6 +58,19 @@ if(TARGET mesher AND TARGET solver)
   set_tests_properties(solver.TubeExpansionTangleSaysWhatToChange PROPERTIES LABELS "unit" TIMEOUT 60)
 endif()
 
+# The default scene with SPH motion (issue #15, the audit's gap): a products
+# element that stretches to V/V0 = 54,000 before the skew criterion converts
+# it becomes a particle a thousand times less dense than its neighbours, which
+# their pair forces throw off (solver/README.md, "Not yet"). The run stops at
+# 132.7 us with the numerical-failure error (exit code 4), never a NaN in the
+# output, and the error names the element's expansion and the key to set.
+if(TARGET mesher AND TARGET solver)
+  set(_s ${CMAKE_CURRENT_BINARY_DIR}/default_sph)
+  add_test(NAME solver.DefaultSceneSphLightParticleSaysWhatToChange
+           COMMAND sh -c "mkdir -p ${_s} && sed -e 's/^end_time = .*/end_time = \"140 us\"/' -e '/^\\[fracture\\]/a particle_motion = \"sph\"' ${CMAKE_SOURCE_DIR}/scenes/default.toml > ${_s}/scene.toml && $<TARGET_FILE:mesher> ${_s}/scene.toml -o ${_s}/mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_s}/mesh.h5 -o ${_s}/run.h5 --scene ${_s}/scene.toml --threads 1 --force --quiet 2> ${_s}/run.err; rc=$?; cat ${_s}/run.err; test $rc -eq 4 && grep -q 'numerical failure' ${_s}/run.err && grep -q 'V/V0 = ' ${_s}/run.err && grep -q 'max_volume_ratio' ${_s}/run.err")
+  set_tests_properties(solver.DefaultSceneSphLightParticleSaysWhatToChange PROPERTIES LABELS "unit" TIMEOUT 300)
+endif()
+
 # Axisymmetric against 3D sector (issue #8): Test 5 coarsened (6 mm, to 60 us)
 # in both models from one scene; terminal wall velocity at z = 178 mm within
 # 2% (data/test5_axi_sector.toml).
