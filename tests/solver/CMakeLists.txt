@@ -59,7 +59,7 @@ if(TARGET mesher AND TARGET solver)
 endif()
 
 # The default scene with SPH motion (issue #15, the audit's gap): a products
-# element that stretches to V/V0 = 54,000 before the skew criterion converts
+# element that stretches to V/V0 = 52,000 before the skew criterion converts
 # it becomes a particle a thousand times less dense than its neighbours, which
 # their pair forces throw off (solver/README.md, "Not yet"). The run stops at
 # 132.7 us with the numerical-failure error (exit code 4), never a NaN in the

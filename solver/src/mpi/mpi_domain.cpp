@@ -35,16 +35,17 @@ bool launched_by_mpirun() {
 
 static_assert(std::is_trivially_copyable_v<frag::ExactSum>, "accumulators travel as bytes");
 
-// The displacements of byte counts laid end to end, in rank order (what
-// names the collective in the message when they pass 2 GB).
+// The displacements of byte counts laid end to end, in rank order, and one
+// more at the end: the total (what names the collective in the message when
+// it passes 2 GB).
 std::vector<int> displacements(const std::vector<int>& counts, const char* what) {
-  std::vector<int> displs(counts.size());
+  std::vector<int> displs(counts.size() + 1, 0);
   std::size_t off = 0;
   for (std::size_t r = 0; r < counts.size(); ++r) {
-    displs[r] = static_cast<int>(off);
     off += static_cast<std::size_t>(counts[r]);
     if (off > static_cast<std::size_t>(std::numeric_limits<int>::max()))
       throw Error(ExitCode::internal, std::string("MPI ") + what + ": more than 2 GB in all");
+    displs[r + 1] = static_cast<int>(off);
   }
   return displs;
 }
@@ -62,7 +63,7 @@ std::vector<unsigned char> gather_bytes(const void* local, std::size_t bytes, st
   check(MPI_Gather(&mine, 1, MPI_INT, n.data(), 1, MPI_INT, 0, MPI_COMM_WORLD), "MPI_Gather");
   const std::vector<int> displs = displacements(n, "gather");
   std::vector<unsigned char> all;
-  if (rank == 0) all.resize(n.empty() ? 0 : static_cast<std::size_t>(displs.back()) + static_cast<std::size_t>(n.back()));
+  if (rank == 0) all.resize(static_cast<std::size_t>(displs.back()));
   check(MPI_Gatherv(local, mine, MPI_BYTE, all.data(), n.data(), displs.data(), MPI_BYTE, 0, MPI_COMM_WORLD),
         "MPI_Gatherv");
   if (counts) *counts = std::move(n);
@@ -167,7 +168,7 @@ class MpiDomain final : public Domain {
         counts.push_back(static_cast<int>(static_cast<std::size_t>(c) * row_bytes));
       }
       displs = displacements(counts, "gather");
-      all.resize(counts.empty() ? 0 : static_cast<std::size_t>(displs.back()) + static_cast<std::size_t>(counts.back()));
+      all.resize(static_cast<std::size_t>(displs.back()));
     }
     check(MPI_Gatherv(local, static_cast<int>(mine * row_bytes), MPI_BYTE, all.data(), counts.data(), displs.data(),
                       MPI_BYTE, 0, MPI_COMM_WORLD),
@@ -192,7 +193,7 @@ class MpiDomain final : public Domain {
     std::vector<int> n(static_cast<std::size_t>(ranks));
     check(MPI_Allgather(&mine, 1, MPI_INT, n.data(), 1, MPI_INT, MPI_COMM_WORLD), "MPI_Allgather");
     const std::vector<int> displs = displacements(n, "all-gather");
-    const std::size_t off = static_cast<std::size_t>(displs.back()) + static_cast<std::size_t>(n.back());
+    const auto off = static_cast<std::size_t>(displs.back());
     std::vector<unsigned char> all(off);
     if (off == 0) return all;
     check(MPI_Allgatherv(local, mine, MPI_BYTE, all.data(), n.data(), displs.data(), MPI_BYTE, MPI_COMM_WORLD),
