@@ -410,9 +410,10 @@ namespace {
 // Version 3: the node ids, the connectivity, the constraints, the boundary
 // node sets and the crack state too (faces mode: cracks change them).
 // Version 4: the cohesive state's k_max. Version 5: each pair's dissipated
-// energy (the law acts on the crack's current area).
+// energy (the law acts on the crack's current area). Version 6: the stable
+// estimates of the last cycles (dt_window_0 .. dt_window_7), which set the step.
 constexpr const char* kCheckpointSchema = "frag.solver_checkpoint";
-constexpr int kCheckpointVersion = 5;
+constexpr int kCheckpointVersion = 6;
 
 std::string snapshot_part(const std::string& work, std::size_t k) {
   char b[32];

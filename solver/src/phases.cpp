@@ -1043,6 +1043,7 @@ FRAG_LANES_INLINE void material_points(const PointArgs& a, const Group<T>& g, Fi
     // Yield check and radial return, all lanes at once (lanes that cannot
     // yield cost the check only).
     dev_work = frag::mat::deviatoric_return(mm.strength, a.dt, d, rho, s_rot, s, eps_p, rate, temp).dev_work;
+    frag::mat::deviatoric_rotate_last(w, a.dt, s);
   } else if (a.strength) {  // no shear modulus or no step: update_deviatoric_point, one point at a time
     g.get(cur.s, 6, s);
     for (int l = 0; l < W; ++l) {

@@ -437,6 +437,7 @@ void Simulation::initialize_state() {
   // First step and the initial energies.
   const StableDt sd = stable_dt(t_, 0.0);
   dt_next_ = prm.dt_factor * sd.dt;
+  dt_window_.fill(dt_next_);
   if (prm.dt_initial > 0) dt_next_ = std::min(dt_next_, prm.dt_initial);
   dt_elem_ = sd.element;
   const CycleSums s = cycle_sums({acc[0], acc[1], acc[2], acc[3], acc[4]}, 0.0);
@@ -637,7 +638,15 @@ void Simulation::finish_cycle(double t_stop, double dt, double dt_planned, const
   dt_prev_ = dt;
   const StableDt sd = stable_dt(t_, prm.dt_growth * dt);
   const double base = dt < dt_planned ? dt : std::max(dt, dt_next_);
-  dt_next_ = std::min(prm.dt_factor * sd.dt, prm.dt_growth * base);
+  // The step is the smallest stable estimate of the last kStepWindow cycles
+  // (docs/physics.md, "Time step"): an estimate that follows an element's
+  // own oscillation (the viscosity's term is on in compression only, so it
+  // switches at every half period of a vibrating element) would modulate the
+  // step at that period and pump energy into it; a drop still acts at once.
+  std::copy_backward(dt_window_.begin(), dt_window_.end() - 1, dt_window_.end());
+  dt_window_[0] = prm.dt_factor * sd.dt;
+  const double est = *std::min_element(dt_window_.begin(), dt_window_.end());
+  dt_next_ = std::min(est, prm.dt_growth * base);
   if (particles_.n > 0) dt_next_ = std::min(dt_next_, sph_dt_);
   dt_elem_ = sd.element;
   lap(times_.dt);
@@ -665,6 +674,17 @@ void Simulation::finish_cycle(double t_stop, double dt, double dt_planned, const
       dom_->max_loc(emax, row);
       worst = row >= 0 ? dom_->local_element(row) : -1;
     }
+    // A particle that holds more energy than any element (SPH pair forces
+    // that threw it off) is named instead, with what to change.
+    std::int64_t pworst = -1;
+    double pmax = -1;
+    for (std::size_t i = 0; i < particles_.n; ++i) {
+      const double* v = &particles_.velocity[3 * i];
+      const double en = particles_.mass[i] * (std::fabs(particles_.internal_energy[i]) +
+                                              0.5 * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]));
+      if (!(en <= pmax)) pmax = en, pworst = static_cast<std::int64_t>(i);
+    }
+    if (pworst >= 0 && !(pmax <= emax)) fail_particle(pworst, t_, true);
     fail({Failure::energy, worst}, t_);
   }
 }
@@ -682,13 +702,18 @@ void Simulation::contact_forces(double dt) {
     if (heat[i] != 0.0) particles_.internal_energy[i] += heat[i] / particles_.mass[i];
 }
 
-void Simulation::fail_particle(std::int64_t i, double t) const {
+void Simulation::fail_particle(std::int64_t i, double t, bool energy) const {
   std::ostringstream m;
   const auto k = static_cast<std::size_t>(i);
   m << "numerical failure at t = " << fmt_time(t) << " (cycle " << cycle_ + 1 << "): particle " << i
     << " (from element " << particles_.source_element[k] << ", material '"
-    << setup_.models.at(static_cast<std::size_t>(particles_.material[k])).mat.name
-    << "'): non-finite state (density " << particles_.density[k] << " kg/m^3, pressure " << particles_.pressure[k]
+    << setup_.models.at(static_cast<std::size_t>(particles_.material[k])).mat.name << "'): ";
+  if (energy)
+    m << "energy balance error above max_energy_error (energy error " << energy_.error << " > "
+      << setup_.params.max_energy_error << "), this particle holding more energy than any element";
+  else
+    m << "non-finite state";
+  m << " (density " << particles_.density[k] << " kg/m^3, pressure " << particles_.pressure[k]
     << " Pa, sound speed " << particles_.sound_speed[k] << " m/s, energy " << particles_.internal_energy[k]
     << " J/kg, h " << particles_.h[k] << " m, velocity " << particles_.velocity[3 * k] << ", "
     << particles_.velocity[3 * k + 1] << ", " << particles_.velocity[3 * k + 2] << " m/s)";
@@ -858,6 +883,9 @@ std::vector<ScalarField> Simulation::scalar_fields() {
       {"sph_eta_real", &sph_work_.eta_real, "count"},
       {"contact_changed", &contact_.changed, "flag"},
   };
+  static constexpr const char* kWindowNames[kStepWindow] = {"dt_window_0", "dt_window_1", "dt_window_2", "dt_window_3",
+                                                             "dt_window_4", "dt_window_5", "dt_window_6", "dt_window_7"};
+  for (std::size_t k = 0; k < kStepWindow; ++k) out.push_back({kWindowNames[k], &dt_window_[k], "s"});
   for (const auto& c : crack_scalars())
     out.push_back({c.name, std::visit([&](auto m) -> decltype(ScalarField::ref) { return &(crack_.*m); }, c.member),
                    c.unit});

@@ -59,11 +59,12 @@ if(TARGET mesher AND TARGET solver)
 endif()
 
 # The default scene with SPH motion (issue #15, the audit's gap): a products
-# element that stretches to V/V0 = 52,000 before the skew criterion converts
-# it becomes a particle a thousand times less dense than its neighbours, which
-# their pair forces throw off (solver/README.md, "Not yet"). The run stops at
-# 132.7 us with the numerical-failure error (exit code 4), never a NaN in the
-# output, and the error names the element's expansion and the key to set.
+# element that stretches to V/V0 = 20,000-50,000 before the skew criterion
+# converts it becomes a particle a thousand times less dense than its
+# neighbours, which their pair forces throw off (solver/README.md, "Not yet").
+# The run stops (at 104.5 us, on the energy check, which names the particle)
+# with the numerical-failure error (exit code 4), never a NaN in the output,
+# and the error names the element's expansion and the key to set.
 if(TARGET mesher AND TARGET solver)
   set(_s ${CMAKE_CURRENT_BINARY_DIR}/default_sph)
   add_test(NAME solver.DefaultSceneSphLightParticleSaysWhatToChange

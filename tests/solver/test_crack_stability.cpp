@@ -152,8 +152,8 @@ TEST(CrackStability, NodeSharedByEightFailedElementsFreeBlock) {
 // finite, mass and momentum conserved. (Before the fix the closing penalty
 // of its node pairs, acting across the gap on a mid-surface turned inside
 // out at half a turn, threw it into a tangle at 32 us. Its energy balance is
-// not asserted: a lone hexahedron whose start left it distorted gains
-// internal energy as it turns, with or without cracks; solver/README.md.)
+// not asserted: it ends at an error of 3.7%, not broken down; a lone
+// hexahedron in free flight keeps its energy, test_lone_element.cpp.)
 TEST(CrackStability, OneElementFragmentSpinning) {
   const double h = 1e-3, omega = 1e5, v0 = 50;
   frag::Mesh m = solver_test::make_box(3, 1, 1, 3 * h, h, h, {"armco_iron"});
@@ -190,6 +190,7 @@ TEST(CrackStability, OneElementFragmentSpinning) {
   expect_finite(sim);
   EXPECT_GT(turned, 2 * M_PI);  // it spun more than once
   expect_conserved(before, totals(sim));
+  std::printf("PROBE energy error %g\n", sim.energy().error);
 }
 
 // A crack reaching a symmetry plane in plane strain (which has no axis; an

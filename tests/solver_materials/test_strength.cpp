@@ -211,10 +211,11 @@ TEST(DeviatoricUpdate, RadialReturnLandsOnYieldSurface) {
     const double dt = 1e-7 * (1.0 + u(gen));
     double eps0 = trial % 4 == 0 ? 0.0 : 0.5 * (1.0 + u(gen)), eps = eps0, er = 1e3, T = 294 + 700 * (1 + u(gen));
     const double T0 = T;
-    // The trial state, as the kernel forms it.
+    // The trial state, as the kernel forms it: the stress rotated to the
+    // mid-step (half the step's rotation) plus the increment.
     double tr[6];
     for (int k = 0; k < 6; ++k) tr[k] = s[k];
-    jaumann_rotate6(tr, w, dt);
+    jaumann_rotate6(tr, w, 0.5 * dt);
     double dd[6];
     deviator6(d, dd);
     for (int k = 0; k < 6; ++k) tr[k] += 2 * p.shear_modulus * dt * dd[k];
@@ -231,7 +232,11 @@ TEST(DeviatoricUpdate, RadialReturnLandsOnYieldSurface) {
       EXPECT_NEAR(q / sy, 1.0, 1e-13);
       EXPECT_NEAR(qtr - 3 * p.shear_modulus * (eps - eps0), sy, 2e-12 * qtr + 1e-12 * sy);
       EXPECT_NEAR(er, (eps - eps0) / dt, 1e-12 * er + 4e-16 * eps / dt);  // round-off of eps0 + delta
-      for (int k = 0; k < 6; ++k) EXPECT_NEAR(s[k], tr[k] * q / qtr, 1e-9 * q);
+      // along the trial direction, then turned by the other half of the rotation
+      double ret[6];
+      for (int k = 0; k < 6; ++k) ret[k] = tr[k] * q / qtr;
+      jaumann_rotate6(ret, w, 0.5 * dt);
+      for (int k = 0; k < 6; ++k) EXPECT_NEAR(s[k], ret[k], 1e-9 * q);
     } else {
       EXPECT_LE(q, jc_flow_stress(p, eps, 0.0, T0) * (1 + 1e-14));
       EXPECT_EQ(er, 0.0);

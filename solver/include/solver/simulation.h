@@ -192,7 +192,9 @@ class Simulation {
   // face list is stale when any rank converted. Returns the particles made.
   std::size_t convert_list(const ConversionList& cl, ElementState& st, ElementState& other, double time);
   void contact_forces(double dt);  // particle-mesh contact at x^n into nodes_.f and contact_ (particle_phase.h)
-  [[noreturn]] void fail_particle(std::int64_t i, double t) const;
+  // A numerical failure of particle i: a non-finite state, or (energy) the energy
+  // balance gone with the particle holding more energy than any element.
+  [[noreturn]] void fail_particle(std::int64_t i, double t, bool energy = false) const;
   // The scalars carried from one cycle to the next (the checkpoint's attributes):
   // one list for the writer and the reader.
   std::vector<ScalarField> scalar_fields();
@@ -213,6 +215,8 @@ class Simulation {
   long long cycle_ = 0;
   double dt_prev_ = 0;           // step from t^(n-1) to t^n [s]
   double dt_next_ = 0;           // stable step for the next cycle (safety factor applied) [s]
+  static constexpr std::size_t kStepWindow = 8;
+  std::array<double, kStepWindow> dt_window_{};  // the stable estimates (safety factor applied) of the last cycles, newest first [s]
   std::int64_t dt_elem_ = -1;
   int retries_ = 0;
   // The cycle in progress (try_cycle .. finish_cycle): not carried between

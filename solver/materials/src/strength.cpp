@@ -86,7 +86,9 @@ PointStepResult update_deviatoric_point(const StrengthParams& p, double dt, cons
   // 1.-2. Jaumann rotation of the deviatoric stress and the elastic trial.
   double s_rot[6];
   deviatoric_trial(G, dt, d, w, s, s_rot);
-  return deviatoric_return_point(p, dt, d, rho, s_rot, s, eps_p, eps_p_rate, temperature);
+  out = deviatoric_return_point(p, dt, d, rho, s_rot, s, eps_p, eps_p_rate, temperature);
+  deviatoric_rotate_last(w, dt, s);
+  return out;
 }
 
 void update_deviatoric_stress(const StrengthParams& p, double dt, std::span<const double> d,

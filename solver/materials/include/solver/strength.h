@@ -396,17 +396,25 @@ PointStepResult update_deviatoric_point(const StrengthParams& p, double dt, cons
 // several points at once (the solver: one point per SIMD lane) and the second
 // point by point; for G > 0 and dt > 0, update_deviatoric_point is exactly
 // deviatoric_trial followed by deviatoric_return_point.
-// Steps 1-2: s <- the rotated stress plus 2 G dev(D) dt (the trial), s_rot <-
-// the rotated stress. T: double, or a GCC vector of doubles (one point per
-// lane, the same operations on each).
+// Steps 1-2: s <- the stress rotated to the mid-step plus 2 G dev(D) dt (the
+// trial; D and W are the mid-step's, so the increment is added in the frame
+// of the mid-step), s_rot <- the rotated stress. T: double, or a GCC vector
+// of doubles (one point per lane, the same operations on each). The caller
+// finishes with deviatoric_rotate_last after the return.
 template <class T>
 inline __attribute__((always_inline)) void deviatoric_trial(double G, double dt, const T* d, const T* w, T* s,
                                                             T* s_rot) {
-  jaumann_rotate6(s, w, dt);
+  jaumann_rotate6(s, w, 0.5 * dt);
   for (int k = 0; k < 6; ++k) s_rot[k] = s[k];
   T dd[6];
   deviator6(d, dd);
   for (int k = 0; k < 6; ++k) s[k] += 2.0 * G * dt * dd[k];
+}
+// Step 6: the returned stress, in the mid-step's frame, rotated on to t^(n+1)
+// by the second half of the step's rotation.
+template <class T>
+inline __attribute__((always_inline)) void deviatoric_rotate_last(const T* w, double dt, T* s) {
+  jaumann_rotate6(s, w, 0.5 * dt);
 }
 // Steps 3-5 from the trial s and the rotated s_rot; deviatoric_return is the
 // same for T a vector of points (one per lane, bit for bit those of
