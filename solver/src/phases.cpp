@@ -181,7 +181,9 @@ void quad4_element_forces(const Params& prm, const Nodes& nodes, Elements& el, c
       fc[3 * a + 0] -= Qx * gam[a];
       fc[3 * a + 1] -= Qy * gam[a];
     }
-    el.hg_power[e] = ring * (Qx * qx + Qy * qy);
+    // The stiffness form's work is its springs' energy change (hex8_corner_forces).
+    const double px = stiffness ? 0.5 * (cur.hg[12 * e] + Qx) : Qx, py = stiffness ? 0.5 * (cur.hg[12 * e + 1] + Qy) : Qy;
+    el.hg_power[e] = ring * (px * qx + py * qy);
   }
 }
 
@@ -349,16 +351,21 @@ FRAG_LANES_INLINE void hex8_corner_forces(const T* x, const T* y, const T* z, co
     const T coef = 0.25 * chg * rho * c * h * h;
     for (int k = 0; k < 4; ++k)
       for (int q = 0; q < 3; ++q) Q[k][q] = coef * qh[k][q];
+    for (int k = 0; k < 4; ++k) power += Q[k][0] * qh[k][0] + Q[k][1] * qh[k][1] + Q[k][2] * qh[k][2];
   } else {
     // Stiffness form: Q^n = Q^(n-1) + k dt qh, k = C rho c^2 V^(1/3) / 4.
+    // Its work over the step is the change of the springs' energy,
+    // (Q^(n-1) + Q^n)/2 . qh dt: Q^n . qh alone books (Q^n - Q^(n-1))/2 . qh dt
+    // = k (qh dt)^2 / 2 > 0 too much at every step, a drift that grows
+    // without bound while a mode vibrates (docs/physics.md, "Hourglass control").
     const T k_hg = 0.25 * chg * rho * c * c * h;
     for (int k = 0; k < 4; ++k)
       for (int q = 0; q < 3; ++q) {
         Q[k][q] = qo[3 * k + q] + k_hg * dt_prev * qh[k][q];
         qn[3 * k + q] = Q[k][q];
+        power += 0.5 * (qo[3 * k + q] + Q[k][q]) * qh[k][q];
       }
   }
-  for (int k = 0; k < 4; ++k) power += Q[k][0] * qh[k][0] + Q[k][1] * qh[k][1] + Q[k][2] * qh[k][2];
   for (int a = 0; a < 8; ++a) {
     T fx{}, fy{}, fz{};
     for (int k = 0; k < 4; ++k) {

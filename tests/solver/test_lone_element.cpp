@@ -27,14 +27,14 @@ using Field = std::array<double, 3> (*)(double x, double y, double z, double a);
 struct Flight {
   double kinetic0 = 0, internal_max = 0, eps_p = 0;
   double vm_first = 0, vm_last = 0;  // largest von Mises stress over the first and the last window [Pa]
-  double kinetic_end = 0, internal_end = 0;
+  double kinetic_end = 0, internal_end = 0, hourglass_end = 0;
 };
 
 // Runs `cycles` cycles of a free cube whose corners start with `field` (with
 // amplitude a), plus, when `noise` > 0, random velocities of that size.
-Flight fly(Field field, double a, double noise, int cycles, int window) {
+Flight fly(Field field, double a, double noise, int cycles, int window, const Params& prm = Params{}) {
   frag::Mesh m = solver_test::make_box(1, 1, 1, kSide, kSide, kSide, {"armco_iron"});
-  SolverSetup su = solver_test::setup_for(m, Params{});
+  SolverSetup su = solver_test::setup_for(m, prm);
   su.initial_velocity.assign(3 * m.num_nodes(), 0.0);
   std::mt19937_64 rng(7);
   std::normal_distribution<double> nd(0.0, 1.0);
@@ -58,6 +58,7 @@ Flight fly(Field field, double a, double noise, int cycles, int window) {
   f.eps_p = sim.state().hist.eps_p[0];
   f.kinetic_end = sim.energy().kinetic;
   f.internal_end = sim.energy().internal;
+  f.hourglass_end = sim.energy().hourglass;
   return f;
 }
 
@@ -101,4 +102,19 @@ TEST(LoneElement, RandomMotionOfAFastSpinningCubeStaysBounded) {
   const Flight f = fly(spin_z, 2e4, 1.0, 100000, 5000);
   EXPECT_EQ(f.eps_p, 0.0);
   EXPECT_LT(f.vm_last, 1.2 * f.vm_first) << "first " << f.vm_first << " Pa, last " << f.vm_last << " Pa";
+}
+
+// The stiffness hourglass form on a cube with random corner velocities of
+// about 1 m/s (hourglass modes among them) and no imposed spin: the work
+// booked against its hourglass springs is their energy, which cannot exceed
+// what the cube was given (its initial kinetic energy). Booking Q^n . qh
+// instead of the springs' energy change added k (qh dt)^2 / 2 at every step:
+// 0.14 J after 100,000 cycles against 1e-5 J of motion.
+TEST(LoneElement, StiffnessHourglassWorkIsTheSpringsEnergy) {
+  Params prm;
+  prm.hourglass_form = HourglassForm::stiffness;
+  const Flight f = fly(spin_z, 0.0, 1.0, 100000, 5000, prm);
+  EXPECT_EQ(f.eps_p, 0.0);
+  EXPECT_GT(f.hourglass_end, 0.0);
+  EXPECT_LT(f.hourglass_end, f.kinetic0);
 }
