@@ -56,6 +56,14 @@ if(TARGET mesher AND TARGET solver)
   add_test(NAME solver.TubeExpansionTangleSaysWhatToChange
            COMMAND sh -c "mkdir -p ${_t} && $<TARGET_FILE:mesher> ${_d}/tube_expansion.toml -o ${_t}/mesh0.h5 --force --quiet && sed 's/^min_scaled_jacobian = .*/min_scaled_jacobian = 0/' ${_d}/tube_expansion.toml > ${_t}/nocrit.toml && $<TARGET_FILE:solver> ${_t}/mesh0.h5 -o ${_t}/run0.h5 --scene ${_t}/nocrit.toml --threads 1 --force --quiet 2> ${_t}/nocrit.err; rc=$?; cat ${_t}/nocrit.err; test $rc -eq 4 && grep -q 'numerical failure' ${_t}/nocrit.err && grep -q 'min_scaled_jacobian' ${_t}/nocrit.err")
   set_tests_properties(solver.TubeExpansionTangleSaysWhatToChange PROPERTIES LABELS "unit" TIMEOUT 60)
+  # A long tube lit at one end, in each burn form: nothing ahead of the front
+  # lights or moves (issue #15, section 1; check_lit_tube.py).
+  set(_lt ${CMAKE_CURRENT_BINARY_DIR}/lit_tube)
+  foreach(form lighting_time lighting_time_and_compression compression)
+    add_test(NAME solver.LitTubeNothingAheadOfTheFront_${form}
+             COMMAND sh -c "mkdir -p ${_lt} && sed 's/^burn = .*/burn = \"${form}\"/' ${_d}/lit_tube.toml > ${_lt}/${form}.toml && $<TARGET_FILE:mesher> ${_lt}/${form}.toml -o ${_lt}/${form}_mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_lt}/${form}_mesh.h5 -o ${_lt}/${form}.h5 --scene ${_lt}/${form}.toml --threads 1 --force --quiet && /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_lit_tube.py ${_lt}/${form}.h5 ${form}")
+    set_tests_properties(solver.LitTubeNothingAheadOfTheFront_${form} PROPERTIES LABELS "unit" TIMEOUT 60)
+  endforeach()
 endif()
 
 # The default scene with SPH motion (issue #15, the audit's gap): a products
