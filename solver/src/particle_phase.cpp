@@ -191,9 +191,9 @@ void add_contact_reactions(const ParticleContact& c, Nodes& nodes) {
 }
 
 double particle_accelerations(ElementKind kind, const frag::sph::Params& prm, frag::sph::Particles& p,
-                              frag::sph::axi::AxiWork& w) {
+                              frag::sph::axi::AxiWork& w, std::size_t first) {
   return kind == ElementKind::quad_axisymmetric ? frag::sph::axi::accelerations(prm, p, w)
-                                                : frag::sph::accelerations(prm, p, w);
+                                                : frag::sph::accelerations(prm, p, w, first);
 }
 
 double move_particles(ParticleMotion motion, ElementKind kind, const frag::sph::Params& prm,

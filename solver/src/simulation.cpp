@@ -801,8 +801,11 @@ std::size_t Simulation::new_particles(std::size_t first) {
   if (made == 0) return 0;
   // The accelerations of the present state, the new particles' pair forces
   // included (sph.h accelerations: else their first kick misses them).
+  // New products particles no less dense than the particles round them
+  // (sph.h, accelerations; the ring SPH of axisymmetric runs keeps its
+  // element's density).
   if (setup_.params.fracture.particle_motion == ParticleMotion::sph)
-    sph_dt_ = std::min(sph_dt_, particle_accelerations(el_.kind, sph_params_, particles_, sph_work_));
+    sph_dt_ = std::min(sph_dt_, particle_accelerations(el_.kind, sph_params_, particles_, sph_work_, particles_.n - made));
   return made;
 }
 

@@ -66,18 +66,18 @@ if(TARGET mesher AND TARGET solver)
   endforeach()
 endif()
 
-# The default scene with SPH motion (issue #15, the audit's gap): a products
-# element that stretches to V/V0 = 20,000-50,000 before the skew criterion
-# converts it becomes a particle a thousand times less dense than its
-# neighbours, which their pair forces throw off (solver/README.md, "Not yet").
-# The run stops (at 104.5 us, on the energy check, which names the particle)
-# with the numerical-failure error (exit code 4), never a NaN in the output,
-# and the error names the element's expansion and the key to set.
+# The default scene with SPH motion (issue #15, the audit's gap): products
+# elements that stretch to V/V0 = 2e4-5e4 before the skew criterion converts
+# them became particles a thousand times less dense than their neighbours,
+# which their pair forces threw off, and the run stopped (132.7 us, later
+# 104.5 us). A new products particle below half the summation density at its
+# place now takes it (solver/sph/include/solver/sph.h, accelerations): the run
+# passes those times to 140 us with its energy kept to 0.5%.
 if(TARGET mesher AND TARGET solver)
   set(_s ${CMAKE_CURRENT_BINARY_DIR}/default_sph)
-  add_test(NAME solver.DefaultSceneSphLightParticleSaysWhatToChange
-           COMMAND sh -c "mkdir -p ${_s} && sed -e 's/^end_time = .*/end_time = \"140 us\"/' -e '/^\\[fracture\\]/a particle_motion = \"sph\"' ${CMAKE_SOURCE_DIR}/scenes/default.toml > ${_s}/scene.toml && $<TARGET_FILE:mesher> ${_s}/scene.toml -o ${_s}/mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_s}/mesh.h5 -o ${_s}/run.h5 --scene ${_s}/scene.toml --threads 1 --force --quiet 2> ${_s}/run.err; rc=$?; cat ${_s}/run.err; test $rc -eq 4 && grep -q 'numerical failure' ${_s}/run.err && grep -q 'V/V0 = ' ${_s}/run.err && grep -q 'max_volume_ratio' ${_s}/run.err")
-  set_tests_properties(solver.DefaultSceneSphLightParticleSaysWhatToChange PROPERTIES LABELS "unit" TIMEOUT 300)
+  add_test(NAME solver.DefaultSceneSphRunsPastTheLightParticles
+           COMMAND sh -c "mkdir -p ${_s} && sed -e 's/^end_time = .*/end_time = \"140 us\"/' -e '/^\\[fracture\\]/a particle_motion = \"sph\"' ${CMAKE_SOURCE_DIR}/scenes/default.toml > ${_s}/scene.toml && grep -q 'particle_motion = \"sph\"' ${_s}/scene.toml && $<TARGET_FILE:mesher> ${_s}/scene.toml -o ${_s}/mesh.h5 --force --quiet && $<TARGET_FILE:solver> ${_s}/mesh.h5 -o ${_s}/run.h5 --scene ${_s}/scene.toml --threads 1 --force --quiet && /usr/bin/python3 -c \"import h5py, sys; h = h5py.File(sys.argv[1], 'r')['history']; t, e = h['time'][-1], h['energy_error'][-1]; print('t', t, 'energy error', e); sys.exit(0 if t >= 140e-6 * (1 - 1e-12) and e < 0.005 else 1)\" ${_s}/run.h5")
+  set_tests_properties(solver.DefaultSceneSphRunsPastTheLightParticles PROPERTIES LABELS "unit" TIMEOUT 300)
 endif()
 
 # Axisymmetric against 3D sector (issue #8): Test 5 coarsened (6 mm, to 60 us)

@@ -171,7 +171,10 @@ double move_particles(ParticleMotion motion, ElementKind kind, const frag::sph::
 
 // The SPH accelerations of the present state (new particles' pair forces
 // included) with the step of the element kind; returns its stable step.
+// first: the first particle appended by this cycle's conversion (3D and
+// plane strain: those of products take at least the density round them,
+// sph.h accelerations).
 double particle_accelerations(ElementKind kind, const frag::sph::Params& prm, frag::sph::Particles& p,
-                              frag::sph::axi::AxiWork& w);
+                              frag::sph::axi::AxiWork& w, std::size_t first = SIZE_MAX);
 
 }  // namespace frag::solver

@@ -530,20 +530,44 @@ void update_materials(const Params& prm, Particles& p, double dt, std::span<cons
   }
 }
 
+namespace {
+// Pressure, sound speeds and volume of particle i from its density and energy.
+void evaluate_point(const Params& prm, Particles& p, std::size_t i) {
+  const MaterialLaws& M = prm.materials[p.material[i]];
+  const double rho = p.density[i], e = p.internal_energy[i] + unreleased_energy(M.eos, p.history.burn_fraction[i]);
+  p.pressure[i] = frag::mat::eos_pressure(M.eos, rho, e, p.history.burn_fraction[i]);
+  p.sound_speed2[i] = frag::mat::eos_sound_speed2(M.eos, rho, e, p.history.burn_fraction[i]);
+  p.sound_speed[i] = std::sqrt(frag::mat::longitudinal_sound_speed2(p.sound_speed2[i], M.strength.shear_modulus, rho));
+  p.volume[i] = p.mass[i] / rho;
+  if (prm.failed_no_tension && p.history.damage[i] >= 1.0) fail_point(&p.stress_dev[6 * i], p.pressure[i]);
+}
+}  // namespace
+
 void evaluate_state(const Params& prm, Particles& p) {
   const Idx n = static_cast<Idx>(p.n);
 #pragma omp parallel for schedule(static)
-  for (Idx i = 0; i < n; ++i) {
-    const MaterialLaws& M = prm.materials[p.material[i]];
-    const double rho = p.density[i], e = p.internal_energy[i] + unreleased_energy(M.eos, p.history.burn_fraction[i]);
-    p.pressure[i] = frag::mat::eos_pressure(M.eos, rho, e, p.history.burn_fraction[i]);
-    p.sound_speed2[i] = frag::mat::eos_sound_speed2(M.eos, rho, e, p.history.burn_fraction[i]);
-    p.sound_speed[i] =
-        std::sqrt(frag::mat::longitudinal_sound_speed2(p.sound_speed2[i], M.strength.shear_modulus, rho));
-    p.volume[i] = p.mass[i] / rho;
-    if (prm.failed_no_tension && p.history.damage[i] >= 1.0) fail_point(&p.stress_dev[6 * i], p.pressure[i]);
-  }
+  for (Idx i = 0; i < n; ++i) evaluate_point(prm, p, static_cast<std::size_t>(i));
 }
+
+namespace {
+// Particles first .. n-1 of a JWL material below half the summation density
+// at their place take it (sph.h, accelerations), with the neighbours of nl;
+// returns how many did.
+std::size_t lift_new_products_density(const Params& prm, Particles& p, const NeighbourList& nl, std::size_t first) {
+  std::size_t lifted = 0;
+  for (std::size_t i = first; i < p.n; ++i) {
+    if (prm.materials.empty() || prm.materials[p.material[i]].eos.kind != frag::EosKind::jwl) continue;
+    double sum = p.mass[i] * kernel_w(0.0, p.h[i], prm.dim);
+    for (Idx k = nl.offset[i]; k < nl.offset[i + 1]; ++k) sum += p.mass[nl.index[k]] * nl.w[k];
+    if (!(0.5 * sum > p.density[i])) continue;
+    p.density[i] = sum;
+    p.h[i] = smoothing_length(prm, p, i);
+    evaluate_point(prm, p, i);
+    ++lifted;
+  }
+  return lifted;
+}
+}  // namespace
 
 void compute_pair_stresses(const Params& prm, const Particles& p, Work& w) {
   const Idx N = static_cast<Idx>(p.total());
@@ -721,10 +745,14 @@ double interact(const Params& prm, Particles& p, Work& w, double dt) {
   return dt_next;
 }
 
-double accelerations(const Params& prm, Particles& p, Work& w) {
+double accelerations(const Params& prm, Particles& p, Work& w, std::size_t first) {
   size_work(p, w);
   make_ghosts(prm, p);
   find_neighbours(prm, p, w.nl);
+  if (first < p.n && lift_new_products_density(prm, p, w.nl, first) > 0) {  // their h changed: new neighbours
+    make_ghosts(prm, p);
+    find_neighbours(prm, p, w.nl);
+  }
   compute_pair_stresses(prm, p, w);
   compute_accelerations(prm, p, w.nl, w.sig_rho2, w.art_stress, w.accel, w.de_visc, w.mu_max);
   return compute_stable_dt(prm, p, w.mu_max);

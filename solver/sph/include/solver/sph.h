@@ -248,7 +248,18 @@ double interact(const Params& prm, Particles& p, Work& w, double dt);
 // work of that compression is stored as internal energy that no force took
 // from the motion (an energy gain, seen in a struck rod: 10 J of 500).
 // Returns the stable dt of the state.
-double accelerations(const Params& prm, Particles& p, Work& w);
+// Particles first .. n-1 (appended by the conversion) of a JWL material
+// whose density is below half the SPH summation density at their place,
+// sum_j m_j W_ij with themselves, first take that density (and its
+// smoothing length, pressure and sound speed; mass, momentum and specific
+// energy unchanged): an element of products that stretched far before
+// converting (V/V0 of 2e4-5e4 on the default scene) otherwise becomes a
+// particle a thousand times less dense than those round it, whose pair
+// force m_j p_i / rho_i^2 grad W throws it off in one step. (Half: the
+// summation's own bias inside a cloud is a few per cent; lifting every
+// particle to it, the default scene with SPH ended at an energy error of
+// 0.29% at 300 us, against 0.21% lifting only those below half.)
+double accelerations(const Params& prm, Particles& p, Work& w, std::size_t first = SIZE_MAX);
 
 // --- diagnostics -------------------------------------------------------------
 struct Totals {
