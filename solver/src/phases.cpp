@@ -161,12 +161,12 @@ void quad4_element_forces(const Params& prm, const Nodes& nodes, Elements& el, c
       qy += vy[a] * gam[a];
     }
     const double c = cur.c[e];
-    double Qx, Qy;
+    double Qx, Qy, px, py;  // px, py: what the hourglass power takes (hex8_corner_forces)
     if (!stiffness) {
       // Viscous form: Q = C rho c sqrt(A) / 4 qh (x 1 m in plane strain).
       const double coef = 0.25 * chg * rho * c * std::sqrt(area);
-      Qx = coef * qx;
-      Qy = coef * qy;
+      Qx = px = coef * qx;
+      Qy = py = coef * qy;
     } else {
       // Stiffness form: Q^n = Q^(n-1) + k dt qh, k = C rho c^2 / 4 (x 1 m in plane strain).
       const double k_hg = 0.25 * chg * rho * c * c;
@@ -176,13 +176,13 @@ void quad4_element_forces(const Params& prm, const Nodes& nodes, Elements& el, c
       Qy = qo[1] + k_hg * dt_prev * qy;
       qn[0] = Qx;
       qn[1] = Qy;
+      px = 0.5 * (qo[0] + Qx);  // the springs' energy change
+      py = 0.5 * (qo[1] + Qy);
     }
     for (int a = 0; a < 4; ++a) {
       fc[3 * a + 0] -= Qx * gam[a];
       fc[3 * a + 1] -= Qy * gam[a];
     }
-    // The stiffness form's work is its springs' energy change (hex8_corner_forces).
-    const double px = stiffness ? 0.5 * (cur.hg[12 * e] + Qx) : Qx, py = stiffness ? 0.5 * (cur.hg[12 * e + 1] + Qy) : Qy;
     el.hg_power[e] = ring * (px * qx + py * qy);
   }
 }

@@ -728,7 +728,9 @@ void Simulation::fail_particle(std::int64_t i, double t, bool energy) const {
   if (ratio > 0) m << "; its element had V/V0 = " << ratio << " when it converted";
   // An element of products converted that far expanded becomes a particle
   // far lighter than the particles round it, whose pair forces throw it off
-  // in one step under SPH motion (solver/README.md, "Not yet").
+  // in one step under SPH motion (solver/README.md, "The default scene with
+  // SPH motion: light products particles"; sph.h accelerations now lifts
+  // those below half the density round them).
   if (ratio > 100 && setup_.params.fracture.particle_motion == ParticleMotion::sph)
     m << ": an element converted that far expanded becomes a particle far less dense than those round it, "
          "whose SPH pair forces throw it off; convert the products earlier with [fracture] max_volume_ratio "
@@ -886,6 +888,7 @@ std::vector<ScalarField> Simulation::scalar_fields() {
       {"sph_eta_real", &sph_work_.eta_real, "count"},
       {"contact_changed", &contact_.changed, "flag"},
   };
+  static_assert(kStepWindow == 8, "one checkpoint name per entry of the step's window");
   static constexpr const char* kWindowNames[kStepWindow] = {"dt_window_0", "dt_window_1", "dt_window_2", "dt_window_3",
                                                              "dt_window_4", "dt_window_5", "dt_window_6", "dt_window_7"};
   for (std::size_t k = 0; k < kStepWindow; ++k) out.push_back({kWindowNames[k], &dt_window_[k], "s"});

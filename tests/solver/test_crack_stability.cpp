@@ -190,7 +190,6 @@ TEST(CrackStability, OneElementFragmentSpinning) {
   expect_finite(sim);
   EXPECT_GT(turned, 2 * M_PI);  // it spun more than once
   expect_conserved(before, totals(sim));
-  std::printf("PROBE energy error %g\n", sim.energy().error);
 }
 
 // A crack reaching a symmetry plane in plane strain (which has no axis; an

@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "solver/tensor6.h"
 #include "solver_test_util.h"
 
 using namespace frag::solver;
@@ -47,10 +48,7 @@ Flight fly(Field field, double a, double noise, int cycles, int window, const Pa
   f.kinetic0 = sim.energy().kinetic;
   for (int n = 0; n < cycles; ++n) {
     sim.step(1.0);
-    const double* s = &sim.state().s[0];
-    const double vm = std::sqrt(0.5 * ((s[0] - s[1]) * (s[0] - s[1]) + (s[1] - s[2]) * (s[1] - s[2]) +
-                                       (s[2] - s[0]) * (s[2] - s[0])) +
-                                3 * (s[3] * s[3] + s[4] * s[4] + s[5] * s[5]));
+    const double vm = frag::mat::von_mises6(&sim.state().s[0]);
     if (n < window) f.vm_first = std::max(f.vm_first, vm);
     if (n >= cycles - window) f.vm_last = std::max(f.vm_last, vm);
     f.internal_max = std::max(f.internal_max, sim.energy().internal);

@@ -541,15 +541,7 @@ void evaluate_point(const Params& prm, Particles& p, std::size_t i) {
   p.volume[i] = p.mass[i] / rho;
   if (prm.failed_no_tension && p.history.damage[i] >= 1.0) fail_point(&p.stress_dev[6 * i], p.pressure[i]);
 }
-}  // namespace
 
-void evaluate_state(const Params& prm, Particles& p) {
-  const Idx n = static_cast<Idx>(p.n);
-#pragma omp parallel for schedule(static)
-  for (Idx i = 0; i < n; ++i) evaluate_point(prm, p, static_cast<std::size_t>(i));
-}
-
-namespace {
 // Particles first .. n-1 of a JWL material below half the summation density
 // at their place take it (sph.h, accelerations), with the neighbours of nl;
 // returns how many did.
@@ -568,6 +560,12 @@ std::size_t lift_new_products_density(const Params& prm, Particles& p, const Nei
   return lifted;
 }
 }  // namespace
+
+void evaluate_state(const Params& prm, Particles& p) {
+  const Idx n = static_cast<Idx>(p.n);
+#pragma omp parallel for schedule(static)
+  for (Idx i = 0; i < n; ++i) evaluate_point(prm, p, static_cast<std::size_t>(i));
+}
 
 void compute_pair_stresses(const Params& prm, const Particles& p, Work& w) {
   const Idx N = static_cast<Idx>(p.total());
