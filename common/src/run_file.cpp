@@ -39,6 +39,7 @@ const ElemField kElemDoubleFields[] = {
     {"burn_fraction", "1", 1, &Snapshot::burn_fraction},
     {"internal_energy", "J/kg", 1, &Snapshot::internal_energy},
     {"strain_rate", "1/s", 6, &Snapshot::strain_rate},
+    {"mass", "kg", 1, &Snapshot::mass},
 };
 
 struct PartDoubleField {
@@ -363,9 +364,9 @@ Snapshot read_snapshot(const h5::Group& root, std::size_t k, const Mesh& mesh, c
   if (take("elements/status")) {
     s.status = read_rows<std::uint8_t>(g, "elements/status", ne, 1, "flag");
     for (std::size_t e = 0; e < ne; ++e)
-      if (s.status[e] > 1)
+      if (s.status[e] > 2)
         throw input_error(g.where("elements/status") + ": row " + std::to_string(e) + " is " +
-                          std::to_string(s.status[e]) + ", expected 0 (active) or 1 (converted)");
+                          std::to_string(s.status[e]) + ", expected 0 (active), 1 (converted) or 2 (eroded)");
   }
   if (take("elements/criterion")) s.criterion = read_rows<std::uint8_t>(g, "elements/criterion", ne, 1, "flag");
   for (const auto& f : kElemDoubleFields) {

@@ -89,6 +89,13 @@ SectionSpec spec_fracture() {
               {"min_time_step", KeyKind::number, Dim::time, "0.0", "convert when the element's stable time step falls below this (0: off)", Range::non_negative(1.0)},
               {"failure_pressure", KeyKind::number, Dim::pressure, "0.0",
                "convert when the pressure falls below minus this value, i.e. in tension (0: off; with enabled)", Range::non_negative(1.0e15)},
+              {"distorted_solids", KeyKind::string, Dim::none, "\"particles\"",
+               "what becomes of a solid part's element that meets a distortion criterion: \"particles\" (it converts "
+               "to a particle, like a failed element) or \"erode\" (it leaves the mesh and its mass stays on its "
+               "nodes, given to the corners of the elements still there, so that it stays with the fragment; only the "
+               "shares of nodes it leaves with no element become a particle; its internal energy is booked as eroded; "
+               "hexahedra and plane-strain quadrilaterals, one process; docs/physics.md, \"Erosion of distorted "
+               "elements\"). Explosive elements and failed (damaged) ones always become particles"},
               {"particle_motion", KeyKind::string, Dim::none, "\"ballistic\"",
                "how particles move: \"sph\" (pair forces, artificial viscosity and stress, ghosts at the symmetry "
                "planes; 3D, plane strain (2D SPH) and axisymmetric (ring SPH; the axis and planes r = const reflect "

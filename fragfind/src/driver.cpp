@@ -228,6 +228,7 @@ int run_fragfind(const Options& o, RunRecord rec) {
   if (p.damage_required) req.required.push_back("elements/damage");
   else req.optional.push_back("elements/damage");
   req.optional.push_back("particles");
+  req.optional.push_back("elements/mass");  // an eroding run: the mass each element carries now
   req.read_all_present = false;
   std::vector<FragmentSet> sets;
   std::vector<std::vector<std::int64_t>> parent;

@@ -262,7 +262,10 @@ FragmentSet find_fragments(const Mesh& mesh_in, const Snapshot& snap, const Sele
   Csr adj = element_adjacency(mesh.type, mesh.conn, nn, p.connectivity);
   if (!snap.crack_face.empty()) adj = join_across_holding_cracks(adj, mesh_in, snap, p.crack_open, file);
   const auto root = components(adj, alive);
-  Numbering num = number_fragments(root, mesh.mass, mesh.elem_id);
+  // An eroding run's snapshot has the mass each element carries now (its own
+  // and what eroded neighbours left at its corners): the fragments' masses.
+  const std::vector<double>& emass = snap.mass.empty() ? mesh.mass : snap.mass;
+  Numbering num = number_fragments(root, emass, mesh.elem_id);
 
   // 3. Lumping and properties.
   const auto planes = node_plane_masks(mesh);
@@ -271,7 +274,7 @@ FragmentSet find_fragments(const Mesh& mesh_in, const Snapshot& snap, const Sele
   in.conn = mesh.conn;
   in.x = snap.x;
   in.v = snap.v;
-  in.elem_mass = mesh.mass;
+  in.elem_mass = emass;
   in.elem_part = mesh.part;
   in.elem_material = mesh.material;
   in.node_planes = planes;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "frag/error.h"
 #include "solver/conversion.h"
 #include "solver/hex8.h"
 #include "solver/phases.h"
@@ -135,12 +136,11 @@ std::vector<std::int32_t> tangled_elements(const Nodes& nodes, const Elements& e
   return out;
 }
 
-std::size_t convert_failed_elements(const Params& prm, const std::vector<MaterialModel>& models,
-                                    const ConversionList& list, Nodes& nodes, Elements& el, ElementState& st,
-                                    ElementState& other, std::span<std::int32_t> active_per_node,
-                                    frag::sph::Particles& particles, double time,
-                                    std::span<const std::uint8_t> keep) {
-  (void)models;
+ConversionOutcome convert_failed_elements(const Params& prm, const std::vector<MaterialModel>& models,
+                                          const ConversionList& list, Nodes& nodes, Elements& el, ElementState& st,
+                                          ElementState& other, std::span<std::int32_t> active_per_node,
+                                          frag::sph::Particles& particles, double time,
+                                          std::span<const std::uint8_t> keep) {
   // Serial, in increasing global element id.
   std::vector<std::size_t> order(list.size());
   std::iota(order.begin(), order.end(), std::size_t{0});
@@ -149,20 +149,97 @@ std::size_t convert_failed_elements(const Params& prm, const std::vector<Materia
   });
   const frag::fracture::NodeView nv{std::span<double>(nodes.mass), std::span<const double>(nodes.x),
                                     std::span<const double>(nodes.v), active_per_node};
-  std::size_t count = 0;
+  const bool carried = !el.carried.empty();
+  ConversionOutcome out;
   for (std::size_t k : order) {
     const auto e = static_cast<std::size_t>(list.element[k]);
     if (el.status[e]) continue;
     const std::size_t npe = static_cast<std::size_t>(el.npe);
+    const bool erode =
+        prm.fracture.erodes(models[static_cast<std::size_t>(el.material[e])].explosive, list.criterion[k]);
+    if (erode && !carried)
+      throw Error(ExitCode::internal, "convert_failed_elements: erosion without the carried-mass array");
     std::int64_t cn[8];
     double share[8];
     for (std::size_t a = 0; a < npe; ++a) {
       cn[a] = el.conn[npe * e + a];
-      share[a] = el.mass[e] / static_cast<double>(npe);  // the lumped-mass share of each corner (set-up)
+      share[a] = el.mass[e] / static_cast<double>(npe) + (carried ? el.carried[npe * e + a] : 0.0);
+    }
+    const double internal = el.mass[e] * st.e[e];
+    if (erode) {
+      ++out.eroded;
+      el.status[e] = static_cast<std::uint8_t>(frag::ElementStatus::eroded);
+      el.criterion[e] = static_cast<std::uint8_t>(list.criterion[k]);
+      copy_element(st, other, e);
+      // The mass of the other active elements at each corner's node.
+      double w[8];
+      std::size_t kept = 0;
+      for (std::size_t a = 0; a < npe; ++a) {
+        const auto n = static_cast<std::size_t>(cn[a]);
+        w[a] = 0;
+        for (std::int32_t j = nodes.elem_offset[n]; j < nodes.elem_offset[n + 1]; ++j) {
+          const auto f = static_cast<std::size_t>(nodes.elem_corner[static_cast<std::size_t>(j)]) / npe;
+          if (f != e && !el.status[f] && el.part[f] == el.part[e]) w[a] += el.mass[f];
+        }
+        kept += w[a] > 0 ? 1 : 0;
+        el.carried[npe * e + a] = 0;
+      }
+      if (kept == 0) {
+        // A free element (a piece of one element): all its nodes' mass becomes
+        // a particle, as a conversion would make it.
+        for (std::size_t a = 0; a < npe; ++a) {
+          const auto n = static_cast<std::size_t>(cn[a]);
+          if (active_per_node[n] == 1) share[a] = nodes.mass[n];  // all that is left there, to round-off
+        }
+        el.status[e] = static_cast<std::uint8_t>(frag::ElementStatus::converted);
+        --out.eroded;
+        ++out.converted;
+      } else {
+        // The orphaned corners (nodes left with no active element) merge
+        // into the kept corners' nodes, in equal parts, perfectly inelastic:
+        // mass and momentum conserved, the kinetic energy lost booked as eroded.
+        double mo = 0, po[3] = {0, 0, 0}, lost = 0;
+        for (std::size_t a = 0; a < npe; ++a) {
+          if (w[a] > 0) continue;
+          const auto n = static_cast<std::size_t>(cn[a]);
+          // The corner's share; the node's whole mass (to round-off) if e was
+          // its last active element, which then leaves the integration. An
+          // element of another part there (the charge under a casing) keeps its own.
+          const bool last = --active_per_node[n] == 0;
+          const double m = last ? nodes.mass[n] : share[a], *v = &nodes.v[3 * n];
+          mo += m;
+          for (int q = 0; q < 3; ++q) po[q] += m * v[q];
+          lost += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+          nodes.mass[n] = last ? 0.0 : nodes.mass[n] - m;
+        }
+        const double part = 1.0 / static_cast<double>(kept);
+        for (std::size_t a = 0; a < npe; ++a) {
+          if (!(w[a] > 0)) continue;
+          const auto n = static_cast<std::size_t>(cn[a]);
+          double* v = &nodes.v[3 * n];
+          const double m = nodes.mass[n], dm = mo * part;
+          if (dm > 0) {
+            lost += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+            for (int q = 0; q < 3; ++q) v[q] = (m * v[q] + po[q] * part) / (m + dm);
+            nodes.mass[n] = m + dm;
+            lost -= 0.5 * (m + dm) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+          }
+          // This corner's share and its part of the orphans' mass go to the
+          // corners of the other active elements at the node, by their masses.
+          const double give = share[a] + dm;
+          for (std::int32_t j = nodes.elem_offset[n]; j < nodes.elem_offset[n + 1]; ++j) {
+            const auto fc = static_cast<std::size_t>(nodes.elem_corner[static_cast<std::size_t>(j)]);
+            const std::size_t f = fc / npe;
+            if (f != e && !el.status[f] && el.part[f] == el.part[e]) el.carried[fc] += give * (el.mass[f] / w[a]);
+          }
+          --active_per_node[n];
+        }
+        out.eroded_energy += internal + lost;
+        continue;
+      }
     }
     const frag::fracture::ConvertedParticle c = frag::fracture::convert_element(
-        el.id[e], std::span<const std::int64_t>(cn, npe), std::span<const double>(share, npe),
-        el.mass[e] * st.e[e], nv);
+        el.id[e], std::span<const std::int64_t>(cn, npe), std::span<const double>(share, npe), internal, nv);
     const double density = el.mass[e] / st.vol[e];
     frag::sph::NewParticle np = frag::sph::from_conversion(
         c, el.material[e], density, &st.s[6 * e], st.hist, e, time, &st.d[6 * e],
@@ -176,12 +253,15 @@ std::size_t convert_failed_elements(const Params& prm, const std::vector<Materia
       np.h = prm.fracture.particle_h_factor * std::sqrt(quad4::gradients(x, y, bx, by));
     }
     if (keep.empty() || keep[e]) frag::sph::append(particles, np);
+    if (erode) continue;  // a free element: status, criterion and the state's copy set above
     el.status[e] = static_cast<std::uint8_t>(frag::ElementStatus::converted);
     el.criterion[e] = static_cast<std::uint8_t>(list.criterion[k]);
+    if (carried)
+      for (std::size_t a = 0; a < npe; ++a) el.carried[npe * e + a] = 0;
     copy_element(st, other, e);
-    ++count;
+    ++out.converted;
   }
-  return count;
+  return out;
 }
 
 }  // namespace frag::solver

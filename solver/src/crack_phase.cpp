@@ -416,7 +416,10 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
   if (r.size() > 0) {
     std::vector<double> share(npe * ne);
     for (std::size_t e = 0; e < ne; ++e)
-      for (std::size_t a = 0; a < npe; ++a) share[npe * e + a] = el.status[e] ? 0.0 : el.mass[e] / static_cast<double>(npe);
+      for (std::size_t a = 0; a < npe; ++a)
+        share[npe * e + a] = el.status[e] ? 0.0
+                                          : el.mass[e] / static_cast<double>(npe) +
+                                                (el.carried.empty() ? 0.0 : el.carried[npe * e + a]);
     fr::distribute_corner_shares(r, share, nodes.mass);
     for (auto* v : {&nodes.x, &nodes.v, &nodes.f, &nodes.x_prev, &nodes.v_prev}) fr::extend_per_node(r, *v, 3);
     nodes.id.resize(nn0 + r.size());

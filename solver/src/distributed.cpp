@@ -22,6 +22,9 @@ void check_distributable(const frag::Scene& scene, const frag::Mesh& mesh) {
     throw input_error(f.where() + ", key mode: cracks along faces are not" + not_yet +
                       "; use mode = \"conversion\" (the paper's method: failed elements become particles) under "
                       "mpirun, or run without mpirun");
+  if (fp.erode_distorted_solids)
+    throw input_error(f.where() + ", key distorted_solids: \"erode\" is not" + not_yet +
+                      "; use \"particles\" under mpirun, or run without mpirun");
 }
 
 frag::Mesh local_mesh(const frag::Mesh& m, const Domain& d) {

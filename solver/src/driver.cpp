@@ -117,6 +117,14 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
     if (motion == "sph") fp.particle_motion = ParticleMotion::sph;
     else if (motion == "ballistic") fp.particle_motion = ParticleMotion::ballistic;
     else throw badf("particle_motion", "is \"" + motion + "\", expected \"sph\" or \"ballistic\"");
+    const std::string& distorted = f.string("distorted_solids");
+    if (distorted == "erode") fp.erode_distorted_solids = true;
+    else if (distorted != "particles")
+      throw badf("distorted_solids", "is \"" + distorted + "\", expected \"particles\" or \"erode\"");
+    if (fp.erode_distorted_solids && mesh.domain == frag::MeshDomain::axisymmetric)
+      throw badf("distorted_solids", "\"erode\" needs hexahedra or plane-strain quadrilaterals (an axisymmetric "
+                                     "node's inertia is its elements' area masses, which an eroded element no "
+                                     "longer has); use \"particles\"");
     su.weibull = f.boolean("weibull");
     su.weibull_params.shape = f.number("weibull_shape");
     su.weibull_params.scale = f.number("weibull_scale");
@@ -356,6 +364,17 @@ frag::Snapshot make_snapshot(const Simulation& sim, const std::vector<std::strin
       for (std::size_t e = 0; e < ne; ++e) s.von_mises[e] = frag::mat::von_mises6(&st.s[6 * e]);
     }
   }
+  // Erosion: the mass each element carries now (its own and its corners'
+  // carried shares), for fragfind's fragment masses.
+  if (const auto& cm = sim.elements().carried; !cm.empty()) {
+    const std::size_t npe = static_cast<std::size_t>(sim.elements().npe);
+    s.mass.resize(ne);
+    for (std::size_t e = 0; e < ne; ++e) {
+      double m = sim.elements().mass[e];
+      for (std::size_t a = 0; a < npe; ++a) m += cm[npe * e + a];
+      s.mass[e] = m;
+    }
+  }
   // Particles: the converted elements (positions and velocities at t^(n+1)).
   const frag::sph::Particles& pp = sim.particles();
   // global element id -> row of /mesh/elements (distributed: of this rank's
@@ -412,8 +431,10 @@ namespace {
 // Version 4: the cohesive state's k_max. Version 5: each pair's dissipated
 // energy (the law acts on the crack's current area). Version 6: the stable
 // estimates of the last cycles (dt_window_0 .. dt_window_7), which set the step.
+// Version 7: the eroded elements' energy (energy term eroded) and the mass they
+// left at their neighbours' corners (elements/carried; distorted_solids = "erode").
 constexpr const char* kCheckpointSchema = "frag.solver_checkpoint";
-constexpr int kCheckpointVersion = 6;
+constexpr int kCheckpointVersion = 7;
 
 std::string snapshot_part(const std::string& work, std::size_t k) {
   char b[32];
@@ -849,10 +870,13 @@ RunSummary run(frag::Mesh mesh, const frag::Scene& scene, const frag::RunRecord&
     snaps = {};
     f.close();  // checked: a write that failed in the flush is an output error
   }
+  // An eroding run's snapshots also have the mass each element carries.
+  std::vector<std::string> xdmf_fields = plan.fields;
+  if (!sim.elements().carried.empty()) xdmf_fields.push_back("mass");
   // The XDMF written before either is renamed: a failed write leaves neither.
   frag::AtomicOutput side(xdmf_path(opt.output), true, {opt.input}, frag::AtomicOutput::Lock::no);
   frag::write_file(side.temp_path(),
-                   xdmf_for(fs::path(opt.output).filename().string(), shape, infos, plan.fields, num_particles,
+                   xdmf_for(fs::path(opt.output).filename().string(), shape, infos, xdmf_fields, num_particles,
                             split_nodes),
                    xdmf_path(opt.output));
   out->commit();

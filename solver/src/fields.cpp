@@ -73,6 +73,7 @@ constexpr std::array kElementFields{
     F(Elements, "vol0", vol0, 1, "m^3", CONST, HALO),
     FS(Elements, "status", status, 1, "flag", CUR, HALO, status),  // the contact's faces look across
     FS(Elements, "criterion", criterion, 1, "flag", CUR, HALO, criterion),
+    F(Elements, "carried", carried, kPerNode, "kg", CUR, HALO),  // distorted_solids = "erode" only (else empty)
     F(Elements, "fcorner", fcorner, k3PerNode, "N", DER, 0),  // hex8: gradients b(x^n), from x
     F(Elements, "amass", amass, 1, "kg/m", SCR, 0),
     F(Elements, "w", w, 3, "1/s", SCR, 0),
@@ -251,6 +252,7 @@ constexpr std::array kEnergyTerms{
     EnergyTerm{"initial_total", &Energy::initial_total, "J", nullptr, false},
     EnergyTerm{"cohesive", &Energy::cohesive, "J", "cohesive_energy", false},
     EnergyTerm{"cohesive_dissipated", &Energy::cohesive_dissipated, "J", "cohesive_dissipated", false},
+    EnergyTerm{"eroded", &Energy::eroded, "J", "eroded_energy", true},
     EnergyTerm{"scale", &Energy::scale, "J", nullptr, false},
     EnergyTerm{"error", &Energy::error, "1", "energy_error", false},
 };

@@ -153,6 +153,12 @@ void Simulation::build(frag::Mesh& mesh) {
   }
   el_.status.assign(ne, 0);
   el_.criterion.assign(ne, 0);
+  if (setup_.params.fracture.erode_distorted_solids) {
+    if (el_.kind == ElementKind::quad_axisymmetric)
+      throw input_error("solver: [fracture] distorted_solids = \"erode\" needs hexahedra or plane-strain "
+                        "quadrilaterals (this mesh is axisymmetric)");
+    el_.carried.assign(npe * ne, 0.0);
+  }
   resize_all<double>(3 * npe * ne, {&el_.fcorner});
   if (el_.kind == ElementKind::quad_axisymmetric) {
     el_.amass.assign(ne, 0.0);
@@ -842,8 +848,10 @@ std::size_t Simulation::convert_list(const ConversionList& cl, ElementState& st,
   const std::size_t first = particles_.n;
   const std::span<const std::uint8_t> keep = dom_ ? std::span<const std::uint8_t>(dom_->element_owned)
                                                   : std::span<const std::uint8_t>();
-  convert_failed_elements(setup_.params, setup_.models, cl, nodes_, el_, st, other, active_per_node_, particles_,
-                          time, keep);
+  const ConversionOutcome o = convert_failed_elements(setup_.params, setup_.models, cl, nodes_, el_, st, other,
+                                                     active_per_node_, particles_, time, keep);
+  energy_.eroded += o.eroded_energy;
+  if (o.eroded > 0) contact_.dirty = contact_.changed = true;  // the boundary faces have changed
   const std::size_t made = new_particles(first);
   if (made > 0) contact_.dirty = contact_.changed = true;
   return made;

@@ -564,6 +564,27 @@ TEST(Components, SplitMeshSnapshotSeparatesAlongTheCrack) {
   for (int f = 0; f < 2; ++f) EXPECT_EQ(r.fragments.symmetry_planes[f] & 1u, 1u);  // both touch y = 0
 }
 
+// An eroding run (distorted_solids = "erode"): the snapshot's elements/mass
+// is each element's own mass plus what eroded neighbours left at its
+// corners. A 4 x 1 x 1 bar whose element 1 eroded (status 2), its mass
+// carried half by element 0 and half by element 2: two fragments whose
+// masses are the carried ones, and the bar's whole mass is in them.
+TEST(Components, ErodedMassIsCountedWithTheFragmentsThatCarryIt) {
+  Block b = fragtest::make_block(4, 1, 1, 1e-3, 1e-3, 1e-3);
+  auto s = fragtest::rest_snapshot(b.mesh);
+  const double me = fragtest::kRho * 1e-9;
+  s.status[static_cast<std::size_t>(b.elem(1, 0, 0))] = 2;
+  s.mass.assign(4, me);
+  s.mass[static_cast<std::size_t>(b.elem(0, 0, 0))] = 1.5 * me;
+  s.mass[static_cast<std::size_t>(b.elem(1, 0, 0))] = me;  // not counted: eroded
+  s.mass[static_cast<std::size_t>(b.elem(2, 0, 0))] = 1.5 * me;
+  const auto r = find(b.mesh, s);
+  ASSERT_EQ(r.fragments.size(), 2u);
+  EXPECT_NEAR(r.fragments.mass[0], 2.5 * me, 1e-14 * me);  // elements 2 and 3
+  EXPECT_NEAR(r.fragments.mass[1], 1.5 * me, 1e-14 * me);  // element 0
+  EXPECT_NEAR(r.fragments.mass[0] + r.fragments.mass[1], r.initial_debris_mass, 1e-14 * me);
+}
+
 // Faces mode: a block of 2 x 1 x 1 split along the face between its elements
 // (element 1 took copies of the four nodes at x = h). While some node pair of
 // that face has opened less than crack_open (d_max / delta_c), the cohesive

@@ -130,6 +130,106 @@ TEST(Fracture, ConversionConservesMassMomentumAndEnergyOnOneAndTwoThreads) {
   for (double x : s1->nodes().x) ASSERT_TRUE(std::isfinite(x));
 }
 
+// Erosion (distorted_solids = "erode"): a 2x2x2 cluster of iron elements
+// round an interior node (the last of them leaves that node with no element),
+// the block's outer corner element (its free corner likewise) and two more,
+// eroded as the skew criterion would. No particle is made: an orphaned
+// corner merges into the element's kept corners. Mass and momentum are
+// conserved to round-off, the kinetic energy does not grow and the total
+// energy (with the eroded term, which takes the merge's loss) is conserved;
+// every node's mass is the sum of its active elements' corner shares
+// (mass/8 + carried), and the masses the elements carry are the block's.
+TEST(Fracture, ErosionKeepsTheMassOnTheNodesOnOneAndTwoThreads) {
+  const auto d = solver_test::load_data("fracture.toml");
+  const double tol = num(d, "conservation.tolerance");
+  const int n = static_cast<int>(num(d, "conservation.cells"));
+  std::vector<std::int32_t> list;
+  for (int k = 8; k <= 9; ++k)
+    for (int j = 5; j <= 6; ++j)
+      for (int i = 5; i <= 6; ++i) list.push_back((k * n + j) * n + i);
+  for (int e : {n * n * n - 1, n * n * 7 + n * 3 + 10, n * n * 11 + 2}) list.push_back(e);
+  // A 2x2 patch of the iron's first layer round the node (9, 9, 5) on the
+  // charge: that node keeps its charge elements, which take none of the iron's mass.
+  for (int j = 8; j <= 9; ++j)
+    for (int i = 8; i <= 9; ++i) list.push_back((5 * n + j) * n + i);
+  struct Out {
+    Totals before, after;
+    std::unique_ptr<Simulation> sim;
+  };
+  auto run = [&](int threads) {
+    const int saved = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    Block b = make_block(d, "conservation");
+    b.setup.params.fracture.erode_distorted_solids = true;
+    Out o;
+    o.sim = std::make_unique<Simulation>(b.mesh, b.setup);
+    Simulation& s = *o.sim;
+    for (int c = 0; c < static_cast<int>(num(d, "conservation.cycles_before")); ++c) s.step(1.0);
+    for (auto e : list) EXPECT_EQ(s.elements().material[static_cast<std::size_t>(e)], 0) << "element " << e << " is not iron";
+    o.before = totals(s);
+    s.convert_now(list, frag::Criterion::skew);
+    o.after = totals(s);
+    for (int c = 0; c < static_cast<int>(num(d, "conservation.cycles_after")); ++c) s.step(1.0);
+    omp_set_num_threads(saved);
+    return o;
+  };
+  Out r1 = run(1), r2 = run(2);
+  const Simulation& s = *r1.sim;
+  const Elements& el = s.elements();
+  std::size_t eroded = 0;
+  for (auto e : list) eroded += el.status[static_cast<std::size_t>(e)] == static_cast<std::uint8_t>(frag::ElementStatus::eroded);
+  EXPECT_EQ(eroded, list.size());
+  EXPECT_EQ(s.particles().n, 0u);
+  const double dm = std::fabs(r1.after.mass - r1.before.mass) / r1.before.mass;
+  double dp = 0;
+  for (int k = 0; k < 3; ++k) dp = std::max(dp, std::fabs(r1.after.mom[k] - r1.before.mom[k]) / r1.before.abs_mom);
+  const double dk = (r1.after.kinetic - r1.before.kinetic) / r1.before.kinetic;
+  const double de = std::fabs(r1.after.energy - r1.before.energy) / std::fabs(r1.before.energy);
+  std::printf("erosion of %zu elements (%zu particles): relative errors mass %.2e, momentum %.2e, kinetic %.2e, "
+              "energy %.2e; eroded energy %.3e J\n",
+              eroded, s.particles().n, dm, dp, dk, de, s.energy().eroded);
+  EXPECT_LT(dm, tol);
+  EXPECT_LT(dp, tol);
+  EXPECT_LT(dk, tol);  // no gain (the merges lose some)
+  EXPECT_LT(de, tol);
+  EXPECT_GT(s.energy().eroded, 0);
+  // The ledger, after the cycles that followed.
+  const std::size_t npe = static_cast<std::size_t>(el.npe);
+  std::vector<double> corner_sum(s.nodes().size(), 0.0);
+  double carried_total = 0;
+  for (std::size_t e = 0; e < el.size(); ++e) {
+    if (el.status[e]) continue;
+    for (std::size_t a = 0; a < npe; ++a) {
+      const double share = el.mass[e] / static_cast<double>(npe) + el.carried[npe * e + a];
+      corner_sum[static_cast<std::size_t>(el.conn[npe * e + a])] += share;
+      carried_total += share;
+    }
+  }
+  double worst = 0;
+  for (std::size_t i = 0; i < corner_sum.size(); ++i)
+    worst = std::max(worst, std::fabs(corner_sum[i] - s.nodes().mass[i]) / std::max(s.nodes().mass[i], 1e-300));
+  EXPECT_LT(worst, 1e-13);
+  double pm = 0;
+  for (std::size_t i = 0; i < s.particles().n; ++i) pm += s.particles().mass[i];
+  EXPECT_NEAR(carried_total + pm, r1.before.mass, tol * r1.before.mass);
+  // The charge's elements carry nothing, and the iron's carried mass is what eroded.
+  double iron_carried = 0, iron_eroded = 0;
+  for (std::size_t e = 0; e < el.size(); ++e) {
+    for (std::size_t a = 0; a < npe; ++a) {
+      if (el.material[e] != 0) EXPECT_EQ(el.carried[npe * e + a], 0.0) << "charge element " << e;
+      else iron_carried += el.carried[npe * e + a];
+    }
+    if (el.status[e] == static_cast<std::uint8_t>(frag::ElementStatus::eroded)) iron_eroded += el.mass[e];
+  }
+  EXPECT_NEAR(iron_carried, iron_eroded, 1e-12 * iron_eroded);
+  // 1 and 2 threads: the same bits.
+  EXPECT_EQ(std::memcmp(&r1.after, &r2.after, sizeof(Totals)), 0);
+  EXPECT_TRUE(same_bits(r1.sim->elements().carried, r2.sim->elements().carried));
+  EXPECT_TRUE(same_bits(r1.sim->nodes().x, r2.sim->nodes().x));
+  EXPECT_EQ(std::memcmp(&r1.sim->energy(), &r2.sim->energy(), sizeof(Energy)), 0);
+  for (double x : s.nodes().x) ASSERT_TRUE(std::isfinite(x));
+}
+
 TEST(Fracture, DamageInUniaxialTensionFollowsJohnsonCook) {
   const auto d = solver_test::load_data("fracture.toml");
   const double L = num(d, "uniaxial_tension.size"), rate = num(d, "uniaxial_tension.strain_rate");

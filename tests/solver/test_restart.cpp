@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -77,7 +78,7 @@ double spring_energy(const fs::path& work) {
 // checkpoints (so that restarts resume both before and after splits);
 // otherwise the run must have particles and loaded contact springs.
 void check_every_checkpoint(const frag::Mesh& mesh, const frag::Scene& scene, const std::string& tag,
-                            bool faces = false) {
+                            bool faces = false, bool erodes = false) {
   const OneThread one;
   const fs::path dir = fs::temp_directory_path() / ("solver_restart_every_" + tag + std::to_string(::getpid()));
   fs::remove_all(dir);
@@ -94,7 +95,7 @@ void check_every_checkpoint(const frag::Mesh& mesh, const frag::Scene& scene, co
   a.keep_checkpoints = (dir / "kept").string();
   run(mesh, scene, rec, a);
 
-  std::size_t n = 0, with_particles = 0, with_springs = 0, with_cracks = 0;
+  std::size_t n = 0, with_particles = 0, with_springs = 0, with_cracks = 0, with_eroded = 0;
   std::set<long long> node_counts;
   for (; fs::exists(dir / "kept" / std::to_string(n)); ++n) {
     const fs::path kept = dir / "kept" / std::to_string(n);
@@ -104,6 +105,9 @@ void check_every_checkpoint(const frag::Mesh& mesh, const frag::Scene& scene, co
       if (g.attr_int("num_particles") > 0) ++with_particles;
       if (g.attr_int("crack_nodes_added") > 0 && g.attr_int("crack_pairs_open") > 0) ++with_cracks;
       node_counts.insert(g.attr_int("num_nodes"));
+      const auto status = g.read<std::uint8_t>("elements/status", frag::h5::Expect{{-1}, "flag"});
+      if (std::count(status.begin(), status.end(), static_cast<std::uint8_t>(frag::ElementStatus::eroded)) > 0)
+        ++with_eroded;
     }
     if (spring_energy(kept) > 0) ++with_springs;
     RunOptions b = a;
@@ -120,8 +124,11 @@ void check_every_checkpoint(const frag::Mesh& mesh, const frag::Scene& scene, co
     fs::remove(b.output);
   }
   std::printf("%s: %zu checkpoints, %zu with particles, %zu with loaded contact springs, %zu with open cracks, %zu "
-              "node counts\n",
-              tag.c_str(), n, with_particles, with_springs, with_cracks, node_counts.size());
+              "node counts, %zu with eroded elements\n",
+              tag.c_str(), n, with_particles, with_springs, with_cracks, node_counts.size(), with_eroded);
+  if (erodes) {
+    EXPECT_GE(with_eroded, n / 2);
+  }
   // The run is one that exercises what a restart must carry.
   EXPECT_GE(n, 8u);
   if (faces) {
@@ -163,6 +170,18 @@ TEST(Restart, FacesModeBitExactFromEveryCheckpointWithCracks) {
   const frag::Scene scene = frag::Scene::parse(
       base.text() + "\n[materials.armco_iron]\njc_D1 = 0.01\njc_D2 = 0.0\njc_D3 = 0.0\n", base.source());
   check_every_checkpoint(restart_box(), scene, "faces", true);
+}
+
+// The same with distorted_solids = "erode": the plate's elements that the
+// shock compresses below min_volume_ratio erode (their mass carried by the
+// elements round them, elements/carried) while cracks split nodes; the
+// carried masses, the eroded energy and the nodes' merged mass and velocity
+// must come back from every checkpoint.
+TEST(Restart, FacesModeWithErosionBitExactFromEveryCheckpoint) {
+  const frag::Scene base = restart_scene("0.12 us", "mode = \"faces\"\ndistorted_solids = \"erode\"\n");
+  const frag::Scene scene = frag::Scene::parse(
+      base.text() + "\n[materials.armco_iron]\njc_D1 = 0.01\njc_D2 = 0.0\njc_D3 = 0.0\n", base.source());
+  check_every_checkpoint(restart_box(), scene, "faces_erode", true, true);
 }
 
 // --restart with another scene (issue #16): only the keys of

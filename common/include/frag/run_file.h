@@ -74,7 +74,7 @@ struct Snapshot {
   std::vector<double> x;                        // current positions, 3 per node [m]
   std::vector<double> v;                        // velocities, 3 per node [m/s]
   // Elements: status (required) ...
-  std::vector<std::uint8_t> status;             // ElementStatus: 0 active, 1 converted [flag]
+  std::vector<std::uint8_t> status;             // ElementStatus: 0 active, 1 converted, 2 eroded [flag]
   // ... and optional fields
   std::vector<std::uint8_t> criterion;          // Criterion that fired (0 none) [flag]
   std::vector<double> damage;                   // Johnson-Cook damage D [-]
@@ -88,6 +88,9 @@ struct Snapshot {
   std::vector<double> burn_fraction;            // explosive burn fraction [-]
   std::vector<double> internal_energy;          // specific internal energy [J/kg]
   std::vector<double> strain_rate;              // rate of deformation D, 6 per element [1/s]
+  std::vector<double> mass;                     // the mass the element carries now: its own and what eroded
+                                                // neighbours left at its corners (distorted_solids = "erode";
+                                                // empty otherwise: /mesh/elements/mass) [kg]
   // Split mesh ([fracture] mode = "faces", once a crack has split nodes;
   // empty otherwise): the snapshot's own nodes (x, v above then have one row
   // per entry of node_id, not per node of /mesh) and its connectivity.

@@ -24,6 +24,8 @@ enum class Criterion : std::uint8_t {
   none = 0, damage = 1, volume_ratio = 2, aspect_ratio = 3, skew = 4, time_step = 5, failure_pressure = 6
 };
 // Element status (elements/status).
-enum class ElementStatus : std::uint8_t { active = 0, converted = 1 };
+// eroded: a distorted element that left the mesh with its mass kept on its
+// nodes ([fracture] distorted_solids = "erode").
+enum class ElementStatus : std::uint8_t { active = 0, converted = 1, eroded = 2 };
 
 }  // namespace frag

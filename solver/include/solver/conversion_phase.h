@@ -47,16 +47,35 @@ std::vector<std::int32_t> tangled_elements(const Nodes& nodes, const Elements& e
 // particle appended to `particles` with the element's material, density,
 // deviatoric stress and pressure, history, strain rate st.d, the time, the
 // criterion, its source element (global id) and K_rel. The nodes lose the
-// element's mass shares (nodes.mass); active_per_node is kept up to date.
-// The element's state in st is copied into `other` (the second time level),
-// so that both hold the state at conversion. Returns the number converted.
+// element's corner shares (mass/npe + carried; nodes.mass); active_per_node is
+// kept up to date. The element's state in st is copied into `other` (the
+// second time level), so that both hold the state at conversion.
 // keep (per element; empty: all): a distributed run converts its ghost
 // elements too, as their owner does, but appends only its owned elements'
 // particles (the driver then shares them, Simulation::new_particles).
-std::size_t convert_failed_elements(const Params& prm, const std::vector<MaterialModel>& models,
-                                    const ConversionList& list, Nodes& nodes, Elements& el, ElementState& st,
-                                    ElementState& other, std::span<std::int32_t> active_per_node,
-                                    frag::sph::Particles& particles, double time,
-                                    std::span<const std::uint8_t> keep = {});
+//
+// Erosion (prm.fracture.erodes: a solid part's element flagged by a
+// distortion criterion, distorted_solids = "erode"; docs/physics.md, "Erosion
+// of distorted elements"): the element leaves the mesh (status eroded) and
+// its mass stays on the mesh. The share s_a of each corner a (mass/npe +
+// carried) goes to the corners of the other active elements at that node, in
+// proportion to their masses (Elements::carried), so that a node's mass stays
+// the sum of its active elements' corner shares. A node that it leaves with
+// no active element (an orphaned corner) merges into the element's other
+// nodes, in equal parts and perfectly inelastic (mass and momentum kept; the
+// kinetic energy lost is booked with the element's internal energy as
+// eroded), and leaves the integration. An element none of whose nodes has
+// another active element is a piece of one element: it converts (a particle
+// of all its nodes' mass).
+struct ConversionOutcome {
+  std::size_t converted = 0;   // elements that became particles
+  std::size_t eroded = 0;      // elements eroded (some with a particle for their orphaned corners)
+  double eroded_energy = 0;    // internal energy that left with eroded elements [J]
+};
+ConversionOutcome convert_failed_elements(const Params& prm, const std::vector<MaterialModel>& models,
+                                          const ConversionList& list, Nodes& nodes, Elements& el, ElementState& st,
+                                          ElementState& other, std::span<std::int32_t> active_per_node,
+                                          frag::sph::Particles& particles, double time,
+                                          std::span<const std::uint8_t> keep = {});
 
 }  // namespace frag::solver

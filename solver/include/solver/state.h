@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "frag/materials.h"
+#include "frag/vocabulary.h"
 #include "solver/point_history.h"
 #include "solver/burn.h"
 #include "solver/damage.h"
@@ -98,6 +99,18 @@ struct FractureParams {
   bool particle_contact = true;     // particles against the boundary faces of the active elements
   bool convert_distorted = true;    // the distortion criteria convert the solid parts' elements
   bool convert_products = true;     // the distortion criteria convert the explosive's (products') elements
+  // [fracture] distorted_solids = "erode": a solid part's element that meets a
+  // distortion criterion leaves the mesh without becoming a particle; its mass
+  // stays on its nodes, handed to the elements still there (Elements::carried),
+  // and only the shares of nodes it leaves with no element form a particle
+  // (conversion_phase.h). Else ("particles") it converts like any other.
+  bool erode_distorted_solids = false;
+  // Whether an element of this kind of material that meets criterion c erodes.
+  bool erodes(bool explosive, frag::Criterion c) const {
+    return erode_distorted_solids && !explosive &&
+           (c == frag::Criterion::volume_ratio || c == frag::Criterion::aspect_ratio || c == frag::Criterion::skew ||
+            c == frag::Criterion::time_step);
+  }
   // Any distortion criterion set (each 0 = off).
   bool distortion_criteria() const {
     return max_volume_ratio > 0 || min_volume_ratio > 0 || max_aspect_ratio > 0 || min_scaled_jacobian > 0 ||
@@ -200,6 +213,11 @@ struct Elements {
   std::vector<double> vol0;         // initial volume (axisymmetric: of the ring; plane strain: area x 1 m) [m^3]
   std::vector<std::uint8_t> status;     // frag::ElementStatus: 0 active, 1 converted to a particle [flag]
   std::vector<std::uint8_t> criterion;  // frag::Criterion that converted it (0 none) [flag]
+  // Mass that eroded elements left at each corner of this one, npe per element
+  // (distorted_solids = "erode" only, else empty): the corner's lumped share is
+  // mass/npe + carried, and a node's mass is the sum of its active elements'
+  // corner shares [kg].
+  std::vector<double> carried;
   // Scratch, rewritten every cycle
   // Corner forces of each element, 3 npe per element (npe corners x 3) [N], from
   // compute_element_forces to assemble_nodal_forces; hex8: from update_kinematics to
@@ -264,11 +282,12 @@ struct Energy {
   double contact = 0;               // energy in the particle-mesh contact springs, 1/2 k g^2 at t^n [J]
   double cohesive = 0;              // faces mode: work done on the crack faces, stored + dissipated + penalty at t^n [J]
   double cohesive_dissipated = 0;   // faces mode: the dissipated part, sum A G_c min(d_max/delta_c, 1) [J]
+  double eroded = 0;                // accumulated internal energy of eroded elements (distorted_solids = "erode") [J]
   double initial_total = 0;         // E(0) = KE + IE + HG at the start [J]
   double scale = 0;                 // running maximum over the run of max(E_rel, KE) [J]
   double error = 0;                 // |E - E(0) - W_b - E_rel| / max(scale, floor) [-] (floor: Simulation)
   double total() const {
-    return kinetic + internal + hourglass + particle_kinetic + particle_internal + contact + cohesive;
+    return kinetic + internal + hourglass + particle_kinetic + particle_internal + contact + cohesive + eroded;
   }
   double external_work() const { return boundary_work + friction_work; }  // all work done on the body [J]
 };
