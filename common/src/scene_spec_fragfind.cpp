@@ -12,7 +12,9 @@ SectionSpec spec_fragfind() {
                "an element with damage at or above this counts as broken (below 1: the snapshot must hold the damage field)", Range::closed(0.0, 1.0)},
               {"crack_open", KeyKind::number, Dim::none, "1.0",
                "faces mode: a broken face holds its two elements in one fragment until every node pair of it has "
-               "opened to d_max / delta_c >= this (1: the cohesive traction is zero)", Range::positive(1.0e6)},
+               "opened to d_max / delta_c >= this (1: the cohesive traction is zero; above 1 means nothing, since a pair past "
+               "delta_c carries no traction, and the solver stops updating the ratio of a spent pair)",
+               Range::positive(1.0)},
               {"lump_below", KeyKind::number, Dim::mass, "0",
                "fragments lighter than this are lumped into one class, reported apart (0: none)", Range::non_negative(1.0e6)},
               {"obb", KeyKind::string, Dim::none, "\"none\"",

@@ -151,7 +151,9 @@ int run_fragfind(const Options& o, RunRecord rec) {
   if (!o.connectivity.empty()) connectivity = o.connectivity;
   if (o.damage_threshold) threshold = *o.damage_threshold;
   if (o.crack_open) crack_open = *o.crack_open;
-  if (!(crack_open > 0)) throw usage_error("--crack-open: expected > 0");
+  // Above 1 means nothing: a pair past delta_c carries no traction, and the
+  // solver stops updating a spent pair's ratio (docs/formats.md, cracks/opening).
+  if (!(crack_open > 0 && crack_open <= 1)) throw usage_error("--crack-open: expected a value in (0, 1]");
   p.crack_open = crack_open;
   if (!o.lump_below.empty()) lump = option_number(o.lump_below, key_spec("fragfind", "lump_below"), "--lump-below");
   if (!o.obb.empty()) obb = o.obb;

@@ -197,9 +197,17 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
     for (int k = 0; k < npf; ++k) any = any || c.pair_open[p0 + static_cast<std::size_t>(k)];
     if (!any) continue;
     // A face with a converted element (geometric criteria) carries nothing any
-    // more; what its pairs dissipated stays dissipated.
+    // more; what its pairs dissipated stays dissipated. So does a face all of
+    // whose pairs are spent: open, past delta_c (zero traction and stored
+    // energy from then on, whatever the opening) and with the closing penalty
+    // off for good; it needs no geometry.
     const auto f = static_cast<std::size_t>(c.pair_face[p0]);
-    if (!active_face(f)) {
+    bool spent = true;
+    for (int k = 0; k < npf && spent; ++k) {
+      const std::size_t pk = p0 + static_cast<std::size_t>(k);
+      spent = c.pair_open[pk] && !(c.pair_stiffness[pk] > 0) && fr::cohesive_damage(c.pair_state[pk]) >= 1.0;
+    }
+    if (spent || !active_face(f)) {
       for (int k = 0; k < npf; ++k) dissipated.add(c.pair_dissipated[p0 + static_cast<std::size_t>(k)]);
       continue;
     }
@@ -321,70 +329,116 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     // required) and its damage reaches its factor. A face that fails it
     // could not break, and only the faces of elements that may crack rank
     // in rule (0), so the screen changes no outcome; once the damage has
-    // passed the factors, the flow condition is what keeps it cheap.
+    // passed the factors, the flow condition is what keeps it cheap. The
+    // rest of the call works on the faces that pass and their elements'
+    // faces only (the scratch keeps the arrays from call to call).
+    CrackPhase::InsertScratch& sc = c.scratch;
     const std::span<const double> rate(st.hist.eps_p_rate.data(), ne);
     auto may_crack = [&](std::size_t e) {
       return el.status[e] == 0 && models[static_cast<std::size_t>(el.material[e])].damage.enabled &&
              (!c.insertion.require_plastic_flow || rate[e] > 0);
     };
+    for (const std::int32_t i : sc.normal_set) {  // every other normal is zero already
+      double* n = &c.normal[3 * static_cast<std::size_t>(i)];
+      n[0] = n[1] = n[2] = 0.0;
+    }
+    sc.normal_set.clear();
+    sc.pass.resize(nf);
     bool candidate = false;
 #pragma omp parallel for schedule(static) reduction(|| : candidate) if (static_cast<long long>(nf) > kParallelMin)
     for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(nf); ++ii) {
       const auto i = static_cast<std::size_t>(ii);
       const auto a = static_cast<std::size_t>(c.table.elem[2 * i]), b = static_cast<std::size_t>(c.table.elem[2 * i + 1]);
-      double* n = &c.normal[3 * i];
-      n[0] = n[1] = n[2] = 0.0;
-      if (c.broken[i] || !may_crack(a) || !may_crack(b) ||
-          fr::effective_damage(c.insertion, D, c.damage_spent, a) + fr::effective_damage(c.insertion, D, c.damage_spent, b) <
-              2 * c.factor[i])
-        continue;
-      face_normal(c, el, nodes, static_cast<std::int32_t>(i), n);
-      candidate = true;
+      const bool pass = !(c.broken[i] || !may_crack(a) || !may_crack(b) ||
+                          fr::effective_damage(c.insertion, D, c.damage_spent, a) +
+                                  fr::effective_damage(c.insertion, D, c.damage_spent, b) <
+                              2 * c.factor[i]);
+      sc.pass[i] = pass ? 1 : 0;
+      candidate = candidate || pass;
     }
     if (!candidate) return 0;
+    std::vector<std::int32_t> cand;  // the faces that passed, increasing
+    for (std::size_t i = 0; i < nf; ++i)
+      if (sc.pass[i]) cand.push_back(static_cast<std::int32_t>(i));
+    const std::int64_t ncand = static_cast<std::int64_t>(cand.size());
+#pragma omp parallel for schedule(static) if (ncand > kParallelMin)
+    for (std::int64_t k = 0; k < ncand; ++k)
+      face_normal(c, el, nodes, cand[static_cast<std::size_t>(k)], &c.normal[3 * static_cast<std::size_t>(cand[static_cast<std::size_t>(k)])]);
+    sc.normal_set = cand;
     if (c.insertion.most_normal_only) {
       // Rule (0) ranks all unbroken faces of an element with a candidate face: their normals too.
       const std::size_t fpe = static_cast<std::size_t>(c.table.fpe);
-      std::vector<std::uint8_t> near(ne, 0);
-      for (std::size_t i = 0; i < nf; ++i)
-        if (c.normal[3 * i] != 0 || c.normal[3 * i + 1] != 0 || c.normal[3 * i + 2] != 0)
-          near[static_cast<std::size_t>(c.table.elem[2 * i])] = near[static_cast<std::size_t>(c.table.elem[2 * i + 1])] = 1;
-      for (std::size_t e = 0; e < ne; ++e) {
-        if (!near[e]) continue;
+      std::vector<std::int32_t> near;
+      near.reserve(2 * cand.size());
+      for (const std::int32_t i : cand)
+        for (int k = 0; k < 2; ++k) near.push_back(c.table.elem[2 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k)]);
+      std::sort(near.begin(), near.end());
+      near.erase(std::unique(near.begin(), near.end()), near.end());
+      for (const std::int32_t e : near)
         for (std::size_t k = 0; k < fpe; ++k) {
-          const std::int32_t i = c.table.face_of[fpe * e + k];
+          const std::int32_t i = c.table.face_of[fpe * static_cast<std::size_t>(e) + k];
           if (i < 0 || c.broken[static_cast<std::size_t>(i)]) continue;
           double* n = &c.normal[3 * static_cast<std::size_t>(i)];
           if (n[0] != 0 || n[1] != 0 || n[2] != 0) continue;
           face_normal(c, el, nodes, i, n);
+          sc.normal_set.push_back(i);
         }
-      }
     }
     // Per element: the damage that may still open a face and whether the
-    // element may crack (crack_insertion.h, crack_eligibility); the stress.
-    std::vector<double> dmg(ne), stress(6 * ne);
-    std::vector<std::uint8_t> can(ne), material_can(ne);
-    for (std::size_t e = 0; e < ne; ++e) {
-      material_can[e] = el.status[e] == 0 && models[static_cast<std::size_t>(el.material[e])].damage.enabled ? 1 : 0;
-      cauchy_stress(st, e, &stress[6 * e]);
-    }
+    // element may crack (crack_insertion.h, crack_eligibility); the stress of
+    // the elements on each side of a face with a normal (the only ones read).
+    sc.damage.resize(ne);
+    sc.can.resize(ne);
+    sc.material_can.resize(ne);
+    sc.stress.resize(6 * ne);
+    for (std::size_t e = 0; e < ne; ++e)
+      sc.material_can[e] = el.status[e] == 0 && models[static_cast<std::size_t>(el.material[e])].damage.enabled ? 1 : 0;
+    for (const std::int32_t i : sc.normal_set)
+      for (int k = 0; k < 2; ++k) {
+        const auto e = static_cast<std::size_t>(c.table.elem[2 * static_cast<std::size_t>(i) + static_cast<std::size_t>(k)]);
+        cauchy_stress(st, e, &sc.stress[6 * e]);
+      }
     fr::crack_eligibility(c.insertion, D, c.damage_spent, std::span<const double>(st.hist.eps_p_rate.data(), ne),
-                          material_can, dmg, can);
+                          sc.material_can, sc.damage, sc.can);
     // Rule (5)'s inputs: the conforming nodes of the broken faces, and which
-    // broken faces have not come apart (a pair not yet apart or short of delta_c).
-    std::vector<std::uint8_t> on_crack, cohesive;
+    // broken faces have not come apart (a pair not yet apart or short of
+    // delta_c). Both only grow or settle: a node stays on a crack, and a face
+    // whose pairs are all open and past delta_c stays apart.
     fr::NucleationInput nu;
     if (c.insertion.nucleation_spacing > 0 || c.insertion.compressive_growth) {
-      on_crack.assign(c.nodes0, 0);
-      cohesive.assign(nf, 0);
-      for (std::size_t pk = 0; pk < c.pair_face.size(); ++pk) {
-        const auto f = static_cast<std::size_t>(c.pair_face[pk]);
-        on_crack[static_cast<std::size_t>(c.face_node0[static_cast<std::size_t>(npf) * f + c.pair_k[pk]])] = 1;
-        if (!c.pair_open[pk] || fr::cohesive_damage(c.pair_state[pk]) < 1.0) cohesive[f] = 1;
+      if (sc.on_crack.size() != c.nodes0) {
+        sc.on_crack.assign(c.nodes0, 0);
+        sc.pairs_seen = 0;
       }
-      nu = {&c.grid, c.centroid0, c.face_node0, on_crack, cohesive};
+      for (std::size_t pk = sc.pairs_seen; pk < c.pair_face.size(); ++pk) {
+        const auto f = static_cast<std::size_t>(c.pair_face[pk]);
+        sc.on_crack[static_cast<std::size_t>(c.face_node0[static_cast<std::size_t>(npf) * f + c.pair_k[pk]])] = 1;
+      }
+      sc.pairs_seen = c.pair_face.size();
+      if (sc.cohesive.size() != nf) {
+        sc.cohesive.assign(nf, 0);
+        sc.cohesive_faces.clear();
+        sc.faces_seen = 0;
+      }
+      const std::size_t groups = c.pair_face.size() / static_cast<std::size_t>(npf);  // npf pairs per broken face
+      for (std::size_t j = sc.faces_seen; j < groups; ++j) sc.cohesive_faces.push_back(static_cast<std::int32_t>(j));
+      sc.faces_seen = groups;
+      std::size_t kept = 0;
+      for (const std::int32_t j : sc.cohesive_faces) {
+        const std::size_t p0 = static_cast<std::size_t>(npf) * static_cast<std::size_t>(j);
+        bool together = false;
+        for (int k = 0; k < npf; ++k) {
+          const std::size_t pk = p0 + static_cast<std::size_t>(k);
+          together = together || !c.pair_open[pk] || fr::cohesive_damage(c.pair_state[pk]) < 1.0;
+        }
+        sc.cohesive[static_cast<std::size_t>(c.pair_face[p0])] = together ? 1 : 0;
+        if (together) sc.cohesive_faces[kept++] = j;
+      }
+      sc.cohesive_faces.resize(kept);
+      nu = {&c.grid, c.centroid0, c.face_node0, sc.on_crack, sc.cohesive};
     }
-    brk = fr::select_faces_to_break(c.insertion, c.table, c.broken, c.normal, c.factor, dmg, stress, can, &nu);
+    brk = fr::select_faces_to_break(c.insertion, c.table, c.broken, c.normal, c.factor, sc.damage, sc.stress, sc.can,
+                                    &nu, cand);
   }
   if (brk.empty()) return 0;
   std::vector<std::int32_t> faces;

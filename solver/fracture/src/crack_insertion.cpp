@@ -14,7 +14,8 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
                                                 std::span<const std::uint8_t> broken, std::span<const double> normal,
                                                 std::span<const double> factor, std::span<const double> damage,
                                                 std::span<const double> stress, std::span<const std::uint8_t> can_crack,
-                                                const NucleationInput* nucleation) {
+                                                const NucleationInput* nucleation,
+                                                std::span<const std::int32_t> candidates) {
   const std::size_t nf = t.size(), ne = damage.size(), fpe = static_cast<std::size_t>(t.fpe);
   if (broken.size() != nf || normal.size() != 3 * nf || factor.size() != nf || stress.size() != 6 * ne ||
       can_crack.size() != ne || t.face_of.size() != fpe * ne)
@@ -25,10 +26,21 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
   // Every face's answer is the one a pass over the whole table gives.
   const auto side = [&](std::size_t i, std::size_t k) { return static_cast<std::size_t>(t.elem[2 * i + k]); };
   std::vector<std::int32_t> C;
-  for (std::size_t i = 0; i < nf; ++i) {
-    if (broken[i]) continue;
+  auto consider = [&](std::size_t i) {
+    if (broken[i]) return;
     const std::size_t a = side(i, 0), b = side(i, 1);
     if (can_crack[a] && can_crack[b] && 0.5 * (damage[a] + damage[b]) >= factor[i]) C.push_back(static_cast<std::int32_t>(i));
+  };
+  if (!candidates.empty()) {
+    std::int32_t prev = -1;
+    for (const std::int32_t i : candidates) {
+      if (i <= prev || static_cast<std::size_t>(i) >= nf)
+        throw Error(ExitCode::internal, "select_faces_to_break: candidates must be increasing face indices");
+      consider(static_cast<std::size_t>(i));
+      prev = i;
+    }
+  } else {
+    for (std::size_t i = 0; i < nf; ++i) consider(i);
   }
   if (C.empty()) return {};
   const std::int64_t nc = static_cast<std::int64_t>(C.size());

@@ -52,6 +52,21 @@ struct CrackPhase {
   std::vector<std::int32_t> face_node0;       // per face: its npf nodes on the conforming mesh [index]
   std::size_t nodes0 = 0;                     // nodes of the conforming mesh [count]
   frag::fracture::FaceGrid grid;              // faces by conforming centroid (insertion rule 5; empty when off)
+  // Scratch of crack_insert, kept from call to call so that a cycle's work
+  // follows the candidate faces, not the table (not checkpointed: after a
+  // restart it starts empty and is rebuilt from the checkpointed state).
+  struct InsertScratch {
+    std::vector<std::int32_t> normal_set;     // faces whose `normal` the last call wrote (zeroed first) [index]
+    std::vector<std::uint8_t> pass;           // per face: passed the screen in this call [flag]
+    std::vector<double> stress;               // per element: Cauchy stress, 6 (only the ranked faces' elements) [Pa]
+    std::vector<double> damage;               // per element: the damage that may open a face [-]
+    std::vector<std::uint8_t> can, material_can;  // per element [flag]
+    std::vector<std::uint8_t> on_crack;       // per conforming node: a node of a broken face [flag]
+    std::size_t pairs_seen = 0;               // pairs already marked in on_crack [count]
+    std::vector<std::uint8_t> cohesive;       // per face: broken and not yet apart (insertion rule 5 (a)) [flag]
+    std::vector<std::int32_t> cohesive_faces;  // the broken faces still flagged in `cohesive`, increasing [index]
+    std::size_t faces_seen = 0;               // broken faces (in pair order) already in cohesive_faces [count]
+  } scratch;
   std::vector<std::uint8_t> broken;           // per face: 1 broken [flag]
   std::vector<double> damage_spent;           // per element: its damage when one of its faces last broke [-]
   std::vector<double> factor;                 // per face: flaw factor [-]

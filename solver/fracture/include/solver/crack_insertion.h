@@ -166,11 +166,16 @@ struct BreakingFace {
 // no tension), flaw factor f_i; per face: broken flag. Per element:
 // damage D [-], Cauchy stress (6 per element: xx yy zz xy yz zx, tension
 // positive: the deviator minus (p + q)) [Pa], can_crack (1 = yes).
+// candidates (optional, increasing): a superset of the faces that meet (1)
+// and (2), e.g. a screen's; only they are examined (else the whole table).
+// Only the stress of the elements on either side of the faces examined and
+// of their elements' faces is read.
 std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const FaceTable& t,
                                                 std::span<const std::uint8_t> broken, std::span<const double> normal,
                                                 std::span<const double> factor, std::span<const double> damage,
                                                 std::span<const double> stress, std::span<const std::uint8_t> can_crack,
-                                                const NucleationInput* nucleation = nullptr);
+                                                const NucleationInput* nucleation = nullptr,
+                                                std::span<const std::int32_t> candidates = {});
 
 // The damage of element e that may open a face: D - spent with damage_per_crack, else D.
 inline double effective_damage(const InsertionParams& p, std::span<const double> damage, std::span<const double> spent,
