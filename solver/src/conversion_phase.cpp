@@ -70,16 +70,18 @@ frag::Criterion element_criterion(const Params& prm, const MaterialModel& mm, co
     const double r = st.vol[e] / el.vol0[e];
     if ((f.max_volume_ratio > 0 && r > f.max_volume_ratio) || (f.min_volume_ratio > 0 && r < f.min_volume_ratio))
       return Criterion::volume_ratio;
-    if (f.max_aspect_ratio > 0 || f.min_scaled_jacobian > 0) {
+    const bool hex = el.kind == ElementKind::hex8;
+    // The kinematics' screen at these positions cleared the skew criterion
+    // (Elements::skew_unscreened): the same answer without the gather.
+    const bool skew = f.min_scaled_jacobian > 0 && !(hex && !el.skew_unscreened.empty() && !el.skew_unscreened[e]);
+    if (f.max_aspect_ratio > 0 || skew) {
       double x[8], y[8], z[8];
       gather_x(nodes, el, e, x, y, z);
-      const bool hex = el.kind == ElementKind::hex8;
       if (f.max_aspect_ratio > 0 &&
           !((hex ? hex8::edge_aspect_ratio(x, y, z) : quad4::edge_aspect_ratio(x, y)) <= f.max_aspect_ratio))
         return Criterion::aspect_ratio;
-      if (f.min_scaled_jacobian > 0 &&
-          !(hex ? hex8::min_scaled_jacobian_at_least(x, y, z, f.min_scaled_jacobian)
-                : quad4::min_scaled_jacobian(x, y) >= f.min_scaled_jacobian))
+      if (skew && !(hex ? hex8::min_scaled_jacobian_at_least(x, y, z, f.min_scaled_jacobian)
+                        : quad4::min_scaled_jacobian(x, y) >= f.min_scaled_jacobian))
         return Criterion::skew;
     }
     if (f.min_time_step > 0) {

@@ -80,6 +80,7 @@ constexpr std::array kElementFields{
     F(Elements, "hg_power", hg_power, 1, "W", SCR, 0),
     F(Elements, "release", release, 1, "J", SCR, 0),
     F(Elements, "qwork", qwork, 1, "J", SCR, 0),
+    F(Elements, "skew_unscreened", skew_unscreened, 1, "flag", SCR, 0),  // from the kinematics, every cycle
 };
 // kind and npe come first (the formulation, from the mesh).
 static_assert(sizeof(Elements) == offsetof(Elements, id) + kElementFields.size() * sizeof(std::vector<double>),

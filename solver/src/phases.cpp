@@ -875,6 +875,7 @@ FRAG_LANES_INLINE void hex8_kinematics_groups(const KinematicsArgs& a, I64 g0, I
         Hex8Kinematics<double> k;
         hex8_kinematics(x, y, z, vx, vy, vz, a.dt, k);
         store_kinematics(k, 0, e, el, a.next, ff);
+        if (el.skew_thr2 > 0) el.skew_unscreened[e] = hex8::corners_pass_skew_screen(x, y, z, el.skew_thr2) ? 0 : 1;
       }
       continue;
     }
@@ -883,6 +884,10 @@ FRAG_LANES_INLINE void hex8_kinematics_groups(const KinematicsArgs& a, I64 g0, I
     gather_lanes(nodes.v, el.conn.data(), e0, vx, vy, vz);
     Hex8Kinematics<V> k;
     hex8_kinematics(x, y, z, vx, vy, vz, a.dt, k);
+    if (el.skew_thr2 > 0) {
+      const auto ok = hex8::corners_pass_skew_screen(x, y, z, el.skew_thr2);
+      for (int l = 0; l < W; ++l) el.skew_unscreened[e0 + static_cast<std::size_t>(l)] = lanes::lane_set(ok, l) ? 0 : 1;
+    }
     if (kinematics_valid(k))
       for (int l = 0; l < W; ++l) store_kinematics<V, false>(k, l, e0 + l, el, a.next, ff);
     else

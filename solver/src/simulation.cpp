@@ -153,6 +153,11 @@ void Simulation::build(frag::Mesh& mesh) {
   }
   el_.status.assign(ne, 0);
   el_.criterion.assign(ne, 0);
+  if (const FractureParams& fp = setup_.params.fracture;
+      el_.kind == ElementKind::hex8 && fp.min_scaled_jacobian > 0 && (fp.convert_distorted || fp.convert_products)) {
+    el_.skew_thr2 = fp.min_scaled_jacobian * fp.min_scaled_jacobian * (1.0 + 1e-12);  // hex8::min_scaled_jacobian_at_least's
+    el_.skew_unscreened.assign(ne, 1);
+  }
   if (setup_.params.fracture.erode_distorted_solids) {
     if (el_.kind == ElementKind::quad_axisymmetric)
       throw input_error("solver: [fracture] distorted_solids = \"erode\" needs hexahedra or plane-strain "

@@ -190,6 +190,27 @@ inline bool min_scaled_jacobian_at_least(const double* x, const double* y, const
   return true;
 }
 
+// Lane by lane: whether every corner passes min_scaled_jacobian_at_least's
+// wide-margin test, det > 0, p > 0 and det^2 >= thr2 p, with the same
+// operations (so the same bits) as the scalar test. Where it holds, the
+// element's smallest scaled Jacobian is at least thr (thr2 = thr^2 (1 + 1e-12));
+// where it does not, min_scaled_jacobian_at_least must decide.
+template <class T>
+FRAG_LANES_INLINE auto corners_pass_skew_screen(const T* x, const T* y, const T* z, double thr2) {
+  namespace s = frag::mat::simd;
+  const T t2 = s::splat<T>(thr2), zero = s::splat<T>(0.0);
+  auto ok = zero <= zero;  // all set
+  for (int k = 0; k < 8; ++k) {
+    const CornerEdges<T> e = corner_edges(x, y, z, k);
+    const T na = e.a[0] * e.a[0] + e.a[1] * e.a[1] + e.a[2] * e.a[2];
+    const T nb = e.b[0] * e.b[0] + e.b[1] * e.b[1] + e.b[2] * e.b[2];
+    const T nc = e.c[0] * e.c[0] + e.c[1] * e.c[1] + e.c[2] * e.c[2];
+    const T p = na * nb * nc;  // corner_edge_product's order
+    ok = s::mand(ok, s::mand(s::mand(e.det > zero, p > zero), e.det * e.det >= t2 * p));
+  }
+  return ok;
+}
+
 // Edge aspect ratio: longest of the 12 edges over the shortest [-] (inf for a collapsed edge).
 inline double edge_aspect_ratio(const double* x, const double* y, const double* z) {
   double lo = INFINITY, hi = 0;

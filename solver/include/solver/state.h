@@ -205,6 +205,10 @@ struct ElementState {
 struct Elements {
   ElementKind kind = ElementKind::hex8;  // formulation (all elements alike)
   int npe = 8;                      // nodes per element: 8 (hex8) or 4 (quad4)
+  // The skew criterion's screen in the hexahedral kinematics (hex8.h,
+  // corners_pass_skew_screen): thr^2 (1 + 1e-12), thr = min_scaled_jacobian
+  // where the solid or explosive elements convert on it (0: off).
+  double skew_thr2 = 0;
   std::vector<std::int64_t> id;     // global element id [index]
   std::vector<std::int32_t> conn;   // node indices, npe per element, VTK order [index]
   std::vector<std::int32_t> part;   // part index [index]
@@ -231,6 +235,11 @@ struct Elements {
   std::vector<double> hg_power;     // hourglass power of each element [W]
   std::vector<double> release;      // chemical energy released in this cycle [J]
   std::vector<double> qwork;        // work of the artificial viscosity in this cycle [J]
+  // Per element, from update_kinematics at x^(n+1) (hexahedra, skew_thr2 > 0;
+  // else empty): 0 where every corner passed the skew screen (the smallest
+  // scaled Jacobian is at least the threshold), 1 where the criterion must
+  // compute it [flag].
+  std::vector<std::uint8_t> skew_unscreened;
   std::size_t size() const { return mass.size(); }
 };
 
