@@ -168,77 +168,72 @@ ConversionOutcome convert_failed_elements(const Params& prm, const std::vector<M
       share[a] = el.mass[e] / static_cast<double>(npe) + (carried ? el.carried[npe * e + a] : 0.0);
     }
     const double internal = el.mass[e] * st.e[e];
+    // The other active elements of e's part at node n: f(corner index npe f + c).
+    auto for_each_other = [&](std::size_t n, auto&& f) {
+      for (std::int32_t j = nodes.elem_offset[n]; j < nodes.elem_offset[n + 1]; ++j) {
+        const auto fc = static_cast<std::size_t>(nodes.elem_corner[static_cast<std::size_t>(j)]);
+        const std::size_t g = fc / npe;
+        if (g != e && !el.status[g] && el.part[g] == el.part[e]) f(fc);
+      }
+    };
+    double w[8];  // per corner: the mass of those elements
+    std::size_t kept = 0;
     if (erode) {
+      for (std::size_t a = 0; a < npe; ++a) {
+        w[a] = 0;
+        for_each_other(static_cast<std::size_t>(cn[a]), [&](std::size_t fc) { w[a] += el.mass[fc / npe]; });
+        kept += w[a] > 0 ? 1 : 0;
+      }
+    }
+    // An element with none at any corner is a piece of one element in free
+    // flight: it converts, as any other, taking the whole mass of each node it
+    // is the last element of (carried shares are spread in proportions, so a
+    // node's mass is its corners' sum only to round-off).
+    if (erode && kept == 0)
+      for (std::size_t a = 0; a < npe; ++a)
+        if (active_per_node[static_cast<std::size_t>(cn[a])] == 1) share[a] = nodes.mass[static_cast<std::size_t>(cn[a])];
+    if (kept > 0) {
       ++out.eroded;
       el.status[e] = static_cast<std::uint8_t>(frag::ElementStatus::eroded);
       el.criterion[e] = static_cast<std::uint8_t>(list.criterion[k]);
       copy_element(st, other, e);
-      // The mass of the other active elements at each corner's node.
-      double w[8];
-      std::size_t kept = 0;
+      // The orphaned corners (no other element of the part at the node)
+      // merge into the kept corners' nodes, in equal parts, perfectly
+      // inelastic: mass and momentum conserved, the kinetic energy lost booked
+      // as eroded. A node with no active element left leaves the integration;
+      // an element of another part there (the charge under a casing) keeps its own share.
+      double mo = 0, po[3] = {0, 0, 0}, lost = 0;
       for (std::size_t a = 0; a < npe; ++a) {
+        if (w[a] > 0) continue;
         const auto n = static_cast<std::size_t>(cn[a]);
-        w[a] = 0;
-        for (std::int32_t j = nodes.elem_offset[n]; j < nodes.elem_offset[n + 1]; ++j) {
-          const auto f = static_cast<std::size_t>(nodes.elem_corner[static_cast<std::size_t>(j)]) / npe;
-          if (f != e && !el.status[f] && el.part[f] == el.part[e]) w[a] += el.mass[f];
-        }
-        kept += w[a] > 0 ? 1 : 0;
-        el.carried[npe * e + a] = 0;
+        const bool last = --active_per_node[n] == 0;
+        const double m = last ? nodes.mass[n] : share[a], *v = &nodes.v[3 * n];
+        mo += m;
+        for (int q = 0; q < 3; ++q) po[q] += m * v[q];
+        lost += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        nodes.mass[n] = last ? 0.0 : nodes.mass[n] - m;
       }
-      if (kept == 0) {
-        // A free element (a piece of one element): all its nodes' mass becomes
-        // a particle, as a conversion would make it.
-        for (std::size_t a = 0; a < npe; ++a) {
-          const auto n = static_cast<std::size_t>(cn[a]);
-          if (active_per_node[n] == 1) share[a] = nodes.mass[n];  // all that is left there, to round-off
-        }
-        el.status[e] = static_cast<std::uint8_t>(frag::ElementStatus::converted);
-        --out.eroded;
-        ++out.converted;
-      } else {
-        // The orphaned corners (nodes left with no active element) merge
-        // into the kept corners' nodes, in equal parts, perfectly inelastic:
-        // mass and momentum conserved, the kinetic energy lost booked as eroded.
-        double mo = 0, po[3] = {0, 0, 0}, lost = 0;
-        for (std::size_t a = 0; a < npe; ++a) {
-          if (w[a] > 0) continue;
-          const auto n = static_cast<std::size_t>(cn[a]);
-          // The corner's share; the node's whole mass (to round-off) if e was
-          // its last active element, which then leaves the integration. An
-          // element of another part there (the charge under a casing) keeps its own.
-          const bool last = --active_per_node[n] == 0;
-          const double m = last ? nodes.mass[n] : share[a], *v = &nodes.v[3 * n];
-          mo += m;
-          for (int q = 0; q < 3; ++q) po[q] += m * v[q];
+      const double part = 1.0 / static_cast<double>(kept);
+      for (std::size_t a = 0; a < npe; ++a) {
+        if (!(w[a] > 0)) continue;
+        const auto n = static_cast<std::size_t>(cn[a]);
+        double* v = &nodes.v[3 * n];
+        const double m = nodes.mass[n], dm = mo * part;
+        if (dm > 0) {
           lost += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-          nodes.mass[n] = last ? 0.0 : nodes.mass[n] - m;
+          for (int q = 0; q < 3; ++q) v[q] = (m * v[q] + po[q] * part) / (m + dm);
+          nodes.mass[n] = m + dm;
+          lost -= 0.5 * (m + dm) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         }
-        const double part = 1.0 / static_cast<double>(kept);
-        for (std::size_t a = 0; a < npe; ++a) {
-          if (!(w[a] > 0)) continue;
-          const auto n = static_cast<std::size_t>(cn[a]);
-          double* v = &nodes.v[3 * n];
-          const double m = nodes.mass[n], dm = mo * part;
-          if (dm > 0) {
-            lost += 0.5 * m * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-            for (int q = 0; q < 3; ++q) v[q] = (m * v[q] + po[q] * part) / (m + dm);
-            nodes.mass[n] = m + dm;
-            lost -= 0.5 * (m + dm) * (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-          }
-          // This corner's share and its part of the orphans' mass go to the
-          // corners of the other active elements at the node, by their masses.
-          const double give = share[a] + dm;
-          for (std::int32_t j = nodes.elem_offset[n]; j < nodes.elem_offset[n + 1]; ++j) {
-            const auto fc = static_cast<std::size_t>(nodes.elem_corner[static_cast<std::size_t>(j)]);
-            const std::size_t f = fc / npe;
-            if (f != e && !el.status[f] && el.part[f] == el.part[e]) el.carried[fc] += give * (el.mass[f] / w[a]);
-          }
-          --active_per_node[n];
-        }
-        out.eroded_energy += internal + lost;
-        continue;
+        // This corner's share and its part of the orphans' mass go to the
+        // corners of the other elements at the node, by their masses.
+        const double give = share[a] + dm;
+        for_each_other(n, [&](std::size_t fc) { el.carried[fc] += give * (el.mass[fc / npe] / w[a]); });
+        --active_per_node[n];
       }
+      for (std::size_t a = 0; a < npe; ++a) el.carried[npe * e + a] = 0;
+      out.eroded_energy += internal + lost;
+      continue;
     }
     const frag::fracture::ConvertedParticle c = frag::fracture::convert_element(
         el.id[e], std::span<const std::int64_t>(cn, npe), std::span<const double>(share, npe), internal, nv);
@@ -255,7 +250,6 @@ ConversionOutcome convert_failed_elements(const Params& prm, const std::vector<M
       np.h = prm.fracture.particle_h_factor * std::sqrt(quad4::gradients(x, y, bx, by));
     }
     if (keep.empty() || keep[e]) frag::sph::append(particles, np);
-    if (erode) continue;  // a free element: status, criterion and the state's copy set above
     el.status[e] = static_cast<std::uint8_t>(frag::ElementStatus::converted);
     el.criterion[e] = static_cast<std::uint8_t>(list.criterion[k]);
     if (carried)

@@ -70,6 +70,11 @@ void face_normal(const CrackPhase& c, const Elements& el, const Nodes& nodes, st
   for (int q = 0; q < 3; ++q) n[q] = g.normal[q];
 }
 
+// Pair pk has come apart: open, and past delta_c (zero traction from then on).
+bool pair_apart(const CrackPhase& c, std::size_t pk) {
+  return c.pair_open[pk] && fr::cohesive_damage(c.pair_state[pk]) >= 1.0;
+}
+
 }  // namespace
 
 void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<MaterialModel>& models,
@@ -205,7 +210,7 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
     bool spent = true;
     for (int k = 0; k < npf && spent; ++k) {
       const std::size_t pk = p0 + static_cast<std::size_t>(k);
-      spent = c.pair_open[pk] && !(c.pair_stiffness[pk] > 0) && fr::cohesive_damage(c.pair_state[pk]) >= 1.0;
+      spent = pair_apart(c, pk) && !(c.pair_stiffness[pk] > 0);
     }
     if (spent || !active_face(f)) {
       for (int k = 0; k < npf; ++k) dissipated.add(c.pair_dissipated[p0 + static_cast<std::size_t>(k)]);
@@ -427,10 +432,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
       for (const std::int32_t j : sc.cohesive_faces) {
         const std::size_t p0 = static_cast<std::size_t>(npf) * static_cast<std::size_t>(j);
         bool together = false;
-        for (int k = 0; k < npf; ++k) {
-          const std::size_t pk = p0 + static_cast<std::size_t>(k);
-          together = together || !c.pair_open[pk] || fr::cohesive_damage(c.pair_state[pk]) < 1.0;
-        }
+        for (int k = 0; k < npf; ++k) together = together || !pair_apart(c, p0 + static_cast<std::size_t>(k));
         sc.cohesive[static_cast<std::size_t>(c.pair_face[p0])] = together ? 1 : 0;
         if (together) sc.cohesive_faces[kept++] = j;
       }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "solver/hex8.h"
+#include "solver/lanes.h"
 #include "solver/phases.h"
 #include "solver_test_util.h"
 
@@ -130,11 +131,13 @@ TEST(Hex8, InvertedElementHasNegativeCornerJacobian) {
 // The distortion criterion's shortcut (hex8::min_scaled_jacobian_at_least)
 // gives the answer of min_scaled_jacobian(...) >= thr in every case: random
 // distortions from none to inverted, sizes from 1 um to 1 m, thresholds at
-// the element's own value and one ulp above it, collapsed edges and NaN.
+// the element's own value and one ulp above it, collapsed edges and NaN; and
+// the kinematics' screen (corners_pass_skew_screen, one element and in
+// lanes) never clears an element below the threshold.
 TEST(Hex8, ScaledJacobianThresholdEqualsTheMinimumCompared) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1, 1);
-  long checked = 0, at_value = 0;
+  long checked = 0, at_value = 0, screened = 0;
   for (int n = 0; n < 200000; ++n) {
     const double size = std::pow(10.0, -6 + 6 * (0.5 + 0.5 * u(rng)));
     const double amp = std::pow(10.0, -4 + 4 * (0.5 + 0.5 * u(rng)));  // 1e-4 to 1 of the size
@@ -153,14 +156,32 @@ TEST(Hex8, ScaledJacobianThresholdEqualsTheMinimumCompared) {
       thresholds.push_back(std::nextafter(m, 2.0));  // one ulp above: fails
       at_value += 2;
     }
+    // The same element in lane 0 of a pair of lanes, the unit cube in lane 1.
+    frag::solver::Lanes2 X[8], Y[8], Z[8];
+    for (int a = 0; a < 8; ++a) {
+      X[a] = frag::solver::Lanes2{x[a], 0.5 * kXi[a][0]};
+      Y[a] = frag::solver::Lanes2{y[a], 0.5 * kXi[a][1]};
+      Z[a] = frag::solver::Lanes2{z[a], 0.5 * kXi[a][2]};
+    }
     for (double t : thresholds) {
       ASSERT_EQ(hex8::min_scaled_jacobian_at_least(x, y, z, t), m >= t)
           << "element " << n << ", min scaled Jacobian " << m << ", threshold " << t;
+      // The kinematics' screen (corners_pass_skew_screen) clears only
+      // elements at or above the threshold, and in lanes as for one element.
+      const double thr2 = t * t * (1.0 + 1e-12);
+      const bool cleared = hex8::corners_pass_skew_screen(x, y, z, thr2);
+      if (cleared) {
+        ASSERT_GE(m, t) << "element " << n << " cleared by the screen below threshold " << t;
+      }
+      screened += cleared ? 1 : 0;
+      const auto lanes = hex8::corners_pass_skew_screen(X, Y, Z, thr2);
+      ASSERT_EQ(lanes[0] != 0, cleared) << "element " << n << ", threshold " << t;
       ++checked;
     }
   }
   EXPECT_GT(at_value, 100000);
   EXPECT_GT(checked, 1000000);
+  EXPECT_GT(screened, checked / 4);  // the screen clears most elements: it is worth its place
 }
 
 TEST(Patch, LinearVelocityGivesExactUniformStrainRate) {

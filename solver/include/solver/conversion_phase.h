@@ -69,8 +69,8 @@ std::vector<std::int32_t> tangled_elements(const Nodes& nodes, const Elements& e
 // of all its nodes' mass).
 struct ConversionOutcome {
   std::size_t converted = 0;   // elements that became particles
-  std::size_t eroded = 0;      // elements eroded (some with a particle for their orphaned corners)
-  double eroded_energy = 0;    // internal energy that left with eroded elements [J]
+  std::size_t eroded = 0;      // elements eroded (no particle: their mass stays on the mesh)
+  double eroded_energy = 0;    // their internal energy and the kinetic energy their merged corners lost [J]
 };
 ConversionOutcome convert_failed_elements(const Params& prm, const std::vector<MaterialModel>& models,
                                           const ConversionList& list, Nodes& nodes, Elements& el, ElementState& st,

@@ -101,9 +101,8 @@ struct FractureParams {
   bool convert_products = true;     // the distortion criteria convert the explosive's (products') elements
   // [fracture] distorted_solids = "erode": a solid part's element that meets a
   // distortion criterion leaves the mesh without becoming a particle; its mass
-  // stays on its nodes, handed to the elements still there (Elements::carried),
-  // and only the shares of nodes it leaves with no element form a particle
-  // (conversion_phase.h). Else ("particles") it converts like any other.
+  // stays on the mesh, handed to the elements still there (Elements::carried;
+  // conversion_phase.h). Else ("particles") it converts like any other.
   bool erode_distorted_solids = false;
   // Whether an element of this kind of material that meets criterion c erodes.
   bool erodes(bool explosive, frag::Criterion c) const {
@@ -291,7 +290,7 @@ struct Energy {
   double contact = 0;               // energy in the particle-mesh contact springs, 1/2 k g^2 at t^n [J]
   double cohesive = 0;              // faces mode: work done on the crack faces, stored + dissipated + penalty at t^n [J]
   double cohesive_dissipated = 0;   // faces mode: the dissipated part, sum A G_c min(d_max/delta_c, 1) [J]
-  double eroded = 0;                // accumulated internal energy of eroded elements (distorted_solids = "erode") [J]
+  double eroded = 0;                // accumulated: eroded elements' internal energy and their merges' kinetic loss (distorted_solids = "erode") [J]
   double initial_total = 0;         // E(0) = KE + IE + HG at the start [J]
   double scale = 0;                 // running maximum over the run of max(E_rel, KE) [J]
   double error = 0;                 // |E - E(0) - W_b - E_rel| / max(scale, floor) [-] (floor: Simulation)
