@@ -16,6 +16,15 @@ BUILD ?= ../build
 NAME  := $(basename $(notdir $(SCENE)))
 WORK  ?= work/$(NAME)
 THREADS ?= 0
+# Under make -j the stages of several runs share the cores; libgomp's default lets a waiting
+# thread spin, and two spinning processes on the same cores slow each other down tenfold or
+# more (docs/performance/README.md, "Distributed runs on this machine"). So under -j, unless the
+# environment says otherwise, OpenMP threads sleep while they wait (no number changes; a run
+# alone on the machine is about 10% slower that way).
+ifeq ($(origin OMP_WAIT_POLICY),undefined)
+OMP_WAIT_POLICY = $(if $(filter-out -j1,$(filter -j%,$(MAKEFLAGS))),passive)
+export OMP_WAIT_POLICY
+endif
 PY := /usr/bin/python3
 STAMP := $(PY) section_stamp.py
 
