@@ -75,6 +75,10 @@ bool pair_apart(const CrackPhase& c, std::size_t pk) {
   return c.pair_open[pk] && fr::cohesive_damage(c.pair_state[pk]) >= 1.0;
 }
 
+std::size_t split_and_open(CrackPhase& c, Nodes& nodes, Elements& el, const ElementState& st, NodeConstraints& bc,
+                           std::vector<BoundaryCondition>& boundaries, std::vector<std::int32_t>& active_per_node,
+                           ParticleContact& contact, double dt, std::span<const std::int32_t> faces);
+
 }  // namespace
 
 void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<MaterialModel>& models,
@@ -317,7 +321,6 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
   if (!c.on) return 0;
   const std::size_t nf = c.table.size(), ne = el.size();
   const int npf = c.table.npf;
-  const std::size_t npe = static_cast<std::size_t>(el.npe);
   const std::span<const double> D(st.hist.damage.data(), ne);
 
   std::vector<fr::BreakingFace> brk;
@@ -465,10 +468,50 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
   }
   c.faces_broken += faces.size();
   fr::spend_damage(c.table, brk, D, c.damage_spent);
+  return split_and_open(c, nodes, el, st, bc, boundaries, active_per_node, contact, dt, faces);
+}
 
+std::size_t crack_release(CrackPhase& c, const std::vector<MaterialModel>& models, Nodes& nodes, Elements& el,
+                          const ElementState& st, NodeConstraints& bc, std::vector<BoundaryCondition>& boundaries,
+                          std::vector<std::int32_t>& active_per_node, ParticleContact& contact, double dt,
+                          std::span<const std::int32_t> left) {
+  if (!c.on || left.empty()) return 0;
+  const std::size_t fpe = static_cast<std::size_t>(c.table.fpe);
+  auto cracks = [&](std::int32_t e) {
+    return models[static_cast<std::size_t>(el.material[static_cast<std::size_t>(e)])].damage.enabled;
+  };
+  // The faces of the elements that left with a side of a material that
+  // cracks: their nodes are examined (a node only the explosive's elements
+  // share never splits, as no face between two of them ever breaks).
+  std::vector<std::int32_t> faces;
+  for (const std::int32_t e : left) {
+    if (e < 0 || static_cast<std::size_t>(e) >= el.size() || el.status[static_cast<std::size_t>(e)] == 0) continue;
+    for (std::size_t k = 0; k < fpe; ++k) {
+      const std::int32_t i = c.table.face_of[fpe * static_cast<std::size_t>(e) + k];
+      if (i >= 0 && (cracks(c.table.elem[2 * static_cast<std::size_t>(i)]) ||
+                     cracks(c.table.elem[2 * static_cast<std::size_t>(i) + 1])))
+        faces.push_back(i);
+    }
+  }
+  if (faces.empty()) return 0;
+  return split_and_open(c, nodes, el, st, bc, boundaries, active_per_node, contact, dt, faces);
+}
+
+namespace {
+
+// Splits the nodes of `faces` on the current connectivity, the elements out of
+// the mesh joining nothing (fr::split_nodes); brings every per-node array
+// along; starts the cohesive states of the broken faces' pairs whose two
+// nodes are now distinct. Returns the number of nodes added.
+std::size_t split_and_open(CrackPhase& c, Nodes& nodes, Elements& el, const ElementState& st, NodeConstraints& bc,
+                           std::vector<BoundaryCondition>& boundaries, std::vector<std::int32_t>& active_per_node,
+                           ParticleContact& contact, double dt, std::span<const std::int32_t> faces) {
+  const std::size_t ne = el.size();
+  const int npf = c.table.npf;
+  const std::size_t npe = static_cast<std::size_t>(el.npe);
   // Split the nodes; bring every per-node array along.
   const std::size_t nn0 = nodes.size();
-  const fr::SplitResult r = fr::split_nodes(c.table, c.broken, faces, el.conn, el.id, nn0, c.new_id_base);
+  const fr::SplitResult r = fr::split_nodes(c.table, c.broken, faces, el.conn, el.id, nn0, c.new_id_base, el.status);
   if (r.size() > 0) {
     std::vector<double> share(npe * ne);
     for (std::size_t e = 0; e < ne; ++e)
@@ -585,5 +628,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
   c.waiting = std::move(still);
   return r.size();
 }
+
+}  // namespace
 
 }  // namespace frag::solver

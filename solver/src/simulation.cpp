@@ -614,7 +614,7 @@ void Simulation::convert_tangled(const std::vector<std::int32_t>& tangled) {
   cl.element = tangled;
   cl.criterion.assign(tangled.size(), prm.fracture.min_scaled_jacobian > 0 ? frag::Criterion::skew
                                                                          : frag::Criterion::volume_ratio);
-  convert_list(cl, cur_, next_, t_);  // some rank has a tangled element: particles made, the contact's faces stale
+  convert_list(cl, cur_, next_, t_, dt_prev_ > 0 ? dt_prev_ : dt_next_);  // some rank has a tangled element: particles made, the contact's faces stale
   forces_current_ = false;
   gradients_stale_ = true;
   lap(times_.conversion);
@@ -638,7 +638,7 @@ void Simulation::finish_cycle(double t_stop, double dt, double dt_planned, const
   lap(times_.cracks);
   if (prm.fracture.converts()) {
     const ConversionList cl = find_failed_elements(prm, setup_.models, nodes_, el_, next_);
-    if (cl.size() > 0 || dom_) convert_list(cl, next_, cur_, t_ + dt);  // distributed: a collective
+    if (cl.size() > 0 || dom_) convert_list(cl, next_, cur_, t_ + dt, dt);  // distributed: a collective
   }
   lap(times_.conversion);
 
@@ -849,7 +849,8 @@ std::size_t Simulation::share_new_particles(std::size_t first) {
   return count;
 }
 
-std::size_t Simulation::convert_list(const ConversionList& cl, ElementState& st, ElementState& other, double time) {
+std::size_t Simulation::convert_list(const ConversionList& cl, ElementState& st, ElementState& other, double time,
+                                     double dt) {
   const std::size_t first = particles_.n;
   const std::span<const std::uint8_t> keep = dom_ ? std::span<const std::uint8_t>(dom_->element_owned)
                                                   : std::span<const std::uint8_t>();
@@ -857,6 +858,9 @@ std::size_t Simulation::convert_list(const ConversionList& cl, ElementState& st,
                                                      active_per_node_, particles_, time, keep);
   energy_.eroded += o.eroded_energy;
   if (o.eroded > 0) contact_.dirty = contact_.changed = true;  // the boundary faces have changed
+  // Faces mode: the elements that left may have held their neighbours together at their nodes.
+  if (crack_.on && o.converted + o.eroded > 0)
+    crack_release(crack_, setup_.models, nodes_, el_, st, bc_, setup_.boundaries, active_per_node_, contact_, dt, cl.element);
   const std::size_t made = new_particles(first);
   if (made > 0) contact_.dirty = contact_.changed = true;
   return made;
@@ -870,7 +874,7 @@ void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Cr
     cl.element.push_back(e);
     cl.criterion.push_back(c);
   }
-  convert_list(cl, cur_, next_, t_);
+  convert_list(cl, cur_, next_, t_, dt_prev_ > 0 ? dt_prev_ : dt_next_);
   dt_next_ = std::min(dt_next_, sph_dt_);
   refresh_energy(0.0, nullptr);
 }

@@ -132,8 +132,11 @@ void face_nodes(const FaceTable& t, std::span<const std::int32_t> conn, std::int
 
 SplitResult split_nodes(const FaceTable& t, std::span<const std::uint8_t> broken, std::span<const std::int32_t> faces,
                         std::span<std::int32_t> conn, std::span<const std::int64_t> elem_id, std::size_t num_nodes,
-                        std::int64_t new_id_base) {
+                        std::int64_t new_id_base, std::span<const std::uint8_t> removed) {
   const std::size_t ne = element_count(t.type, conn, elem_id, "split_nodes");
+  if (!removed.empty() && removed.size() != ne)
+    throw Error(ExitCode::internal, "split_nodes: one removed flag per element expected");
+  auto out = [&](std::size_t e) { return !removed.empty() && removed[e] != 0; };
   const std::size_t npe = static_cast<std::size_t>(npe_of(t.type)), fpe = static_cast<std::size_t>(t.fpe);
   if (broken.size() != t.size())
     throw Error(ExitCode::internal, "split_nodes: one broken flag per face of the table expected");
@@ -205,6 +208,7 @@ SplitResult split_nodes(const FaceTable& t, std::span<const std::uint8_t> broken
     };
     for (int a = 0; a < m; ++a) {
       const std::size_t e = static_cast<std::size_t>(s[a]) / npe;
+      if (out(e)) continue;  // out of the mesh: joins nothing
       const int c = static_cast<int>(static_cast<std::size_t>(s[a]) % npe);
       const int same = where(static_cast<std::int32_t>(e));  // a degenerate element holding P twice
       if (same != a) uf_union(uf, a, same);
@@ -216,6 +220,7 @@ SplitResult split_nodes(const FaceTable& t, std::span<const std::uint8_t> broken
         if (face < 0 || broken[static_cast<std::size_t>(face)]) continue;
         const std::size_t fi = static_cast<std::size_t>(face);
         const std::int32_t other = t.elem[2 * fi] == static_cast<std::int32_t>(e) ? t.elem[2 * fi + 1] : t.elem[2 * fi];
+        if (out(static_cast<std::size_t>(other))) continue;
         const int b = where(other);
         if (b < 0)
           throw Error(ExitCode::internal,
@@ -230,6 +235,7 @@ SplitResult split_nodes(const FaceTable& t, std::span<const std::uint8_t> broken
     gmin.clear();
     gcorner.clear();
     for (int a = 0; a < m; ++a) {
+      if (out(static_cast<std::size_t>(s[a]) / npe)) continue;  // in no group: stays on P
       const int rt = uf_find(uf, a);
       int& g = root_group[static_cast<std::size_t>(rt)];
       if (g < 0) {
@@ -252,6 +258,7 @@ SplitResult split_nodes(const FaceTable& t, std::span<const std::uint8_t> broken
       made.push_back({new_id_base + static_cast<std::int64_t>(npe) * gmin[g] + corner, P, {}});
     }
     for (int a = 0; a < m; ++a) {
+      if (out(static_cast<std::size_t>(s[a]) / npe)) continue;
       const std::size_t g = static_cast<std::size_t>(root_group[static_cast<std::size_t>(uf_find(uf, a))]);
       if (g == keep) continue;
       made[first + g - (g > keep ? 1 : 0)].corners.push_back(s[a]);

@@ -118,6 +118,19 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
                          std::vector<std::int32_t>& active_per_node, ParticleContact& contact,
                          double dt, const std::vector<std::int32_t>* faces = nullptr);
 
+// After elements have left the mesh (converted to particles, eroded): the
+// nodes of those in `left` (element indices; those still active are skipped)
+// on a face with a side of a material that cracks split where the elements
+// still in the mesh round a node no longer hang together across unbroken
+// faces (crack_topology.h, split_nodes with the removed flags), the per-node
+// arrays grow as in crack_insert, and the broken faces whose pairs so come
+// apart start their cohesive states at `st`. dt: the step (the closing
+// penalty's stiffness) [s]. Returns the number of nodes added.
+std::size_t crack_release(CrackPhase& c, const std::vector<MaterialModel>& models, Nodes& nodes, Elements& el,
+                          const ElementState& st, NodeConstraints& bc, std::vector<BoundaryCondition>& boundaries,
+                          std::vector<std::int32_t>& active_per_node, ParticleContact& contact, double dt,
+                          std::span<const std::int32_t> left);
+
 // The Cauchy stress of element e at state st, tension positive (deviator
 // minus p + q), 6 components (xx yy zz xy yz zx) [Pa].
 void cauchy_stress(const ElementState& st, std::size_t e, double out[6]);

@@ -189,8 +189,11 @@ class Simulation {
   std::size_t share_new_particles(std::size_t first);
   // convert_failed_elements of a list (this rank's elements) with the
   // particles kept of owned elements only, then new_particles; the contact's
-  // face list is stale when any rank converted. Returns the particles made.
-  std::size_t convert_list(const ConversionList& cl, ElementState& st, ElementState& other, double time);
+  // face list is stale when any rank converted. In the faces mode the nodes
+  // of the elements that left split where they held their neighbours
+  // together (crack_release; dt: the step, for the closing penalty). Returns
+  // the particles made.
+  std::size_t convert_list(const ConversionList& cl, ElementState& st, ElementState& other, double time, double dt);
   void contact_forces(double dt);  // particle-mesh contact at x^n into nodes_.f and contact_ (particle_phase.h)
   // A numerical failure of particle i: a non-finite state, or (energy) the energy
   // balance gone with the particle holding more energy than any element.

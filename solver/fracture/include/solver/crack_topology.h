@@ -110,9 +110,17 @@ struct SplitResult {
 // ids of a one-shot split of the same final broken set (README proves both).
 // Serial and deterministic; cost O(ne npe) for one pass over conn plus the
 // stars of the nodes examined.
+//
+// `removed` (optional, one flag per element, nonzero = the element has left
+// the mesh: converted to a particle or eroded): such an element joins
+// nothing and is in no group; its corners stay on the node they are on. An
+// element that leaves can thereby cut a node's star in two without a broken
+// face (two elements that met across it, or whose only link round the node
+// ran through it); pass its faces in `faces` to split its nodes then. The
+// invariant above holds for faces between two elements still in the mesh.
 SplitResult split_nodes(const FaceTable& t, std::span<const std::uint8_t> broken, std::span<const std::int32_t> faces,
                         std::span<std::int32_t> conn, std::span<const std::int64_t> elem_id, std::size_t num_nodes,
-                        std::int64_t new_id_base);
+                        std::int64_t new_id_base, std::span<const std::uint8_t> removed = {});
 
 // Appends one entry per new node to a per-node array of `ncomp` components
 // (positions, velocities, ids of boundary conditions...): copies the parent's.
