@@ -19,11 +19,13 @@ THREADS ?= 0
 # Under make -j the stages of several runs share the cores; libgomp's default lets a waiting
 # thread spin, and two spinning processes on the same cores slow each other down tenfold or
 # more (docs/performance/README.md, "Distributed runs on this machine"). So under -j, unless the
-# environment says otherwise, OpenMP threads sleep while they wait (no number changes; a run
-# alone on the machine is about 10% slower that way).
-ifeq ($(origin OMP_WAIT_POLICY),undefined)
-OMP_WAIT_POLICY = $(if $(filter-out -j1,$(filter -j%,$(MAKEFLAGS))),passive)
-export OMP_WAIT_POLICY
+# environment sets OMP_WAIT_POLICY or GOMP_SPINCOUNT, OpenMP threads sleep at once while they
+# wait (GOMP_SPINCOUNT=0; no number changes, a run alone on the machine is about 10% slower that
+# way); without -j they spin as long as libgomp's default (300,000; make decides only when a
+# recipe runs, and an empty OMP_WAIT_POLICY would be an invalid value to libgomp).
+ifeq ($(origin OMP_WAIT_POLICY)$(origin GOMP_SPINCOUNT),undefinedundefined)
+GOMP_SPINCOUNT = $(if $(filter-out -j1,$(filter -j%,$(MAKEFLAGS))),0,300000)
+export GOMP_SPINCOUNT
 endif
 PY := /usr/bin/python3
 STAMP := $(PY) section_stamp.py

@@ -120,9 +120,12 @@ validate-test2-convergence: $(FRAGFIND) $(STATS)
 	$(PY) fracture_convergence.py $(FRAC_DOC)/test2_convergence_sector$(FRAC_SECTOR) $(FRAGFIND) $(STATS) $(T2C_RUNS)
 # The same for the faces mode with distorted casing elements eroded (mass kept), the runs
 # of validate-test2-faces FACES_TAG=-erode FACES_EDITS="'fracture.distorted_solids=\"erode\"'"
-# with RES and WALL given at every size (2 mm: RES=0.002 WALL=10) and SEED=2, 3.
+# with RES and WALL given at every size (2 mm: RES=0.002 WALL=10) and SEED=2, 3; T2CE_TAG
+# names another FACES_TAG's runs (the output files take it: -erode-rel ->
+# test2_convergence_erode_rel_sector45).
+T2CE_TAG ?= -erode
 T2CE_SIZES := 3:-0.003-wall6 2:-0.002-wall10 1.5:-0.0015-wall13
-T2CE_RUNS = $(foreach s,$(T2CE_SIZES),$(foreach k,1 2 3,faces_erode:$(word 1,$(subst :, ,$(s))):$(k):work/test2-faces-erode-sector$(FRAC_SECTOR)$(word 2,$(subst :, ,$(s)))$(if $(filter-out 1,$(k)),-seed$(k))))
+T2CE_RUNS = $(foreach s,$(T2CE_SIZES),$(foreach k,1 2 3,faces_erode:$(word 1,$(subst :, ,$(s))):$(k):work/test2-faces$(T2CE_TAG)-sector$(FRAC_SECTOR)$(word 2,$(subst :, ,$(s)))$(if $(filter-out 1,$(k)),-seed$(k))))
 .PHONY: validate-test2-convergence-erode
 validate-test2-convergence-erode: $(FRAGFIND) $(STATS)
-	$(PY) fracture_convergence.py $(FRAC_DOC)/test2_convergence_erode_sector$(FRAC_SECTOR) $(FRAGFIND) $(STATS) $(T2CE_RUNS)
+	$(PY) fracture_convergence.py $(FRAC_DOC)/test2_convergence$(subst -,_,$(T2CE_TAG))_sector$(FRAC_SECTOR) $(FRAGFIND) $(STATS) $(T2CE_RUNS)

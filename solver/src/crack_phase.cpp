@@ -180,6 +180,11 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
     const double ma = nodes.mass[a], mb = nodes.mass[b];
     return ma + mb > 0 ? ma * mb / (ma + mb) : 0.0;
   };
+  // The faces broken since the last call join the live list (pairs come npf
+  // at a time per broken face: face j's pairs are npf j .. npf j + npf - 1).
+  CrackPhase::ForceScratch& fs = c.force_scratch;
+  for (std::size_t j = fs.seen; j < nfaces; ++j) fs.live.push_back(static_cast<std::int32_t>(j));
+  fs.seen = nfaces;
   // The closing penalty's stability is a node's, not a pair's: a node on a
   // plane of broken faces carries one pair per face (four inside a hexahedral
   // crack), and their springs add, and they add to the stiffness of the
@@ -187,29 +192,41 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
   // (C the step's safety factor). Per node, the sum of the pairs' ratios
   // k dt^2 / m* (each capped alike) is held at penalty_cap, half the room
   // the elements leave, 2 (1 - C^2): where it is larger, every pair on the
-  // node is scaled down alike.
-  std::vector<double> ratio_sum(dt > 0 ? nodes.size() : 0, 0.0);
+  // node is scaled down alike. (A frozen face's pairs have no penalty or
+  // an element out of the mesh: the live faces' pairs, in pair order, make
+  // the same sums.)
+  std::vector<double>& ratio_sum = fs.ratio_sum;
+  if (ratio_sum.size() != nodes.size()) ratio_sum.assign(nodes.size(), 0.0);
   if (dt > 0)
-    for (std::size_t pk = 0; pk < c.pair_face.size(); ++pk) {
-      if (!c.pair_open[pk] || !(c.pair_stiffness[pk] > 0) || !active_face(static_cast<std::size_t>(c.pair_face[pk]))) continue;
-      const auto a = static_cast<std::size_t>(c.pair_na[pk]), b = static_cast<std::size_t>(c.pair_nb[pk]);
-      const double mstar = reduced_mass(a, b);
-      if (!(mstar > 0)) continue;
-      const double r = std::min(c.pair_stiffness[pk] * dt * dt / mstar, c.penalty_cap);
-      ratio_sum[a] += r;
-      ratio_sum[b] += r;
-    }
-  // Pairs come npf at a time per broken face: face j's pairs are npf j .. npf j + npf - 1.
-  for (std::size_t j = 0; j < nfaces; ++j) {
+    for (const std::int32_t j : fs.live)
+      for (int k = 0; k < npf; ++k) {
+        const std::size_t pk = static_cast<std::size_t>(npf) * static_cast<std::size_t>(j) + static_cast<std::size_t>(k);
+        if (!c.pair_open[pk] || !(c.pair_stiffness[pk] > 0) || !active_face(static_cast<std::size_t>(c.pair_face[pk]))) continue;
+        const auto a = static_cast<std::size_t>(c.pair_na[pk]), b = static_cast<std::size_t>(c.pair_nb[pk]);
+        const double mstar = reduced_mass(a, b);
+        if (!(mstar > 0)) continue;
+        const double r = std::min(c.pair_stiffness[pk] * dt * dt / mstar, c.penalty_cap);
+        for (const std::size_t n : {a, b}) {
+          if (ratio_sum[n] == 0.0) fs.touched.push_back(static_cast<std::int32_t>(n));
+          ratio_sum[n] += r;
+        }
+      }
+  std::size_t kept = 0;
+  for (const std::int32_t jj : fs.live) {
+    const std::size_t j = static_cast<std::size_t>(jj);
     const std::size_t p0 = static_cast<std::size_t>(npf) * j;
     bool any = false;
     for (int k = 0; k < npf; ++k) any = any || c.pair_open[p0 + static_cast<std::size_t>(k)];
-    if (!any) continue;
+    if (!any) {
+      fs.live[kept++] = jj;
+      continue;
+    }
     // A face with a converted element (geometric criteria) carries nothing any
     // more; what its pairs dissipated stays dissipated. So does a face all of
     // whose pairs are spent: open, past delta_c (zero traction and stored
     // energy from then on, whatever the opening) and with the closing penalty
-    // off for good; it needs no geometry.
+    // off for good; it needs no geometry. Either is frozen: its dissipation
+    // joins the frozen sum, and the face leaves the live list.
     const auto f = static_cast<std::size_t>(c.pair_face[p0]);
     bool spent = true;
     for (int k = 0; k < npf && spent; ++k) {
@@ -217,9 +234,10 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       spent = pair_apart(c, pk) && !(c.pair_stiffness[pk] > 0);
     }
     if (spent || !active_face(f)) {
-      for (int k = 0; k < npf; ++k) dissipated.add(c.pair_dissipated[p0 + static_cast<std::size_t>(k)]);
+      for (int k = 0; k < npf; ++k) fs.frozen_dissipated[0].add(c.pair_dissipated[p0 + static_cast<std::size_t>(k)]);
       continue;
     }
+    fs.live[kept++] = jj;
     // The mid-surface of the two sides and its normal (from side a to side b).
     double mid[12];
     for (int k = 0; k < npf; ++k) {
@@ -308,6 +326,10 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       stored.add(A * fr::cohesive_stored_energy(c.cohesive, st, open));
     }
   }
+  fs.live.resize(kept);
+  for (const std::int32_t n : fs.touched) ratio_sum[static_cast<std::size_t>(n)] = 0.0;
+  fs.touched.clear();
+  dissipated.merge(fs.frozen_dissipated[0]);
   c.stored = stored.value();
   c.dissipated = dissipated.value();
   c.penalty = penalty.value();

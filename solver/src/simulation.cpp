@@ -1134,6 +1134,8 @@ void Simulation::read_checkpoint(const h5::Group& g) {
     // The crack state (the face table and the per-face constants are crack_setup's, from the mesh and the scene).
     read_fields(g.open_group("crack"), crack_fields(), crack_, kAnyRows);
     CrackPhase& c = crack_;
+    c.scratch = {};  // both rebuilt from the state read (crack_phase.h)
+    c.force_scratch = {};
     const std::size_t nf = c.on ? c.table.size() : 0, npf = static_cast<std::size_t>(c.table.npf);
     const std::size_t P = c.pair_face.size();
     bool ok = c.broken.size() == nf && c.damage_spent.size() == (c.on ? el_.size() : 0) &&

@@ -11,7 +11,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
+#include <numeric>
 #include <random>
 #include <vector>
 
@@ -125,6 +127,83 @@ TEST(CrackFaces, SplittingConservesMassMomentumAndKineticEnergy) {
   EXPECT_EQ(sim.nodes().x_prev.size(), 3 * sim.nodes().size());
   for (int i = 0; i < 20; ++i) sim.step(1.0);
   EXPECT_TRUE(all_finite(sim));
+}
+
+// (a') Elements that leave the mesh (eroded, or converted to particles) join
+// nothing at their nodes: in a 4 x 4 x 4 block, the two columns (1, 2, k) and
+// (2, 1, k) leave, and the columns (1, 1, k) and (2, 2, k), which met across
+// them only, no longer share the 5 nodes of the edge x = y = 2h: each node
+// there gets a copy, though no face is broken. Afterwards every node's
+// elements hang together across faces; mass and momentum are unchanged to
+// 1e-12, the kinetic energy does not grow, and 1 and 2 threads agree bit for
+// bit through the cycles after it.
+TEST(CrackFaces, ElementsThatLeaveSplitTheNodesTheyAloneHeld) {
+  const double h = 1e-3;
+  for (const bool erode : {true, false}) {
+    auto run = [&](int threads) {
+      const int saved = omp_get_max_threads();
+      omp_set_num_threads(threads);
+      frag::Mesh m = solver_test::make_box(4, 4, 4, 4 * h, 4 * h, 4 * h, {"armco_iron"});
+      Params prm = faces_params();
+      prm.fracture.erode_distorted_solids = erode;
+      SolverSetup su = solver_test::setup_for(m, prm);
+      std::mt19937 rng(5);
+      std::uniform_real_distribution<double> u(-20, 20);
+      su.initial_velocity.resize(3 * m.num_nodes());
+      for (auto& v : su.initial_velocity) v = u(rng);
+      auto sim = std::make_unique<Simulation>(m, su);
+      for (int i = 0; i < 3; ++i) sim->step(1.0);
+      std::vector<std::int32_t> leave;
+      for (int k = 0; k < 4; ++k)
+        for (const auto& [i, j] : {std::pair{1, 2}, std::pair{2, 1}}) leave.push_back((k * 4 + j) * 4 + i);
+      const Totals before = totals(*sim);
+      const std::size_t nn0 = sim->nodes().size();
+      sim->convert_now(leave, frag::Criterion::skew);
+      const Totals after = totals(*sim);
+      EXPECT_EQ(sim->nodes().size() - nn0, 5u) << (erode ? "erode" : "particles");
+      EXPECT_EQ(sim->particles().n, erode ? 0u : leave.size());
+      EXPECT_NEAR(after.mass, before.mass, 1e-12 * before.mass);
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(after.mom[c], before.mom[c], 1e-12 * before.abs_mom);
+      EXPECT_LE(after.kinetic, before.kinetic * (1 + 1e-14));
+      // every node's active elements: one group across shared faces
+      const Elements& el = sim->elements();
+      std::vector<std::vector<std::size_t>> star(sim->nodes().size());
+      for (std::size_t q = 0; q < el.conn.size(); ++q)
+        if (!el.status[q / 8]) star[static_cast<std::size_t>(el.conn[q])].push_back(q / 8);
+      auto common = [&](std::size_t a, std::size_t b) {
+        int n = 0;
+        for (int x = 0; x < 8; ++x)
+          for (int y = 0; y < 8; ++y) n += el.conn[8 * a + static_cast<std::size_t>(x)] == el.conn[8 * b + static_cast<std::size_t>(y)];
+        return n;
+      };
+      std::size_t cut = 0;
+      for (const auto& st : star) {
+        if (st.size() < 2) continue;
+        std::vector<std::size_t> group(st.size());
+        std::iota(group.begin(), group.end(), std::size_t{0});
+        for (bool changed = true; changed;) {
+          changed = false;
+          for (std::size_t a = 0; a < st.size(); ++a)
+            for (std::size_t b = 0; b < st.size(); ++b)
+              if (group[b] < group[a] && common(st[a], st[b]) >= 4) group[a] = group[b], changed = true;
+        }
+        cut += std::any_of(group.begin(), group.end(), [](std::size_t g) { return g != 0; });
+      }
+      EXPECT_EQ(cut, 0u) << "nodes whose active elements meet across no face";
+      for (int i = 0; i < 10; ++i) sim->step(1.0);
+      EXPECT_TRUE(all_finite(*sim));
+      omp_set_num_threads(saved);
+      return sim;
+    };
+    const auto s1 = run(1), s2 = run(2);
+    EXPECT_EQ(s1->nodes().id, s2->nodes().id);
+    EXPECT_EQ(s1->elements().conn, s2->elements().conn);
+    auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+      return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+    };
+    EXPECT_TRUE(same(s1->nodes().x, s2->nodes().x));
+    EXPECT_TRUE(same(s1->nodes().mass, s2->nodes().mass));
+  }
 }
 
 // (b) A bar pulled apart at constant velocity at both ends, the middle face

@@ -425,6 +425,74 @@ TEST(CrackSplit, ALoneBrokenFaceSplitsNothingAPlaneOfThemCutsTheBlock) {
   expect_groups_right(b, t, broken);
 }
 
+// An element that has left the mesh (converted, eroded) joins nothing: in a
+// 2 x 2 x 1 block, with the two elements of one diagonal removed, the other
+// two meet only along the central edge, and its two nodes split between
+// them, though no face is broken; the removed elements' corners stay where
+// they were, and mass (their corners give nothing) is conserved exactly.
+// With one element removed the other three still hang together across two
+// faces and nothing splits; without the flags (every element in the mesh)
+// nothing splits either.
+TEST(CrackSplit, AnElementThatLeftJoinsNothing) {
+  for (const unsigned perm : {0u, 7u}) {
+    const Block b0(2, 2, 1, 11, perm);
+    auto slot = [&](std::int64_t gid) {
+      return static_cast<std::size_t>(std::find(b0.elem_id.begin(), b0.elem_id.end(), gid) - b0.elem_id.begin());
+    };
+    const std::size_t e0 = slot(0), e1 = slot(1), e2 = slot(2), e3 = slot(3);  // (0,0) (1,0) (0,1) (1,1)
+    const FaceTable t = build_face_table(b0.type, b0.conn, b0.elem_id);
+    const std::vector<std::uint8_t> broken(t.size(), 0);
+    auto faces_of = [&](std::initializer_list<std::size_t> es) {
+      std::vector<std::int32_t> f;
+      for (const std::size_t e : es)
+        for (int k = 0; k < 6; ++k)
+          if (const std::int32_t i = t.face_of[6 * e + static_cast<std::size_t>(k)]; i >= 0) f.push_back(i);
+      return f;
+    };
+    auto shared = [](const Block& b, std::size_t a, std::size_t c) {
+      std::set<std::int32_t> na(b.conn.begin() + static_cast<std::ptrdiff_t>(8 * a), b.conn.begin() + static_cast<std::ptrdiff_t>(8 * a + 8));
+      std::size_t n = 0;
+      for (std::size_t k = 0; k < 8; ++k) n += na.count(b.conn[8 * c + k]);
+      return n;
+    };
+    {  // the diagonal e1, e2 removed
+      Block b = b0;
+      std::vector<std::uint8_t> removed(4, 0);
+      removed[e1] = removed[e2] = 1;
+      for (std::size_t e : {e1, e2})
+        for (std::size_t k = 0; k < 8; ++k) b.share[8 * e + k] = 0;  // a removed element's corners give nothing
+      // its corners' mass already went to the others (as conversion and erosion leave it)
+      std::fill(b.m.begin(), b.m.end(), 0.0);
+      for (std::size_t q = 0; q < b.conn.size(); ++q) b.m[static_cast<std::size_t>(b.conn[q])] += b.share[q];
+      const Totals before = totals(b);
+      const std::vector<std::int32_t> old_conn = b.conn;
+      ASSERT_EQ(shared(b, e0, e3), 2u);  // the central edge
+      const auto r = split_nodes(t, broken, faces_of({e1, e2}), b.conn, b.elem_id, b.nn(), b.id_base(), removed);
+      apply(b, r);
+      EXPECT_EQ(r.size(), 2u);
+      EXPECT_EQ(shared(b, e0, e3), 0u);
+      for (std::size_t e : {e1, e2})
+        for (std::size_t k = 0; k < 8; ++k) EXPECT_EQ(b.conn[8 * e + k], old_conn[8 * e + k]);
+      for (std::size_t j = 0; j < r.size(); ++j) EXPECT_GE(r.id[j], b.id_base());
+      const Totals after = totals(b);
+      EXPECT_NEAR(after.mass, before.mass, 1e-15 * before.mass);
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(after.p[k], before.p[k], 1e-15 * before.pscale);
+      EXPECT_NEAR(after.ke, before.ke, 1e-14 * before.ke);
+      for (std::size_t n = 0; n < b.nn(); ++n) EXPECT_GE(b.m[n], -1e-18) << "node " << n;
+    }
+    {  // the same faces, nobody removed: the block is whole
+      Block b = b0;
+      EXPECT_EQ(split_nodes(t, broken, faces_of({e1, e2}), b.conn, b.elem_id, b.nn(), b.id_base()).size(), 0u);
+    }
+    {  // only e1 removed: e0 - e2 - e3 still joined across faces
+      Block b = b0;
+      std::vector<std::uint8_t> removed(4, 0);
+      removed[e1] = 1;
+      EXPECT_EQ(split_nodes(t, broken, faces_of({e1}), b.conn, b.elem_id, b.nn(), b.id_base(), removed).size(), 0u);
+    }
+  }
+}
+
 TEST(CrackSplit, IncrementalSplittingEqualsOneShot) {
   for (int nz : {3, 0}) {
     Block once(5, 4, nz, 9), inc(5, 4, nz, 9);

@@ -26,6 +26,7 @@
 #include <span>
 #include <vector>
 
+#include "frag/exact_sum.h"
 #include "solver/cohesive.h"
 #include "solver/crack_insertion.h"
 #include "solver/crack_topology.h"
@@ -67,6 +68,20 @@ struct CrackPhase {
     std::vector<std::int32_t> cohesive_faces;  // the broken faces still flagged in `cohesive`, increasing [index]
     std::size_t faces_seen = 0;               // broken faces (in pair order) already in cohesive_faces [count]
   } scratch;
+  // crack_forces' bookkeeping, derived from the state (not checkpointed:
+  // after a restart it starts empty and the first call rebuilds it). A
+  // broken face is frozen once all its pairs are spent or one of its
+  // elements has left the mesh; neither ever comes back, and a frozen face
+  // exerts nothing and dissipates no more.
+  struct ForceScratch {
+    std::vector<std::int32_t> live;           // broken faces (pair groups j: pairs npf j ..) not frozen, increasing [index]
+    std::size_t seen = 0;                     // pair groups examined [count]
+    // What the frozen faces' pairs dissipated [J]: one accumulator, held in a
+    // vector (an ExactSum aligns to 16 bytes, which would pad CrackPhase; fields.cpp).
+    std::vector<frag::ExactSum> frozen_dissipated = std::vector<frag::ExactSum>(1);
+    std::vector<double> ratio_sum;            // per node: the sum of its pairs' k dt^2 / m* (zero between calls) [-]
+    std::vector<std::int32_t> touched;        // the nodes whose ratio_sum the call set [index]
+  } force_scratch;
   std::vector<std::uint8_t> broken;           // per face: 1 broken [flag]
   std::vector<double> damage_spent;           // per element: its damage when one of its faces last broke [-]
   std::vector<double> factor;                 // per face: flaw factor [-]
