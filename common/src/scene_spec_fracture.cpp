@@ -46,6 +46,11 @@ SectionSpec spec_fracture() {
               {"damage_per_crack", KeyKind::boolean, Dim::none, "true",
                "faces mode: an element's damage opens one of its faces; another face of it opens only on damage "
                "accumulated since (the crack-band reading: an element at damage 1 holds one crack)"},
+              {"damage_per_direction", KeyKind::boolean, Dim::none, "false",
+               "faces mode, with damage_per_crack: the damage an element spent on a broken face counts against the "
+               "faces parallel to it only (one crack per damage per direction: a face crossing the crack may open "
+               "on the same damage, a parallel one needs new damage; multi-directional fixed cracks, de Borst and "
+               "Nauta 1985; docs/physics.md, \"Cracks along faces\")"},
               {"closing_penalty", KeyKind::number, Dim::none, "0.5",
                "faces mode: penalty stiffness against closing crack faces, k = closing_penalty m* / dt^2 per node "
                "pair (m* the pair's reduced mass, dt the step at opening), capped per node at 2 (1 - C^2) m* / dt^2 (C the "

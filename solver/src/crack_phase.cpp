@@ -95,7 +95,6 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
   const std::size_t nf = c.table.size();
   const int npf = c.table.npf;
   c.broken.assign(nf, 0);
-  c.damage_spent.assign(ne, 0.0);
   c.normal.assign(3 * nf, 0.0);
   c.traction.assign(3 * nf, 0.0);
   c.area0.assign(nf, 0.0);
@@ -154,6 +153,8 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
   c.insertion.most_normal_only = fp.crack.most_normal_only;
   c.insertion.require_plastic_flow = fp.crack.require_plastic_flow;
   c.insertion.damage_per_crack = fp.crack.damage_per_crack;
+  c.insertion.damage_per_direction = fp.crack.damage_per_direction;
+  c.damage_spent.assign(static_cast<std::size_t>(fr::spent_per_element(c.insertion, c.type)) * ne, 0.0);
   c.insertion.nucleation_spacing = fp.crack.nucleation_spacing;
   c.insertion.compressive_growth = fp.crack.compressive_growth;
   if (c.insertion.nucleation_spacing > 0) c.grid = fr::build_face_grid(c.centroid0, c.insertion.nucleation_spacing);
@@ -344,6 +345,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
   const std::size_t nf = c.table.size(), ne = el.size();
   const int npf = c.table.npf;
   const std::span<const double> D(st.hist.damage.data(), ne);
+  const int nd = fr::spent_per_element(c.insertion, c.type);  // spent damage values per element
 
   std::vector<fr::BreakingFace> brk;
   if (forced) {
@@ -379,9 +381,10 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(nf); ++ii) {
       const auto i = static_cast<std::size_t>(ii);
       const auto a = static_cast<std::size_t>(c.table.elem[2 * i]), b = static_cast<std::size_t>(c.table.elem[2 * i + 1]);
+      const int da = fr::face_direction(c.type, c.table.local[2 * i]), db = fr::face_direction(c.type, c.table.local[2 * i + 1]);
       const bool pass = !(c.broken[i] || !may_crack(a) || !may_crack(b) ||
-                          fr::effective_damage(c.insertion, D, c.damage_spent, a) +
-                                  fr::effective_damage(c.insertion, D, c.damage_spent, b) <
+                          fr::effective_damage(c.insertion, D, c.damage_spent, a, da, nd) +
+                                  fr::effective_damage(c.insertion, D, c.damage_spent, b, db, nd) <
                               2 * c.factor[i]);
       sc.pass[i] = pass ? 1 : 0;
       candidate = candidate || pass;
@@ -417,7 +420,7 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     // Per element: the damage that may still open a face and whether the
     // element may crack (crack_insertion.h, crack_eligibility); the stress of
     // the elements on each side of a face with a normal (the only ones read).
-    sc.damage.resize(ne);
+    sc.damage.resize(static_cast<std::size_t>(nd) * ne);
     sc.can.resize(ne);
     sc.material_can.resize(ne);
     sc.stress.resize(6 * ne);

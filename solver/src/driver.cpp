@@ -149,6 +149,7 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
       cp.most_normal_only = f.boolean("most_normal_only");
       cp.require_plastic_flow = f.boolean("require_plastic_flow");
       cp.damage_per_crack = f.boolean("damage_per_crack");
+      cp.damage_per_direction = f.boolean("damage_per_direction");
       cp.penalty_factor = f.number("closing_penalty");
       cp.face_weibull = su.weibull;
       cp.face_weibull_params.weibull = su.weibull_params;

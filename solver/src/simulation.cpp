@@ -1138,7 +1138,8 @@ void Simulation::read_checkpoint(const h5::Group& g) {
     c.force_scratch = {};
     const std::size_t nf = c.on ? c.table.size() : 0, npf = static_cast<std::size_t>(c.table.npf);
     const std::size_t P = c.pair_face.size();
-    bool ok = c.broken.size() == nf && c.damage_spent.size() == (c.on ? el_.size() : 0) &&
+    const std::size_t nd = c.on ? static_cast<std::size_t>(frag::fracture::spent_per_element(c.insertion, c.type)) : 0;
+    bool ok = c.broken.size() == nf && c.damage_spent.size() == nd * el_.size() &&
               c.traction.size() == 3 * nf && P % npf == 0 && c.pair_k.size() == P &&
               c.pair_na.size() == P && c.pair_nb.size() == P && c.pair_open.size() == P && c.pair_area.size() == P &&
               c.pair_t0.size() == 3 * P && c.pair_stiffness.size() == P && c.pair_state.size() == P && c.pair_dissipated.size() == P &&

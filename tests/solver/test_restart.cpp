@@ -176,9 +176,11 @@ TEST(Restart, FacesModeBitExactFromEveryCheckpointWithCracks) {
 // shock compresses below min_volume_ratio erode (their mass carried by the
 // elements round them, elements/carried) while cracks split nodes; the
 // carried masses, the eroded energy and the nodes' merged mass and velocity
-// must come back from every checkpoint.
+// must come back from every checkpoint. With damage_per_direction too: the
+// spent damage, three values per element, comes back.
 TEST(Restart, FacesModeWithErosionBitExactFromEveryCheckpoint) {
-  const frag::Scene base = restart_scene("0.12 us", "mode = \"faces\"\ndistorted_solids = \"erode\"\n");
+  const frag::Scene base =
+      restart_scene("0.12 us", "mode = \"faces\"\ndistorted_solids = \"erode\"\ndamage_per_direction = true\n");
   const frag::Scene scene = frag::Scene::parse(
       base.text() + "\n[materials.armco_iron]\njc_D1 = 0.01\njc_D2 = 0.0\njc_D3 = 0.0\n", base.source());
   check_every_checkpoint(restart_box(), scene, "faces_erode", true, true);

@@ -851,6 +851,65 @@ TEST(CrackInsertion, ShieldedOrSpentElementsDoNotCrackAgain) {
   EXPECT_EQ(select().size(), 1u);
 }
 
+// damage_per_direction: with damage_per_crack, the damage an element spent on
+// a broken face counts against the faces parallel to it only. In a 2 x 2 x 1
+// block under equal tension along x and y, all four elements at damage 1.5
+// (factors 1), the face between elements 0 and 1 (normal x) broken: per
+// element, only the face 2|3 (whose elements spent nothing) may break; per
+// direction, so may the two faces normal to y that cross the crack (0|2,
+// 1|3), on the same damage. In a row of three, the face parallel to the
+// broken one (1|2) still needs new damage either way.
+TEST(CrackInsertion, OneCrackPerDamagePerDirection) {
+  for (const bool per_direction : {false, true}) {
+    InsertionParams p;
+    p.one_face_per_element = false;
+    p.most_normal_only = false;
+    p.damage_per_direction = per_direction;
+    const int nd = spent_per_element(p, ElementType::hex8);
+    EXPECT_EQ(nd, per_direction ? 3 : 1);
+    for (const int nx : {2, 3}) {
+      Block b(nx, nx == 2 ? 2 : 1, 1, 12);
+      const FaceTable t = build_face_table(b.type, b.conn, b.elem_id);
+      std::vector<double> normal(3 * t.size(), 0.0), factor(t.size(), 1.0), stress(6 * b.ne(), 0.0);
+      for (std::size_t i = 0; i < t.size(); ++i) {
+        const int d = face_direction(t.type, t.local[2 * i]);  // 2: normal x, 1: y, 0: z
+        normal[3 * i + static_cast<std::size_t>(d == 2 ? 0 : d == 1 ? 1 : 2)] = 1.0;
+      }
+      for (std::size_t e = 0; e < b.ne(); ++e) stress[6 * e] = stress[6 * e + 1] = 5e8;  // sigma_xx = sigma_yy
+      std::vector<double> damage(b.ne(), 1.5), spent(static_cast<std::size_t>(nd) * b.ne(), 0.0), rate(b.ne(), 1e4);
+      std::vector<double> eff(static_cast<std::size_t>(nd) * b.ne());
+      std::vector<std::uint8_t> broken(t.size(), 0), material(b.ne(), 1), can(b.ne());
+      auto face_between = [&](std::int64_t ga, std::int64_t gb) {
+        for (std::size_t i = 0; i < t.size(); ++i) {
+          const std::int64_t a = b.elem_id[static_cast<std::size_t>(t.elem[2 * i])], c = b.elem_id[static_cast<std::size_t>(t.elem[2 * i + 1])];
+          if ((a == ga && c == gb) || (a == gb && c == ga)) return static_cast<std::int32_t>(i);
+        }
+        return std::int32_t{-1};
+      };
+      auto select = [&] {
+        crack_eligibility(p, damage, spent, rate, material, eff, can);
+        std::set<std::int32_t> out;
+        for (const auto& f : select_faces_to_break(p, t, broken, normal, factor, eff, stress, can)) out.insert(f.face);
+        return out;
+      };
+      EXPECT_EQ(select().size(), t.size());  // all past their factor
+      BreakingFace first;
+      first.face = face_between(0, 1);
+      ASSERT_GE(first.face, 0);
+      broken[static_cast<std::size_t>(first.face)] = 1;
+      spend_damage(t, std::span<const BreakingFace>(&first, 1), damage, spent);
+      const std::set<std::int32_t> now = select();
+      if (nx == 2) {
+        EXPECT_TRUE(now.count(face_between(2, 3))) << "per_direction " << per_direction;
+        EXPECT_EQ(now.count(face_between(0, 2)), per_direction ? 1u : 0u);
+        EXPECT_EQ(now.count(face_between(1, 3)), per_direction ? 1u : 0u);
+      } else {
+        EXPECT_TRUE(now.empty()) << "the parallel face 1|2, per_direction " << per_direction;
+      }
+    }
+  }
+}
+
 // Rule (5), nucleation_spacing l: a bar of 40 hexahedra along x, two through y,
 // in uniform tension sigma_xx with uniform damage, the flaws smallest at
 // x0 = 20 h and growing linearly away from it, so that every face normal to x

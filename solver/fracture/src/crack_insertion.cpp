@@ -16,20 +16,27 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
                                                 std::span<const double> stress, std::span<const std::uint8_t> can_crack,
                                                 const NucleationInput* nucleation,
                                                 std::span<const std::int32_t> candidates) {
-  const std::size_t nf = t.size(), ne = damage.size(), fpe = static_cast<std::size_t>(t.fpe);
+  const std::size_t nf = t.size(), ne = can_crack.size(), fpe = static_cast<std::size_t>(t.fpe);
+  const std::size_t nd = ne > 0 ? damage.size() / ne : 1;  // damage values per element: 1, or one per face direction
   if (broken.size() != nf || normal.size() != 3 * nf || factor.size() != nf || stress.size() != 6 * ne ||
-      can_crack.size() != ne || t.face_of.size() != fpe * ne)
+      damage.size() != nd * ne || (nd != 1 && nd != static_cast<std::size_t>(face_directions(t.type))) ||
+      t.face_of.size() != fpe * ne)
     throw Error(ExitCode::internal, "select_faces_to_break: array sizes do not match the face table and elements");
   // The work is restricted to the faces that meet (1) and (2) (the list C,
   // increasing) and to the faces of their elements (the list E): only they
   // can break or rank in (0) and (4), and only they are looked up in (5).
   // Every face's answer is the one a pass over the whole table gives.
   const auto side = [&](std::size_t i, std::size_t k) { return static_cast<std::size_t>(t.elem[2 * i + k]); };
+  // The damage of side k of face i (by the face's direction there when per direction).
+  const auto dmg = [&](std::size_t i, std::size_t k) {
+    return nd == 1 ? damage[side(i, k)]
+                   : damage[nd * side(i, k) + static_cast<std::size_t>(face_direction(t.type, t.local[2 * i + k]))];
+  };
   std::vector<std::int32_t> C;
   auto consider = [&](std::size_t i) {
     if (broken[i]) return;
     const std::size_t a = side(i, 0), b = side(i, 1);
-    if (can_crack[a] && can_crack[b] && 0.5 * (damage[a] + damage[b]) >= factor[i]) C.push_back(static_cast<std::int32_t>(i));
+    if (can_crack[a] && can_crack[b] && 0.5 * (dmg(i, 0) + dmg(i, 1)) >= factor[i]) C.push_back(static_cast<std::int32_t>(i));
   };
   if (!candidates.empty()) {
     std::int32_t prev = -1;
@@ -145,7 +152,7 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
       throw Error(ExitCode::internal, "select_faces_to_break: nucleation_spacing without its per-face inputs");
     const NucleationInput& nu = *nucleation;
     // The faces that meet (1)-(3) and touch a crack grow it; the others would start one.
-    auto drive = [&](std::size_t i) { return 0.5 * (damage[side(i, 0)] + damage[side(i, 1)]) / factor[i]; };
+    auto drive = [&](std::size_t i) { return 0.5 * (dmg(i, 0) + dmg(i, 1)) / factor[i]; };
     std::vector<std::uint8_t> keep(ok);
 #pragma omp parallel for schedule(dynamic, 64) if (nc > 4096)
     for (std::int64_t kk = 0; kk < nc; ++kk) {
@@ -248,22 +255,28 @@ void crack_eligibility(const InsertionParams& p, std::span<const double> damage,
                        std::span<const double> plastic_rate, std::span<const std::uint8_t> material_can,
                        std::span<double> effective_damage, std::span<std::uint8_t> can_crack) {
   const std::size_t ne = damage.size();
-  if ((p.damage_per_crack && spent.size() != ne) || (p.require_plastic_flow && plastic_rate.size() != ne) ||
-      material_can.size() != ne || effective_damage.size() != ne || can_crack.size() != ne)
+  const std::size_t nd = p.damage_per_crack && ne > 0 ? spent.size() / ne : 1;
+  if ((p.damage_per_crack && (spent.size() != nd * ne || nd < 1 || nd > 3)) ||
+      (p.require_plastic_flow && plastic_rate.size() != ne) || material_can.size() != ne ||
+      effective_damage.size() != nd * ne || can_crack.size() != ne)
     throw Error(ExitCode::internal, "crack_eligibility: per-element arrays of different sizes");
   for (std::size_t e = 0; e < ne; ++e) {
-    effective_damage[e] = fracture::effective_damage(p, damage, spent, e);
+    for (std::size_t d = 0; d < nd; ++d)
+      effective_damage[nd * e + d] =
+          fracture::effective_damage(p, damage, spent, e, static_cast<int>(d), static_cast<int>(nd));
     can_crack[e] = material_can[e] && (!p.require_plastic_flow || plastic_rate[e] > 0) ? 1 : 0;
   }
 }
 
 void spend_damage(const FaceTable& t, std::span<const BreakingFace> faces, std::span<const double> damage,
                   std::span<double> spent) {
+  const std::size_t nd = damage.empty() ? 1 : spent.size() / damage.size();
   for (const auto& b : faces) {
     const auto f = static_cast<std::size_t>(b.face);
     for (std::size_t side = 0; side < 2; ++side) {
       const auto e = static_cast<std::size_t>(t.elem[2 * f + side]);
-      spent[e] = damage[e];
+      const std::size_t d = nd == 1 ? 0 : static_cast<std::size_t>(face_direction(t.type, t.local[2 * f + side]));
+      spent[nd * e + d] = damage[e];
     }
   }
 }

@@ -92,6 +92,7 @@ struct InsertionParams {
   bool most_normal_only = true;      // (0) on: only an element's face of largest tn may break (before the flaws)
   bool require_plastic_flow = true;  // crack_eligibility: only elements flowing plastically may crack
   bool damage_per_crack = true;      // crack_eligibility: damage counts from the element's last broken face
+  bool damage_per_direction = false; // with damage_per_crack: from its last broken face parallel to the face
   double nucleation_spacing = 0;     // (5): l [m]; 0 off
   bool compressive_growth = false;   // (3'): a face that extends a crack breaks without tension
 };
@@ -164,7 +165,8 @@ struct BreakingFace {
 // current positions; with most_normal_only it must be given for every unbroken
 // face of an element that has a face meeting (2), a zero normal counting as
 // no tension), flaw factor f_i; per face: broken flag. Per element:
-// damage D [-], Cauchy stress (6 per element: xx yy zz xy yz zx, tension
+// damage D [-] (or nd values per element, one per face direction, read by
+// each face's direction on each side; nd = damage.size() / can_crack.size()), Cauchy stress (6 per element: xx yy zz xy yz zx, tension
 // positive: the deviator minus (p + q)) [Pa], can_crack (1 = yes).
 // candidates (optional, increasing): a superset of the faces that meet (1)
 // and (2), e.g. a screen's; only they are examined (else the whole table).
@@ -177,22 +179,34 @@ std::vector<BreakingFace> select_faces_to_break(const InsertionParams& p, const 
                                                 const NucleationInput* nucleation = nullptr,
                                                 std::span<const std::int32_t> candidates = {});
 
-// The damage of element e that may open a face: D - spent with damage_per_crack, else D.
-inline double effective_damage(const InsertionParams& p, std::span<const double> damage, std::span<const double> spent,
-                               std::size_t e) {
-  return p.damage_per_crack ? damage[e] - spent[e] : damage[e];
+// How many spent-damage values an element keeps: one, or one per face
+// direction (crack_topology.h, face_direction) with damage_per_direction.
+inline int spent_per_element(const InsertionParams& p, ElementType t) {
+  return p.damage_per_crack && p.damage_per_direction ? face_directions(t) : 1;
 }
 
-// Per element: the damage that may open a face (D - spent with
-// damage_per_crack, else D) and whether the element may crack (`material_can`
-// (material with damage, not converted) and, with require_plastic_flow,
-// plastic strain rate > 0). Outputs sized like `damage`.
+// The damage of element e that may open a face of direction d: D - spent with
+// damage_per_crack (spent: nd values per element, nd = spent_per_element; d
+// is ignored for nd = 1), else D.
+inline double effective_damage(const InsertionParams& p, std::span<const double> damage, std::span<const double> spent,
+                               std::size_t e, int d = 0, int nd = 1) {
+  return p.damage_per_crack ? damage[e] - spent[static_cast<std::size_t>(nd) * e + static_cast<std::size_t>(nd > 1 ? d : 0)]
+                            : damage[e];
+}
+
+// Per element (and face direction): the damage that may open a face (D -
+// spent with damage_per_crack, else D) and whether the element may crack
+// (`material_can` (material with damage, not converted) and, with
+// require_plastic_flow, plastic strain rate > 0). spent and effective_damage
+// hold nd values per element (nd = spent.size() / damage.size(): 1, or the
+// face directions with damage_per_direction), can_crack one.
 void crack_eligibility(const InsertionParams& p, std::span<const double> damage, std::span<const double> spent,
                        std::span<const double> plastic_rate, std::span<const std::uint8_t> material_can,
                        std::span<double> effective_damage, std::span<std::uint8_t> can_crack);
 
 // After faces break: each of their two elements has spent its present damage
-// (spent[e] = damage[e]).
+// (spent[e] = damage[e]; with nd = spent.size() / damage.size() > 1 values per
+// element, only the broken face's direction on each side).
 void spend_damage(const FaceTable& t, std::span<const BreakingFace> faces, std::span<const double> damage,
                   std::span<double> spent);
 

@@ -46,6 +46,14 @@ inline constexpr int kQuadEdges[4][2] = {{0, 1}, {1, 2}, {2, 3}, {3, 0}};
 
 inline int faces_per_element(ElementType t) { return t == ElementType::hex8 ? 6 : 4; }
 inline int nodes_per_face(ElementType t) { return t == ElementType::hex8 ? 4 : 2; }
+// The direction of local face f: which pair of opposite faces it is one of
+// (hexahedron: {0, 1}, {2, 4}, {3, 5} -> 0, 1, 2; quadrilateral edges {0, 2},
+// {1, 3} -> 0, 1), and the number of such pairs.
+inline int face_directions(ElementType t) { return t == ElementType::hex8 ? 3 : 2; }
+inline int face_direction(ElementType t, int f) {
+  if (t == ElementType::hex8) return f < 2 ? 0 : (f == 2 || f == 4 ? 1 : 2);
+  return f % 2;
+}
 // Corner (0..npe-1) of node k of local face f.
 inline int face_corner(ElementType t, int f, int k) { return t == ElementType::hex8 ? kHexFaces[f][k] : kQuadEdges[f][k]; }
 
