@@ -212,10 +212,12 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
           ratio_sum[n] += r;
         }
       }
+  // Which live faces are evaluated (serial: the live list's compaction and the frozen sum).
+  std::vector<std::int32_t>& eval = fs.eval;
+  eval.clear();
   std::size_t kept = 0;
   for (const std::int32_t jj : fs.live) {
-    const std::size_t j = static_cast<std::size_t>(jj);
-    const std::size_t p0 = static_cast<std::size_t>(npf) * j;
+    const std::size_t p0 = static_cast<std::size_t>(npf) * static_cast<std::size_t>(jj);
     bool any = false;
     for (int k = 0; k < npf; ++k) any = any || c.pair_open[p0 + static_cast<std::size_t>(k)];
     if (!any) {
@@ -239,95 +241,132 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       continue;
     }
     fs.live[kept++] = jj;
-    // The mid-surface of the two sides and its normal (from side a to side b).
-    double mid[12];
-    for (int k = 0; k < npf; ++k) {
-      const auto a = static_cast<std::size_t>(c.pair_na[p0 + static_cast<std::size_t>(k)]);
-      const auto b = static_cast<std::size_t>(c.pair_nb[p0 + static_cast<std::size_t>(k)]);
-      for (int q = 0; q < 3; ++q) mid[3 * k + q] = 0.5 * (nodes.x[3 * a + q] + nodes.x[3 * b + q]);
+    eval.push_back(jj);
+  }
+  fs.live.resize(kept);
+  // Each evaluated face's pairs: their states, energies and forces (the
+  // forces into a per-pair scratch), face by face in parallel; every face
+  // reads the positions and writes only its own pairs. The energies are
+  // exact sums and the bounds maxima, so the thread count changes nothing.
+  fs.pair_force.resize(3 * c.pair_face.size());
+  double max_pen = c.max_penetration, max_unl = c.max_unloading_ratio;
+  const std::int64_t neval = static_cast<std::int64_t>(eval.size());
+#pragma omp parallel if (neval > kParallelMin / 4)
+  {
+    frag::ExactSum stored_t, dissipated_t, penalty_t;
+    double pen_t = 0, unl_t = 0;
+#pragma omp for schedule(static) nowait
+    for (std::int64_t ii = 0; ii < neval; ++ii) {
+      const std::size_t p0 = static_cast<std::size_t>(npf) * static_cast<std::size_t>(eval[static_cast<std::size_t>(ii)]);
+      const auto f = static_cast<std::size_t>(c.pair_face[p0]);
+      // The mid-surface of the two sides and its normal (from side a to side b).
+      double mid[12];
+      for (int k = 0; k < npf; ++k) {
+        const auto a = static_cast<std::size_t>(c.pair_na[p0 + static_cast<std::size_t>(k)]);
+        const auto b = static_cast<std::size_t>(c.pair_nb[p0 + static_cast<std::size_t>(k)]);
+        for (int q = 0; q < 3; ++q) mid[3 * k + q] = 0.5 * (nodes.x[3 * a + q] + nodes.x[3 * b + q]);
+      }
+      const fr::FaceGeometry g = fr::face_geometry(c.type, c.domain, mid);
+      const double* n = g.normal;
+      // The pairs' nodal areas on the mid-surface now: the traction is a Cauchy
+      // traction, per area of the crack as it is (docs/physics.md, "Cracks along faces").
+      double area_now[4];
+      fr::face_node_areas(c.type, c.domain, mid, area_now);
+      for (int k = 0; k < npf; ++k) {
+        const std::size_t pk = p0 + static_cast<std::size_t>(k);
+        if (!c.pair_open[pk]) continue;
+        const auto a = static_cast<std::size_t>(c.pair_na[pk]), b = static_cast<std::size_t>(c.pair_nb[pk]);
+        double dx[3];
+        for (int q = 0; q < 3; ++q) dx[q] = nodes.x[3 * b + q] - nodes.x[3 * a + q];
+        double s1[3], s2[3];
+        tangents(n, &c.pair_t0[3 * pk], s1, s2);
+        const double open[3] = {dot3(dx, n), dot3(dx, s1), dot3(dx, s2)};
+        fr::CohesiveState& st = c.pair_state[pk];
+        // insertion traction in the present frame (used only at zero opening)
+        st.t0[1] = std::max(0.0, dot3(&c.pair_t0[3 * pk], s1));
+        st.t0[2] = 0.0;
+        const double A = area_now[k];
+        // The unloading slope's bound, k_max = m* / (A dt^2) (cohesive.h), on
+        // the pair as it is now: the step grows after opening, the area with
+        // the crack, and the nodes lose mass when they split again, so the
+        // bound of the moment of opening let the ratio dt^2 A k / m* reach
+        // 2.2-3.4 on the default scene, too close to the limit of 4 beside the
+        // elements' own stiffness. Lowering it only moves dissipation forward.
+        if (dt > 0 && A > 0 && st.k_max > 0) {
+          const double mstar = reduced_mass(a, b);
+          if (mstar > 0) st.k_max = std::min(st.k_max, mstar / (A * dt * dt));
+        }
+        double T[3];
+        const double per_area_before = st.dissipated;
+        const double teff = fr::cohesive_traction(c.cohesive, st, open, T);
+        c.pair_dissipated[pk] += A * (st.dissipated - per_area_before);  // the law's new dissipation, on this area
+        {
+          const double deff = fr::cohesive_effective_opening(c.cohesive, open);
+          const double ma = nodes.mass[a], mb = nodes.mass[b];
+          if (deff > 0 && deff < st.delta_max && ma > 0 && mb > 0 && teff > 0)
+            unl_t = std::max(unl_t, dt * dt * A * fr::cohesive_unloading_slope(st) * (1 / ma + 1 / mb));
+        }
+        double* F = &fs.pair_force[3 * pk];
+        for (int q = 0; q < 3; ++q) F[q] = A * (T[0] * n[q] + T[1] * s1[q] + T[2] * s2[q]);
+        // A pair whose two sides no longer face each other node to node has
+        // its closing penalty off for good: it has come apart by more than the
+        // element size, or its mid-surface has shrunk below half the area it
+        // had at opening (one side has turned relative to the other, and the
+        // mid-surface's normal is no longer the faces'). Else a fragment that
+        // turns round meets the penalty on a mid-surface turned inside out,
+        // dn < 0 across a gap, and the force k dn n along a normal that turns
+        // with the nodes works on them: on the default scene with hourglass
+        // 0.1 one such pair (opened 7.5 delta_c, nodes 0.87 L apart, area 12% of
+        // its opening area) pumped 0.8 kJ in 20 cycles. Off while dn >= 0:
+        // no penalty energy is lost.
+        {
+          const double L = c.element_length[f];
+          if (c.pair_stiffness[pk] > 0 && open[0] >= 0 && (dot3(dx, dx) > L * L || A < 0.5 * c.pair_area[pk]))
+            c.pair_stiffness[pk] = 0;
+        }
+        // Closing: a penalty on the normal interpenetration, equal and opposite.
+        if (open[0] < 0 && c.pair_stiffness[pk] > 0) {
+          double k_pen = c.pair_stiffness[pk];
+          const double mstar = reduced_mass(a, b);
+          // bounded by the stable step of the pair's oscillator (k dt^2 / m* < 4), and of its nodes'
+          if (dt > 0) {
+            k_pen = std::min(k_pen, c.penalty_cap * mstar / (dt * dt));
+            const double sum = std::max(ratio_sum[a], ratio_sum[b]);
+            if (sum > c.penalty_cap) k_pen *= c.penalty_cap / sum;
+          }
+          for (int q = 0; q < 3; ++q) F[q] += k_pen * open[0] * n[q];
+          penalty_t.add(0.5 * k_pen * open[0] * open[0]);
+          pen_t = std::max(pen_t, -open[0] / c.element_length[f]);
+        }
+        dissipated_t.add(c.pair_dissipated[pk]);
+        stored_t.add(A * fr::cohesive_stored_energy(c.cohesive, st, open));
+      }
     }
-    const fr::FaceGeometry g = fr::face_geometry(c.type, c.domain, mid);
-    const double* n = g.normal;
-    // The pairs' nodal areas on the mid-surface now: the traction is a Cauchy
-    // traction, per area of the crack as it is (docs/physics.md, "Cracks along faces").
-    double area_now[4];
-    fr::face_node_areas(c.type, c.domain, mid, area_now);
+#pragma omp critical(crack_forces_sums)
+    {
+      stored.merge(stored_t);
+      dissipated.merge(dissipated_t);
+      penalty.merge(penalty_t);
+      max_pen = std::max(max_pen, pen_t);
+      max_unl = std::max(max_unl, unl_t);
+    }
+  }
+  c.max_penetration = max_pen;
+  c.max_unloading_ratio = max_unl;
+  // The forces onto the nodes, serially in pair order, equal and opposite.
+  for (const std::int32_t jj : eval) {
+    const std::size_t p0 = static_cast<std::size_t>(npf) * static_cast<std::size_t>(jj);
     for (int k = 0; k < npf; ++k) {
       const std::size_t pk = p0 + static_cast<std::size_t>(k);
       if (!c.pair_open[pk]) continue;
       const auto a = static_cast<std::size_t>(c.pair_na[pk]), b = static_cast<std::size_t>(c.pair_nb[pk]);
-      double dx[3];
-      for (int q = 0; q < 3; ++q) dx[q] = nodes.x[3 * b + q] - nodes.x[3 * a + q];
-      double s1[3], s2[3];
-      tangents(n, &c.pair_t0[3 * pk], s1, s2);
-      const double open[3] = {dot3(dx, n), dot3(dx, s1), dot3(dx, s2)};
-      fr::CohesiveState& st = c.pair_state[pk];
-      // insertion traction in the present frame (used only at zero opening)
-      st.t0[1] = std::max(0.0, dot3(&c.pair_t0[3 * pk], s1));
-      st.t0[2] = 0.0;
-      const double A = area_now[k];
-      // The unloading slope's bound, k_max = m* / (A dt^2) (cohesive.h), on
-      // the pair as it is now: the step grows after opening, the area with
-      // the crack, and the nodes lose mass when they split again, so the
-      // bound of the moment of opening let the ratio dt^2 A k / m* reach
-      // 2.2-3.4 on the default scene, too close to the limit of 4 beside the
-      // elements' own stiffness. Lowering it only moves dissipation forward.
-      if (dt > 0 && A > 0 && st.k_max > 0) {
-        const double mstar = reduced_mass(a, b);
-        if (mstar > 0) st.k_max = std::min(st.k_max, mstar / (A * dt * dt));
-      }
-      double T[3];
-      const double per_area_before = st.dissipated;
-      const double teff = fr::cohesive_traction(c.cohesive, st, open, T);
-      c.pair_dissipated[pk] += A * (st.dissipated - per_area_before);  // the law's new dissipation, on this area
-      {
-        const double deff = fr::cohesive_effective_opening(c.cohesive, open);
-        const double ma = nodes.mass[a], mb = nodes.mass[b];
-        if (deff > 0 && deff < st.delta_max && ma > 0 && mb > 0 && teff > 0)
-          c.max_unloading_ratio =
-              std::max(c.max_unloading_ratio, dt * dt * A * fr::cohesive_unloading_slope(st) * (1 / ma + 1 / mb));
-      }
-      double F[3];
-      for (int q = 0; q < 3; ++q) F[q] = A * (T[0] * n[q] + T[1] * s1[q] + T[2] * s2[q]);
-      // A pair whose two sides no longer face each other node to node has
-      // its closing penalty off for good: it has come apart by more than the
-      // element size, or its mid-surface has shrunk below half the area it
-      // had at opening (one side has turned relative to the other, and the
-      // mid-surface's normal is no longer the faces'). Else a fragment that
-      // turns round meets the penalty on a mid-surface turned inside out,
-      // dn < 0 across a gap, and the force k dn n along a normal that turns
-      // with the nodes works on them: on the default scene with hourglass
-      // 0.1 one such pair (opened 7.5 delta_c, nodes 0.87 L apart, area 12% of
-      // its opening area) pumped 0.8 kJ in 20 cycles. Off while dn >= 0:
-      // no penalty energy is lost.
-      {
-        const double L = c.element_length[f];
-        if (c.pair_stiffness[pk] > 0 && open[0] >= 0 && (dot3(dx, dx) > L * L || A < 0.5 * c.pair_area[pk]))
-          c.pair_stiffness[pk] = 0;
-      }
-      // Closing: a penalty on the normal interpenetration, equal and opposite.
-      if (open[0] < 0 && c.pair_stiffness[pk] > 0) {
-        double k_pen = c.pair_stiffness[pk];
-        const double mstar = reduced_mass(a, b);
-        // bounded by the stable step of the pair's oscillator (k dt^2 / m* < 4), and of its nodes'
-        if (dt > 0) {
-          k_pen = std::min(k_pen, c.penalty_cap * mstar / (dt * dt));
-          const double sum = std::max(ratio_sum[a], ratio_sum[b]);
-          if (sum > c.penalty_cap) k_pen *= c.penalty_cap / sum;
-        }
-        for (int q = 0; q < 3; ++q) F[q] += k_pen * open[0] * n[q];
-        penalty.add(0.5 * k_pen * open[0] * open[0]);
-        c.max_penetration = std::max(c.max_penetration, -open[0] / c.element_length[static_cast<std::size_t>(c.pair_face[pk])]);
-      }
+      const double* F = &fs.pair_force[3 * pk];
       for (int q = 0; q < 3; ++q) {
         nodes.f[3 * a + q] += F[q];
         nodes.f[3 * b + q] -= F[q];
       }
-      dissipated.add(c.pair_dissipated[pk]);
-      stored.add(A * fr::cohesive_stored_energy(c.cohesive, st, open));
     }
   }
-  fs.live.resize(kept);
   for (const std::int32_t n : fs.touched) ratio_sum[static_cast<std::size_t>(n)] = 0.0;
   fs.touched.clear();
   dissipated.merge(fs.frozen_dissipated[0]);

@@ -20,8 +20,9 @@
 // Hexahedra (3D) and quadrilaterals in plane strain (faces are edges, areas
 // per metre); the set-up refuses axisymmetric meshes with an input error
 // (their nodal forces are in the area-weighted measure).
-// Deterministic: the face selection is order-free, the splitting serial, the
-// pair forces summed serially in pair order.
+// Deterministic: the face selection is order-free, the splitting serial; the
+// pairs' states and forces face by face in parallel, their energies exact
+// sums, the forces added to the nodes serially in pair order.
 #include <cstdint>
 #include <span>
 #include <vector>
@@ -81,6 +82,8 @@ struct CrackPhase {
     std::vector<frag::ExactSum> frozen_dissipated = std::vector<frag::ExactSum>(1);
     std::vector<double> ratio_sum;            // per node: the sum of its pairs' k dt^2 / m* (zero between calls) [-]
     std::vector<std::int32_t> touched;        // the nodes whose ratio_sum the call set [index]
+    std::vector<std::int32_t> eval;           // the live faces the call evaluates, increasing [index]
+    std::vector<double> pair_force;           // per pair: the force on side a's node, 3 per pair [N]
   } force_scratch;
   std::vector<std::uint8_t> broken;           // per face: 1 broken [flag]
   std::vector<double> damage_spent;           // per element: its damage when one of its faces last broke [-]
