@@ -1,15 +1,15 @@
 #!/usr/bin/python3
 """What holds the largest piece of a faces-mode run together (issue 14).
 
-At a snapshot (default: the last) of a run in the faces mode, the casing's
-active elements are joined as fragfind joins them with face connectivity
-and crack_open 1: across a face whose two sides share its nodes (whole, or
-broken but not split), or across a broken face some node pair of which is
-still short of delta_c (cohesive). For the largest piece by mass it prints:
+FRAGMENTS.h5 is fragfind's output for one snapshot of RUN.h5 (its
+`/element_fragment` and `snapshot`); the largest fragment by mass is the
+piece examined, as fragfind found it. For it this prints:
   - where it lies (z, r, theta of its elements' centroids on the mesh);
   - the faces between two of its elements, by the direction of their normal
     on the conforming mesh (hoop, axial, radial: the largest component of
-    the line between the two centroids) and state (whole, cohesive, open);
+    the line between the two centroids) and state: whole (its two sides
+    share its nodes: unbroken, or broken but not split), cohesive (broken,
+    some node pair short of delta_c) or open;
   - for the whole faces, the smaller of the two elements' damage over flaw
     factor (D / f), and the piece's median D / f and eps_p;
   - per snapshot with the fields, the share of the piece's elements that
@@ -17,7 +17,7 @@ still short of delta_c (cohesive). For the largest piece by mass it prints:
     and their median D / f.
 Needs the snapshot fields damage, fracture_factor, eps_p (and eps_p_rate,
 pressure, von_mises for the history); hexahedra.
-Usage: fracture_holds.py RUN.h5 [SNAPSHOT_INDEX]"""
+Usage: fracture_holds.py RUN.h5 FRAGMENTS.h5"""
 import sys
 from collections import defaultdict
 
@@ -28,22 +28,6 @@ import numpy as np
 # (solver/fracture/include/solver/crack_topology.h, kHexFaces).
 HEX_FACES = ((0, 3, 2, 1), (4, 5, 6, 7), (0, 1, 5, 4), (1, 2, 6, 5), (2, 3, 7, 6), (3, 0, 4, 7))
 FPE = 6
-
-
-class Pieces:
-    def __init__(self, n):
-        self.up = list(range(n))
-
-    def find(self, a):
-        while self.up[a] != a:
-            self.up[a] = self.up[self.up[a]]
-            a = self.up[a]
-        return a
-
-    def join(self, a, b):
-        a, b = self.find(a), self.find(b)
-        if a != b:
-            self.up[b] = a
 
 
 def interior_faces(conn0, elements):
@@ -57,53 +41,40 @@ def interior_faces(conn0, elements):
 
 
 def main():
-    if len(sys.argv) < 2:
+    if len(sys.argv) < 3:
         sys.exit(__doc__)
     f = h5py.File(sys.argv[1], "r")
+    frag = h5py.File(sys.argv[2], "r")
     names = sorted(f["snapshots"].keys())
-    snap = f["snapshots"][names[int(sys.argv[2])] if len(sys.argv) > 2 else names[-1]]
+    snap = f["snapshots"][names[int(frag.attrs["snapshot"])]]
     el = f["mesh/elements"]
-    conn0, eid, part = el["connectivity"][:], el["id"][:], el["part"][:]
+    conn0, eid = el["connectivity"][:], el["id"][:]
     x0 = f["mesh/nodes/position"][:]
-    conn, status, mass = snap["elements/connectivity"][:], snap["elements/status"][:], snap["elements/mass"][:]
+    conn, mass = snap["elements/connectivity"][:], snap["elements/mass"][:]
     damage, factor, eps_p = snap["elements/damage"][:], snap["elements/fracture_factor"][:], snap["elements/eps_p"][:]
-    part_names = [n.decode() if isinstance(n, bytes) else n for n in f["mesh/parts/name"][:]]
-    casing = part_names.index("casing")
-    active = np.where((part == casing) & (status == 0))[0]
+    of = frag["element_fragment"][:]
+    ids, fmass = frag["fragments/id"][:], frag["fragments/mass"][:]
+    big = np.where(of == ids[int(np.argmax(fmass))])[0]
     # the smallest d_max / delta_c of each broken face's open pairs
     opening = defaultdict(lambda: np.inf)
     if "cracks" in snap:
         for face, o in zip(snap["cracks/face"][:], snap["cracks/opening"][:]):
             opening[int(face)] = min(opening[int(face)], o)
-    pieces = Pieces(len(eid))
     state = {}
-    for (ea, ka), (eb, kb) in interior_faces(conn0, active):
-        (a, k), b = ((ea, ka), eb) if eid[ea] < eid[eb] else ((eb, kb), ea)
+    for (ea, ka), (eb, kb) in interior_faces(conn0, big):
+        (a, k) = (ea, ka) if eid[ea] < eid[eb] else (eb, kb)
         if len(set(conn[ea]) & set(conn[eb])) >= 4:
-            s = "whole"
-        elif opening[FPE * int(eid[a]) + k] < 1:
-            s = "cohesive"
+            state[(ea, eb)] = "whole"
         else:
-            s = "open"
-        state[(ea, eb)] = s
-        if s != "open":
-            pieces.join(ea, eb)
-    members = defaultdict(list)
-    for e in active:
-        members[pieces.find(e)].append(e)
-    big = max(members.values(), key=lambda m: mass[m].sum())
-    inside = set(big)
-    total = mass[active].sum()
+            state[(ea, eb)] = "cohesive" if opening[FPE * int(eid[a]) + k] < 1 else "open"
     centre = x0[conn0[big]].mean(axis=1)
     r, theta, z = np.hypot(centre[:, 0], centre[:, 1]), np.degrees(np.arctan2(centre[:, 1], centre[:, 0])), centre[:, 2]
-    print(f"time {snap.attrs['time'] * 1e6:.1f} us: largest piece {len(big)} elements, {mass[big].sum() * 1e3:.1f} g, "
-          f"{mass[big].sum() / total:.3f} of the casing left in elements")
+    print(f"time {snap.attrs['time'] * 1e6:.1f} us: largest piece {len(big)} elements, {fmass.max() * 1e3:.1f} g, "
+          f"{fmass.max() / frag.attrs['initial_debris_mass']:.3f} of the debris' initial mass")
     print(f"  z {z.min() * 1e3:.1f} to {z.max() * 1e3:.1f} mm, r {r.min() * 1e3:.1f} to {r.max() * 1e3:.1f} mm, "
           f"theta {theta.min():.1f} to {theta.max():.1f} deg")
     counts, ratio = defaultdict(int), defaultdict(list)
     for (ea, eb), s in state.items():
-        if ea not in inside or eb not in inside:
-            continue
         c = x0[conn0[ea]].mean(axis=0)
         d = x0[conn0[eb]].mean(axis=0) - c
         er = np.array([c[0], c[1], 0.0]) / np.hypot(c[0], c[1])

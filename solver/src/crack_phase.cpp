@@ -420,7 +420,8 @@ std::size_t crack_insert(CrackPhase& c, const std::vector<MaterialModel>& models
     for (std::int64_t ii = 0; ii < static_cast<std::int64_t>(nf); ++ii) {
       const auto i = static_cast<std::size_t>(ii);
       const auto a = static_cast<std::size_t>(c.table.elem[2 * i]), b = static_cast<std::size_t>(c.table.elem[2 * i + 1]);
-      const int da = fr::face_direction(c.type, c.table.local[2 * i]), db = fr::face_direction(c.type, c.table.local[2 * i + 1]);
+      const int da = nd > 1 ? fr::face_direction(c.type, c.table.local[2 * i]) : 0;
+      const int db = nd > 1 ? fr::face_direction(c.type, c.table.local[2 * i + 1]) : 0;
       const bool pass = !(c.broken[i] || !may_crack(a) || !may_crack(b) ||
                           fr::effective_damage(c.insertion, D, c.damage_spent, a, da, nd) +
                                   fr::effective_damage(c.insertion, D, c.damage_spent, b, db, nd) <

@@ -614,7 +614,7 @@ void Simulation::convert_tangled(const std::vector<std::int32_t>& tangled) {
   cl.element = tangled;
   cl.criterion.assign(tangled.size(), prm.fracture.min_scaled_jacobian > 0 ? frag::Criterion::skew
                                                                          : frag::Criterion::volume_ratio);
-  convert_list(cl, cur_, next_, t_, dt_prev_ > 0 ? dt_prev_ : dt_next_);  // some rank has a tangled element: particles made, the contact's faces stale
+  convert_list(cl, cur_, next_, t_, last_step());  // some rank has a tangled element: particles made, the contact's faces stale
   forces_current_ = false;
   gradients_stale_ = true;
   lap(times_.conversion);
@@ -874,14 +874,14 @@ void Simulation::convert_now(const std::vector<std::int32_t>& elements, frag::Cr
     cl.element.push_back(e);
     cl.criterion.push_back(c);
   }
-  convert_list(cl, cur_, next_, t_, dt_prev_ > 0 ? dt_prev_ : dt_next_);
+  convert_list(cl, cur_, next_, t_, last_step());
   dt_next_ = std::min(dt_next_, sph_dt_);
   refresh_energy(0.0, nullptr);
 }
 
 void Simulation::crack_now(const std::vector<std::int32_t>& faces) {
   crack_insert(crack_, setup_.models, nodes_, el_, cur_, bc_, setup_.boundaries, active_per_node_, contact_,
-               dt_prev_ > 0 ? dt_prev_ : dt_next_, &faces);
+               last_step(), &faces);
   refresh_energy(0.0, nullptr);
 }
 

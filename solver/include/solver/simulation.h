@@ -194,6 +194,10 @@ class Simulation {
   // together (crack_release; dt: the step, for the closing penalty). Returns
   // the particles made.
   std::size_t convert_list(const ConversionList& cl, ElementState& st, ElementState& other, double time, double dt);
+  // The step of the last cycle, or the next one's before the first: the step
+  // that a split between cycles (convert_now, crack_now, a tangle's
+  // conversion) gives the new pairs' closing penalty [s].
+  double last_step() const { return dt_prev_ > 0 ? dt_prev_ : dt_next_; }
   void contact_forces(double dt);  // particle-mesh contact at x^n into nodes_.f and contact_ (particle_phase.h)
   // A numerical failure of particle i: a non-finite state, or (energy) the energy
   // balance gone with the particle holding more energy than any element.
