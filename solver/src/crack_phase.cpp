@@ -186,6 +186,7 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
   CrackPhase::ForceScratch& fs = c.force_scratch;
   for (std::size_t j = fs.seen; j < nfaces; ++j) fs.live.push_back(static_cast<std::int32_t>(j));
   fs.seen = nfaces;
+  fs.spent.resize(nfaces, 2);
   // The closing penalty's stability is a node's, not a pair's: a node on a
   // plane of broken faces carries one pair per face (four inside a hexahedral
   // crack), and their springs add, and they add to the stiffness of the
@@ -196,23 +197,13 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
   // node is scaled down alike. (A frozen face's pairs have no penalty or
   // an element out of the mesh: the live faces' pairs, in pair order, make
   // the same sums.)
+  // (The sums are made below over the evaluated faces, in the live list's
+  // order: the faces left out have no open pair, or are frozen, and so
+  // carry no penalty.)
   std::vector<double>& ratio_sum = fs.ratio_sum;
   if (ratio_sum.size() != nodes.size()) ratio_sum.assign(nodes.size(), 0.0);
-  if (dt > 0)
-    for (const std::int32_t j : fs.live)
-      for (int k = 0; k < npf; ++k) {
-        const std::size_t pk = static_cast<std::size_t>(npf) * static_cast<std::size_t>(j) + static_cast<std::size_t>(k);
-        if (!c.pair_open[pk] || !(c.pair_stiffness[pk] > 0) || !active_face(static_cast<std::size_t>(c.pair_face[pk]))) continue;
-        const auto a = static_cast<std::size_t>(c.pair_na[pk]), b = static_cast<std::size_t>(c.pair_nb[pk]);
-        const double mstar = reduced_mass(a, b);
-        if (!(mstar > 0)) continue;
-        const double r = std::min(c.pair_stiffness[pk] * dt * dt / mstar, c.penalty_cap);
-        for (const std::size_t n : {a, b}) {
-          if (ratio_sum[n] == 0.0) fs.touched.push_back(static_cast<std::int32_t>(n));
-          ratio_sum[n] += r;
-        }
-      }
-  // Which live faces are evaluated (serial: the live list's compaction and the frozen sum).
+  // Which live faces are evaluated (serial: the live list's compaction, the
+  // frozen sum and the penalty ratios' sums).
   std::vector<std::int32_t>& eval = fs.eval;
   eval.clear();
   std::size_t kept = 0;
@@ -230,11 +221,17 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
     // energy from then on, whatever the opening) and with the closing penalty
     // off for good; it needs no geometry. Either is frozen: its dissipation
     // joins the frozen sum, and the face leaves the live list.
+    // (Spent is final: all its pairs are open, so none opens again. The last
+    // evaluation of the face recorded it; a face not evaluated since it
+    // joined, or since a restart, reads it from its pairs.)
     const auto f = static_cast<std::size_t>(c.pair_face[p0]);
-    bool spent = true;
-    for (int k = 0; k < npf && spent; ++k) {
-      const std::size_t pk = p0 + static_cast<std::size_t>(k);
-      spent = pair_apart(c, pk) && !(c.pair_stiffness[pk] > 0);
+    bool spent = fs.spent[static_cast<std::size_t>(jj)] == 1;
+    if (fs.spent[static_cast<std::size_t>(jj)] == 2) {
+      spent = true;
+      for (int k = 0; k < npf && spent; ++k) {
+        const std::size_t pk = p0 + static_cast<std::size_t>(k);
+        spent = pair_apart(c, pk) && !(c.pair_stiffness[pk] > 0);
+      }
     }
     if (spent || !active_face(f)) {
       for (int k = 0; k < npf; ++k) fs.frozen_dissipated[0].add(c.pair_dissipated[p0 + static_cast<std::size_t>(k)]);
@@ -242,6 +239,19 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
     }
     fs.live[kept++] = jj;
     eval.push_back(jj);
+    if (dt > 0)
+      for (int k = 0; k < npf; ++k) {
+        const std::size_t pk = p0 + static_cast<std::size_t>(k);
+        if (!c.pair_open[pk] || !(c.pair_stiffness[pk] > 0)) continue;
+        const auto a = static_cast<std::size_t>(c.pair_na[pk]), b = static_cast<std::size_t>(c.pair_nb[pk]);
+        const double mstar = reduced_mass(a, b);
+        if (!(mstar > 0)) continue;
+        const double r = std::min(c.pair_stiffness[pk] * dt * dt / mstar, c.penalty_cap);
+        for (const std::size_t n : {a, b}) {
+          if (ratio_sum[n] == 0.0) fs.touched.push_back(static_cast<std::int32_t>(n));
+          ratio_sum[n] += r;
+        }
+      }
   }
   fs.live.resize(kept);
   // Each evaluated face's pairs: their states, energies and forces (the
@@ -272,9 +282,13 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       // traction, per area of the crack as it is (docs/physics.md, "Cracks along faces").
       double area_now[4];
       fr::face_node_areas(c.type, c.domain, mid, area_now);
+      bool face_spent = true;  // after this evaluation (fs.spent)
       for (int k = 0; k < npf; ++k) {
         const std::size_t pk = p0 + static_cast<std::size_t>(k);
-        if (!c.pair_open[pk]) continue;
+        if (!c.pair_open[pk]) {
+          face_spent = false;
+          continue;
+        }
         const auto a = static_cast<std::size_t>(c.pair_na[pk]), b = static_cast<std::size_t>(c.pair_nb[pk]);
         double dx[3];
         for (int q = 0; q < 3; ++q) dx[q] = nodes.x[3 * b + q] - nodes.x[3 * a + q];
@@ -292,19 +306,16 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
         // bound of the moment of opening let the ratio dt^2 A k / m* reach
         // 2.2-3.4 on the default scene, too close to the limit of 4 beside the
         // elements' own stiffness. Lowering it only moves dissipation forward.
-        if (dt > 0 && A > 0 && st.k_max > 0) {
-          const double mstar = reduced_mass(a, b);
-          if (mstar > 0) st.k_max = std::min(st.k_max, mstar / (A * dt * dt));
-        }
+        const double mstar = reduced_mass(a, b);
+        if (dt > 0 && A > 0 && st.k_max > 0 && mstar > 0) st.k_max = std::min(st.k_max, mstar / (A * dt * dt));
         double T[3];
         const double per_area_before = st.dissipated;
-        const double teff = fr::cohesive_traction(c.cohesive, st, open, T);
+        const fr::CohesiveUpdate u = fr::cohesive_update(c.cohesive, st, open, T);
         c.pair_dissipated[pk] += A * (st.dissipated - per_area_before);  // the law's new dissipation, on this area
         {
-          const double deff = fr::cohesive_effective_opening(c.cohesive, open);
           const double ma = nodes.mass[a], mb = nodes.mass[b];
-          if (deff > 0 && deff < st.delta_max && ma > 0 && mb > 0 && teff > 0)
-            unl_t = std::max(unl_t, dt * dt * A * fr::cohesive_unloading_slope(st) * (1 / ma + 1 / mb));
+          if (u.deff > 0 && u.deff < st.delta_max && ma > 0 && mb > 0 && u.teff > 0)
+            unl_t = std::max(unl_t, dt * dt * A * u.slope * (1 / ma + 1 / mb));
         }
         double* F = &fs.pair_force[3 * pk];
         for (int q = 0; q < 3; ++q) F[q] = A * (T[0] * n[q] + T[1] * s1[q] + T[2] * s2[q]);
@@ -327,7 +338,6 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
         // Closing: a penalty on the normal interpenetration, equal and opposite.
         if (open[0] < 0 && c.pair_stiffness[pk] > 0) {
           double k_pen = c.pair_stiffness[pk];
-          const double mstar = reduced_mass(a, b);
           // bounded by the stable step of the pair's oscillator (k dt^2 / m* < 4), and of its nodes'
           if (dt > 0) {
             k_pen = std::min(k_pen, c.penalty_cap * mstar / (dt * dt));
@@ -339,8 +349,10 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
           pen_t = std::max(pen_t, -open[0] / c.element_length[f]);
         }
         dissipated_t.add(c.pair_dissipated[pk]);
-        stored_t.add(A * fr::cohesive_stored_energy(c.cohesive, st, open));
+        stored_t.add(A * u.stored);
+        face_spent = face_spent && pair_apart(c, pk) && !(c.pair_stiffness[pk] > 0);
       }
+      fs.spent[static_cast<std::size_t>(eval[static_cast<std::size_t>(ii)])] = face_spent ? 1 : 0;
     }
 #pragma omp critical(crack_forces_sums)
     {
@@ -688,6 +700,8 @@ std::size_t split_and_open(CrackPhase& c, Nodes& nodes, Elements& el, const Elem
     if (dt > 0 && c.pair_area[pk] > 0) c.pair_state[pk].k_max = mstar / (c.pair_area[pk] * dt * dt);
     c.pair_open[pk] = 1;
     ++c.pairs_open;
+    if (auto& spent = c.force_scratch.spent; pk / static_cast<std::size_t>(npf) < spent.size())
+      spent[pk / static_cast<std::size_t>(npf)] = 2;  // its face's spent state is read again (crack_forces)
     if (c.first_sigma_c == 0 && !released) c.first_sigma_c = c.pair_state[pk].sigma_c;
   }
   c.waiting = std::move(still);

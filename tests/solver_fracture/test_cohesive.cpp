@@ -245,6 +245,38 @@ TEST(Cohesive, EnergyNeverGrowsOnARandomPath) {
   }
 }
 
+// The cycle's one-pass update gives what the three separate calls give, bit
+// for bit (the energy balance and the stability bound read its stored energy
+// and slope): on a random path through loading, unloading, compression, a
+// bounded slope and past delta_c, and on a released pair.
+TEST(Cohesive, OnePassUpdateIsTheSeparateCalls) {
+  CohesiveParams p{5e4, 0.8};
+  std::mt19937_64 g(5);
+  std::normal_distribution<double> N(0, 1);
+  for (const bool bounded : {false, true})
+    for (const bool released : {false, true}) {
+      CohesiveState a = released ? cohesive_released() : cohesive_insert(p, 8e8, 1e8, 0);
+      if (bounded && !released) a.k_max = 0.5 * a.sigma_c / a.delta_c;
+      CohesiveState b = a;
+      const double step = 4e-3 * (released ? 1e-4 : a.delta_c);
+      double d[3] = {0, 0, 0};
+      for (int i = 0; i < 4000; ++i) {
+        for (int k = 0; k < 3; ++k) d[k] += step * (N(g) + (k == 0 ? 0.1 : 0.0));
+        double Ta[3], Tb[3];
+        const double t = cohesive_traction(p, a, d, Ta);
+        const CohesiveUpdate u = cohesive_update(p, b, d, Tb);
+        ASSERT_EQ(t, u.teff);
+        for (int k = 0; k < 3; ++k) ASSERT_EQ(Ta[k], Tb[k]);
+        ASSERT_EQ(a.delta_max, b.delta_max);
+        ASSERT_EQ(a.dissipated, b.dissipated);
+        ASSERT_EQ(cohesive_effective_opening(p, d), u.deff);
+        ASSERT_EQ(cohesive_stored_energy(p, a, d), u.stored) << "step " << i;
+        ASSERT_EQ(cohesive_unloading_slope(a), u.slope);
+      }
+      if (!released) EXPECT_EQ(cohesive_damage(a), 1.0);  // the path went past delta_c
+    }
+}
+
 // A bar pulled apart at a constant rate: an elastic bar of 2n linear elements,
 // both ends moving outwards at v, leapfrog in time. When the stress at its
 // middle node reaches sigma_c the node splits in two (half the mass each, the

@@ -49,19 +49,27 @@ double slope(const CohesiveState& s, double dm, double td) {
 double unloading(const CohesiveState& s, double dm, double td, double d) { return slope(s, dm, td) * d; }
 }  // namespace
 
-double cohesive_traction(const CohesiveParams& p, CohesiveState& s, const double d[3], double T[3]) {
+CohesiveUpdate cohesive_update(const CohesiveParams& p, CohesiveState& s, const double d[3], double T[3]) {
+  CohesiveUpdate u;
   const double deff = cohesive_effective_opening(p, d);
+  u.deff = deff;
   if (deff > s.delta_max) {
     s.delta_max = deff;
     const double td = envelope(s, deff);
     s.dissipated = envelope_work(s, deff) - 0.5 * slope(s, deff, td) * deff * deff;
+  }
+  // After the update d_max >= deff: the stored energy on the unloading line of d_max.
+  if (s.delta_max > 0) {
+    u.slope = slope(s, s.delta_max, envelope(s, s.delta_max));
+    u.stored = 0.5 * u.slope * deff * deff;
   }
   if (!(deff > 0)) {
     // Zero effective opening: the traction at insertion while the face has not
     // opened yet (time continuity); once opened, the origin of the unloading line.
     const bool fresh = s.delta_max == 0 && d[0] >= 0;
     for (int k = 0; k < 3; ++k) T[k] = fresh ? s.t0[k] : 0.0;
-    return fresh ? s.sigma_c : 0.0;
+    u.teff = fresh ? s.sigma_c : 0.0;
+    return u;
   }
   // On the envelope when loading, on the unloading branch when below d_max.
   const double t = deff >= s.delta_max ? envelope(s, deff) : unloading(s, s.delta_max, envelope(s, s.delta_max), deff);
@@ -69,7 +77,12 @@ double cohesive_traction(const CohesiveParams& p, CohesiveState& s, const double
   T[0] = d[0] > 0 ? r * d[0] : 0.0;
   T[1] = r * b2 * d[1];
   T[2] = r * b2 * d[2];
-  return t;
+  u.teff = t;
+  return u;
+}
+
+double cohesive_traction(const CohesiveParams& p, CohesiveState& s, const double d[3], double T[3]) {
+  return cohesive_update(p, s, d, T).teff;
 }
 
 double cohesive_stored_energy(const CohesiveParams& p, const CohesiveState& s, const double d[3]) {

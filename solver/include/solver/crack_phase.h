@@ -83,6 +83,10 @@ struct CrackPhase {
     std::vector<double> ratio_sum;            // per node: the sum of its pairs' k dt^2 / m* (zero between calls) [-]
     std::vector<std::int32_t> touched;        // the nodes whose ratio_sum the call set [index]
     std::vector<std::int32_t> eval;           // the live faces the call evaluates, increasing [index]
+    // Per pair group: whether its last evaluation left every pair spent (open,
+    // past delta_c, penalty off): 0 no, 1 yes, 2 not known (joined since, or
+    // a fresh scratch after a restart: read from the pairs' states) [flag]
+    std::vector<std::uint8_t> spent;
     std::vector<double> pair_force;           // per pair: the force on side a's node, 3 per pair [N]
   } force_scratch;
   std::vector<std::uint8_t> broken;           // per face: 1 broken [flag]

@@ -74,6 +74,18 @@ CohesiveState cohesive_insert(const CohesiveParams& p, double tn, double ts1, do
 // dissipated energy. Returns the effective traction t [Pa].
 double cohesive_traction(const CohesiveParams& p, CohesiveState& s, const double opening[3], double traction[3]);
 
+// One pair's whole update in one pass (what the cycle needs of it): the
+// traction as cohesive_traction, and from the same effective opening the
+// stored energy and the unloading slope after the update, each the number
+// cohesive_stored_energy and cohesive_unloading_slope would give.
+struct CohesiveUpdate {
+  double teff = 0;     // effective traction (cohesive_traction's return) [Pa]
+  double deff = 0;     // effective opening [m]
+  double slope = 0;    // unloading slope after the update (cohesive_unloading_slope) [Pa/m]
+  double stored = 0;   // stored energy per area after the update (cohesive_stored_energy) [J/m^2]
+};
+CohesiveUpdate cohesive_update(const CohesiveParams& p, CohesiveState& s, const double opening[3], double traction[3]);
+
 // Effective opening of (dn, ds1, ds2) [m].
 double cohesive_effective_opening(const CohesiveParams& p, const double opening[3]);
 // Damage d_max / delta_c clipped to 1 [-]; 1 = traction-free for good.
