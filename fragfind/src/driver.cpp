@@ -262,9 +262,10 @@ int run_fragfind(const Options& o, RunRecord rec) {
         write_fragment_set(gt, sets[i]);
         gt.write<std::int64_t>("parent", parent[i], "index");
       }
+    // A split mesh (cracks along faces) has its own nodes and connectivity.
     auto geo = g.create_group("geometry");
     geo.create_group("nodes").write_rows<double>("position", last.x, 3, "m");
-    geo.create_group("elements").write_rows<std::int64_t>("connectivity", mesh.conn,
+    geo.create_group("elements").write_rows<std::int64_t>("connectivity", last.conn.empty() ? mesh.conn : last.conn,
                                                            static_cast<std::size_t>(mesh.npe()), "index");
     g.close();  // checked: a write that failed in the flush is an output error
   }
@@ -284,7 +285,7 @@ int run_fragfind(const Options& o, RunRecord rec) {
     grid.time = sets.back().time;
     grid.geometry_path = "/geometry/nodes/position";
     grid.topology_path = "/geometry/elements/connectivity";
-    grid.num_nodes = mesh.num_nodes();
+    grid.num_nodes = last.x.size() / 3;
     grid.num_elements = mesh.num_elements();
     grid.type = mesh.type;
     grid.fields.push_back({"fragment", "/element_fragment", false, 1, "Int", 8});

@@ -172,4 +172,45 @@ assert sum(d.GetNumberOfCells() for d in sets) == per_time[-1][1], [d.GetNumberO
 assert len(sets) == len(np.unique(part)), len(sets)  # one block per part
 checked.append(f"run.exo (ExodusIIReader): {len(sets)} blocks, {per_time[-1][1]} elements at t = {times[-1]}")
 
+# 6. A split mesh (cracks along faces): the default scene (faces mode) to 60 us, a
+#    snapshot at 40 us. Its nodes split as the cracks open, so each snapshot has its
+#    own node count, and the fragments file its own nodes and connectivity.
+split = os.path.join(work, "split")
+os.makedirs(split)
+with open(os.path.join(split, "scene.toml"), "w") as f:
+    subprocess.run(["/usr/bin/python3", os.path.join(pipelines, "scene_with.py"),
+                    os.path.join(os.path.dirname(os.path.abspath(scene)), "default.toml"),
+                    'fracture.mode="faces"', 'solver.end_time="60 us"', 'solver.output_times=["40 us"]'],
+                   check=True, stdout=f)
+sp = lambda name: os.path.join("split", name)  # noqa: E731
+tool("mesher", path(sp("scene.toml")), "-o", path(sp("mesh.h5")))
+tool("solver", path(sp("mesh.h5")), "--scene", path(sp("scene.toml")), "-o", path(sp("run.h5")))
+tool("fragfind", path(sp("run.h5")), "-o", path(sp("fragments.h5")))
+with h5py.File(path(sp("mesh.h5")), "r") as h:
+    nn0 = h["nodes/position"].shape[0]
+with h5py.File(path(sp("run.h5")), "r") as h:
+    snaps = [h["snapshots"][k] for k in sorted(h["snapshots"].keys())]
+    split_times = [s.attrs["time"] for s in snaps]
+    split_nodes = [s["nodes/position"].shape[0] for s in snaps]
+    split_elems = [s["elements/status"].shape[0] for s in snaps]
+assert split_nodes[-1] > nn0, f"no node split by 60 us ({split_nodes} nodes, the mesh {nn0}): the test needs some"
+_, split_steps = read(sp("run.xmf"))
+assert np.allclose(split_steps, split_times, rtol=1e-12, atol=0), (split_steps, split_times)
+for k, t in enumerate(split_steps):  # the reader's own times (the file's "6e-05", not 5.9999999999999995e-05)
+    data, _ = read(sp("run.xmf"), t)
+    mesh = [d for d in leaves(data) if d.GetNumberOfCells() == split_elems[k]]
+    assert len(mesh) == 1 and mesh[0].GetNumberOfPoints() == split_nodes[k], \
+        (k, [(d.GetNumberOfPoints(), d.GetNumberOfCells()) for d in leaves(data)], split_nodes[k])
+with h5py.File(path(sp("fragments.h5")), "r") as h:
+    ef = h["element_fragment"][()]
+    gn, ge = h["geometry/nodes/position"].shape[0], h["geometry/elements/connectivity"].shape[0]
+    conn_max = int(h["geometry/elements/connectivity"][()].max())
+assert gn == split_nodes[-1] and conn_max < gn, (gn, split_nodes[-1], conn_max)
+data, _ = read(sp("fragments.xdmf"))
+(ds,) = leaves(data)
+assert (ds.GetNumberOfPoints(), ds.GetNumberOfCells()) == (gn, ge), (ds.GetNumberOfPoints(), ds.GetNumberOfCells(), gn, ge)
+expect_range(ds.GetCellData(), "fragment", ef, "split fragments.xdmf")
+checked.append(f"split mesh (faces mode): run.xmf nodes {split_nodes} at {split_times} (mesh {nn0}); "
+               f"fragments.xdmf {gn} points, {ge} cells, fragment {ef.min()}..{ef.max()}")
+
 print("ParaView read:\n  " + "\n  ".join(checked))
