@@ -107,6 +107,25 @@ $(T2F)/scene.toml: ../scenes/mock_holt_test2.toml fracture_scene.py fracture.mk
 work/test2-%/fragments_times.h5: work/test2-%/run.h5 $(FRAGFIND)
 	$(FRAGFIND) $< --no-hulls $(foreach t,$(T2_TIMES),--time "$(t) us") -o $@ --force --quiet \
 	  --threads $(THREADS) > $(@D)/fragments_times.txt
+# ---- The default scene (scenes/default.toml, as the demo runs it) past its end time:
+# snapshots and fragfind at DS_TIMES (us) to DS_END, the separation test at each time
+# (issue 17: the demo ends once it holds). Files: default_separation.csv, .txt.
+DS_END ?= 700
+DS_TIMES ?= 100 200 300 $(shell seq 350 10 $(DS_END))
+DSW := work/default-separation
+.PHONY: validate-default-separation
+validate-default-separation: $(DSW)/scene.toml
+	$(call frac_run,$(DSW))
+	$(FRAGFIND) $(DSW)/run.h5 --no-hulls $(foreach t,$(DS_TIMES),--time "$(t) us") -o $(DSW)/fragments_times.h5 \
+	  --force --quiet --threads $(THREADS) > $(DSW)/fragments_times.txt
+	$(PY) fracture_separation.py $(DSW)/fragments_times.h5 $(DSW)/run.h5 $(FRAC_DOC)/default_separation 10 \
+	  $(DSW)/solver_wall.txt | tee $(FRAC_DOC)/default_separation.txt
+$(DSW)/scene.toml: ../scenes/default.toml fracture.mk
+	mkdir -p $(@D)
+	$(PY) scene_with.py $< 'solver.end_time="$(DS_END) us"' \
+	  'solver.output_times=[$(subst _, ,$(subst $(frac_space),$(frac_comma),$(foreach t,$(filter-out $(DS_END),$(DS_TIMES)),"$(t)_us")))]' \
+	  > $@.tmp && mv $@.tmp $@
+
 # ---- Test 2, both modes at 3, 2 and 1.5 mm and seeds 1-3 (issue 14): convergence with
 # the mesh at the last snapshot (single-element mass, KS against the finest size, Mott mu
 # above 10 grain; the paper's Fig. 9 and 10 per mode). Analyses the runs that exist (made

@@ -187,14 +187,15 @@ if(FRAG_MPI AND TARGET mesher AND TARGET solver AND MPIEXEC_EXECUTABLE)
            COMMAND ${_mc} refuse ${_m} $<TARGET_FILE:solver> ${_ms} ${MPIEXEC_EXECUTABLE})
   set_tests_properties(solver.MpiRefusesCracksAlongFaces PROPERTIES LABELS "unit" TIMEOUT 60
                        FIXTURES_REQUIRED mpi_sector ENVIRONMENT "${_menv}")
-  # The default scene as the README's first command runs it, stopped at 100 us (13,005
-  # hexahedra; by then 4,951 elements have become particles, most of the charge, and the
-  # contact has acted in 1,132 cycles), snapshots at 50 and 100 us.
+  # The default scene in the conversion mode (its cracks along faces and erosion are not
+  # distributed yet), stopped at 100 us (13,005 hexahedra; by then most of the charge has
+  # become particles and the contact acts), snapshots at 50 and 100 us.
   set(_dd ${CMAKE_CURRENT_BINARY_DIR}/mpi_default)
   add_test(NAME solver.Mpi_default_SerialRun
            COMMAND ${_mc} setup ${_dd} $<TARGET_FILE:mesher> $<TARGET_FILE:solver> ${CMAKE_SOURCE_DIR}/scenes/default.toml
                    /usr/bin/python3 ${CMAKE_SOURCE_DIR}/pipelines/scene_with.py "solver.end_time=\"100 us\""
-                   "solver.output_times=[\"50 us\", \"100 us\"]")
+                   "solver.output_times=[\"50 us\", \"100 us\"]" "fracture.mode=\"conversion\""
+                   "fracture.distorted_solids=\"particles\"")
   set_tests_properties(solver.Mpi_default_SerialRun PROPERTIES LABELS "unit" TIMEOUT 120 FIXTURES_SETUP mpi_default)
   foreach(n 1 2 3 4)
     add_test(NAME solver.MpiRunEqualsSerial_default_On${n}Ranks
