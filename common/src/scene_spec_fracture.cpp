@@ -43,9 +43,11 @@ SectionSpec spec_fracture() {
                "faces mode: a face opens only while both its elements flow plastically (plastic strain rate > 0 in "
                "the last step): material that a nearby crack has unloaded stops flowing and does not crack (Mott's "
                "release shielding; docs/physics.md, \"Cracks along faces\")"},
-              {"damage_per_crack", KeyKind::boolean, Dim::none, "true",
+              {"damage_per_crack", KeyKind::boolean, Dim::none, "false",
                "faces mode: an element's damage opens one of its faces; another face of it opens only on damage "
-               "accumulated since (the crack-band reading: an element at damage 1 holds one crack)"},
+               "accumulated since (the crack-band reading: an element at damage 1 holds one crack). Off: every face "
+               "of an element past its flaw factor may break (the Johnson-Cook damage is a scalar; docs/physics.md, "
+               "\"Cracks along faces\")"},
               {"damage_per_direction", KeyKind::boolean, Dim::none, "false",
                "faces mode, with damage_per_crack: the damage an element spent on a broken face counts against the "
                "faces parallel to it only (one crack per damage per direction: a face crossing the crack may open "

@@ -180,7 +180,7 @@ TEST(Restart, FacesModeBitExactFromEveryCheckpointWithCracks) {
 // spent damage, three values per element, comes back.
 TEST(Restart, FacesModeWithErosionBitExactFromEveryCheckpoint) {
   const frag::Scene base =
-      restart_scene("0.12 us", "mode = \"faces\"\ndistorted_solids = \"erode\"\ndamage_per_direction = true\n");
+      restart_scene("0.12 us", "mode = \"faces\"\ndistorted_solids = \"erode\"\ndamage_per_crack = true\ndamage_per_direction = true\n");
   const frag::Scene scene = frag::Scene::parse(
       base.text() + "\n[materials.armco_iron]\njc_D1 = 0.01\njc_D2 = 0.0\njc_D3 = 0.0\n", base.source());
   check_every_checkpoint(restart_box(), scene, "faces_erode", true, true);

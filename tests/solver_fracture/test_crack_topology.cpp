@@ -813,6 +813,7 @@ TEST(CrackInsertion, ShieldedOrSpentElementsDoNotCrackAgain) {
   std::vector<std::uint8_t> broken(t.size(), 0), material(b.ne(), 1), can(b.ne());
   InsertionParams p;
   p.one_face_per_element = false;
+  p.damage_per_crack = true;  // the rule under test (off by default)
   auto select = [&] {
     crack_eligibility(p, damage, spent, rate, material, eff, can);
     return select_faces_to_break(p, t, broken, normal, factor, eff, stress, can);
@@ -864,6 +865,7 @@ TEST(CrackInsertion, OneCrackPerDamagePerDirection) {
     InsertionParams p;
     p.one_face_per_element = false;
     p.most_normal_only = false;
+    p.damage_per_crack = true;  // off by default
     p.damage_per_direction = per_direction;
     const int nd = spent_per_element(p, ElementType::hex8);
     EXPECT_EQ(nd, per_direction ? 3 : 1);

@@ -64,7 +64,7 @@ struct CrackParams {
   bool one_face_per_element = true; // each element opens at most one face per cycle
   bool most_normal_only = true;     // only an element's face of largest normal traction may break
   bool require_plastic_flow = true; // a face opens only while both its elements flow plastically
-  bool damage_per_crack = true;     // an element's damage opens one face; the next needs new damage
+  bool damage_per_crack = false;    // an element's damage opens one face; the next needs new damage
   bool damage_per_direction = false;  // with damage_per_crack: only the next face parallel to a broken one does
   double penalty_factor = 0.5;      // closing penalty k = factor m* / dt^2 per node pair [-] (stable below 4)
   bool face_weibull = true;         // per-face Weibull flaw factors (else 1)

@@ -91,7 +91,7 @@ struct InsertionParams {
   bool one_face_per_element = true;  // (4) on; off: every face that meets (1)-(3) breaks
   bool most_normal_only = true;      // (0) on: only an element's face of largest tn may break (before the flaws)
   bool require_plastic_flow = true;  // crack_eligibility: only elements flowing plastically may crack
-  bool damage_per_crack = true;      // crack_eligibility: damage counts from the element's last broken face
+  bool damage_per_crack = false;     // crack_eligibility: damage counts from the element's last broken face
   bool damage_per_direction = false; // with damage_per_crack: from its last broken face parallel to the face
   double nucleation_spacing = 0;     // (5): l [m]; 0 off
   bool compressive_growth = false;   // (3'): a face that extends a crack breaks without tension
