@@ -23,7 +23,7 @@ SectionSpec spec_fracture() {
               {"mode", KeyKind::string, Dim::none, "\"conversion\"",
                "how failed material comes apart: \"conversion\" (a failed element becomes a particle) or \"faces\" "
                "(cracks open along element faces with a cohesive law and no mass leaves the fragments; hexahedra "
-               "and plane-strain quadrilaterals, not axisymmetric; docs/physics.md, \"Cracks along faces\")"},
+               "and quadrilaterals, plane strain or axisymmetric; docs/physics.md, \"Cracks along faces\")"},
               {"fracture_energy", KeyKind::number, Dim::none, "0.0",
                "faces mode: fracture energy G_c of the cohesive law in J/m^2 (0: K_f^2 (1 - nu^2) / E with K_f the "
                "[subgrid] fracture_toughness)", Range::non_negative(1e8)},

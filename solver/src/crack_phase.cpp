@@ -84,12 +84,11 @@ std::size_t split_and_open(CrackPhase& c, Nodes& nodes, Elements& el, const Elem
 void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<MaterialModel>& models,
                  const Nodes& nodes, const Elements& el, std::uint64_t weibull_seed, double dt_factor) {
   c = CrackPhase{};
-  if (el.kind == ElementKind::quad_axisymmetric)
-    throw input_error("[fracture], key mode: \"faces\" needs hexahedra or plane-strain quadrilaterals (this mesh "
-                      "is axisymmetric; use mode = \"conversion\")");
   c.on = true;
   c.type = el.kind == ElementKind::hex8 ? frag::ElementType::hex8 : frag::ElementType::quad4;
-  c.domain = el.kind == ElementKind::hex8 ? frag::MeshDomain::full3d : frag::MeshDomain::plane_strain;
+  c.domain = el.kind == ElementKind::hex8               ? frag::MeshDomain::full3d
+             : el.kind == ElementKind::quad_axisymmetric ? frag::MeshDomain::axisymmetric
+                                                         : frag::MeshDomain::plane_strain;
   const std::size_t ne = el.size();
   c.table = fr::build_face_table(c.type, el.conn, el.id);
   const std::size_t nf = c.table.size();
@@ -104,6 +103,18 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
   centroid.assign(3 * nf, 0.0);
   c.face_node0.assign(static_cast<std::size_t>(npf) * nf, -1);
   c.nodes0 = nodes.size();
+  // The element's size from its volume; axisymmetric: from the area of its
+  // section (vol0 is the ring's), as in plane strain (area x 1 m).
+  auto section_volume = [&](std::size_t e) {
+    if (c.domain != frag::MeshDomain::axisymmetric) return el.vol0[e];
+    double twice = 0;  // the section's area, by the shoelace formula
+    for (std::size_t k = 0; k < 4; ++k) {
+      const double* p = &nodes.x[3 * static_cast<std::size_t>(el.conn[4 * e + k])];
+      const double* q = &nodes.x[3 * static_cast<std::size_t>(el.conn[4 * e + (k + 1) % 4])];
+      twice += p[0] * q[1] - q[0] * p[1];
+    }
+    return 0.5 * std::fabs(twice);
+  };
   {
     std::int32_t ids[4];
     double xyz[12];
@@ -115,8 +126,8 @@ void crack_setup(CrackPhase& c, const FractureParams& fp, const std::vector<Mate
       for (int k = 0; k < npf; ++k)
         for (int q = 0; q < 3; ++q) centroid[3 * i + static_cast<std::size_t>(q)] += xyz[3 * k + q] / npf;
       const auto a = static_cast<std::size_t>(c.table.elem[2 * i]), b = static_cast<std::size_t>(c.table.elem[2 * i + 1]);
-      const double v = std::min(el.vol0[a], el.vol0[b]);
-      c.element_length[i] = c.type == frag::ElementType::hex8 ? std::cbrt(v) : std::sqrt(v);  // plane strain: area x 1 m
+      const double v = std::min(section_volume(a), section_volume(b));
+      c.element_length[i] = c.type == frag::ElementType::hex8 ? std::cbrt(v) : std::sqrt(v);  // 2D: area x 1 m
     }
   }
   std::int64_t max_eid = 0;
@@ -366,6 +377,12 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
   c.max_penetration = max_pen;
   c.max_unloading_ratio = max_unl;
   // The forces onto the nodes, serially in pair order, equal and opposite.
+  // Axisymmetric: F is the force on the node's ring (the tractions act on
+  // the ring areas); the nodal forces are area-weighted (a = f / amass), so
+  // f = F amass / mass, and the ring momentum mass dv = F dt of each node is
+  // the force's impulse (as for the particles' contact reactions).
+  const bool axi = !nodes.amass.empty();
+  auto ring = [&](std::size_t n) { return !axi ? 1.0 : nodes.mass[n] > 0 ? nodes.amass[n] / nodes.mass[n] : 0.0; };
   for (const std::int32_t jj : eval) {
     const std::size_t p0 = static_cast<std::size_t>(npf) * static_cast<std::size_t>(jj);
     for (int k = 0; k < npf; ++k) {
@@ -373,9 +390,17 @@ void crack_forces(CrackPhase& c, const Elements& el, Nodes& nodes, double dt) {
       if (!c.pair_open[pk]) continue;
       const auto a = static_cast<std::size_t>(c.pair_na[pk]), b = static_cast<std::size_t>(c.pair_nb[pk]);
       const double* F = &fs.pair_force[3 * pk];
-      for (int q = 0; q < 3; ++q) {
-        nodes.f[3 * a + q] += F[q];
-        nodes.f[3 * b + q] -= F[q];
+      if (!axi) {
+        for (int q = 0; q < 3; ++q) {
+          nodes.f[3 * a + q] += F[q];
+          nodes.f[3 * b + q] -= F[q];
+        }
+      } else {
+        const double sa = ring(a), sb = ring(b);
+        for (int q = 0; q < 3; ++q) {
+          nodes.f[3 * a + q] += sa * F[q];
+          nodes.f[3 * b + q] -= sb * F[q];
+        }
       }
     }
   }

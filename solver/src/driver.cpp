@@ -137,9 +137,6 @@ SolverSetup setup_from_scene(const frag::Scene& scene, const frag::Mesh& mesh) {
     if (mode == "faces") fp.mode = FractureMode::faces;
     else if (mode != "conversion") throw badf("mode", "is \"" + mode + "\", expected \"conversion\" or \"faces\"");
     if (fp.mode == FractureMode::faces) {
-      if (mesh.domain == frag::MeshDomain::axisymmetric)
-        throw badf("mode", "\"faces\" needs hexahedra or plane-strain quadrilaterals (this mesh is axisymmetric); "
-                           "use \"conversion\"");
       CrackParams& cp = fp.crack;
       cp.fracture_energy = f.number("fracture_energy");
       cp.toughness = scene.section("subgrid").number("fracture_toughness");

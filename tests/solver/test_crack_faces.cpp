@@ -615,9 +615,8 @@ TEST(CrackFaces, NodeSharedByEightFailedElementsAndSymmetryPlanes) {
 // Plane strain: quadrilaterals whose edges crack. A 2 x 2 block with every
 // interior edge broken splits the centre node into four (16 nodes, 4
 // pieces) with mass, momentum and kinetic energy unchanged, and the
-// expanding pieces separate without NaN. An axisymmetric mesh is an input
-// error naming the key.
-TEST(CrackFaces, PlaneStrainEdgesCrackAndAxisymmetryIsRefused) {
+// expanding pieces separate without NaN.
+TEST(CrackFaces, PlaneStrainEdgesCrack) {
   frag::Mesh m = solver_test::make_quad_box(frag::MeshDomain::plane_strain, 2, 2, 0.0, 2e-3, 2e-3, {"armco_iron"});
   Params prm = faces_params();
   prm.fracture.crack.fracture_energy = 100;
@@ -641,23 +640,103 @@ TEST(CrackFaces, PlaneStrainEdgesCrackAndAxisymmetryIsRefused) {
   for (const auto& st : sim.crack().pair_state) EXPECT_GE(st.delta_max, st.delta_c);  // four pieces, apart
   // 8 node pairs (4 edges x 2) of area h x 1 m / 2 each, all past delta_c: G_c x 4 edges x 1 mm x 1 m
   EXPECT_NEAR(sim.energy().cohesive_dissipated, 100 * 4 * 1e-3, 0.03 * 100 * 4 * 1e-3);
+}
 
-  frag::Mesh axi = solver_test::make_quad_box(frag::MeshDomain::axisymmetric, 2, 2, 0.0, 2e-3, 2e-3, {"armco_iron"});
-  SolverSetup sa = solver_test::setup_for(axi, faces_params());
-  try {
-    Simulation s2(axi, sa);
-    FAIL() << "no error";
-  } catch (const frag::Error& e) {
-    EXPECT_EQ(e.code(), frag::ExitCode::bad_input);
-    EXPECT_NE(std::string(e.what()).find("mode"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("axisymmetric"), std::string::npos);
+// Axisymmetric: the same 2 x 2 block as a ring section, r from 1 to 3 mm,
+// its two edges z = 1 mm broken (rings normal to the axis) and the halves
+// pulled apart along z. Splitting the three nodes of the row conserves the
+// ring mass, the momentum and the kinetic energy; the halves separate; and
+// the energy dissipated is G_c times the ring areas of the two edges,
+// 2 pi r_c h each (r_c = 1.5 and 2.5 mm): G_c 2 pi (1.5 + 2.5) mm h.
+TEST(CrackFaces, AxisymmetricRingEdgesCrack) {
+  const double r0 = 1e-3, h = 1e-3, Gc = 100;
+  frag::Mesh m = solver_test::make_quad_box(frag::MeshDomain::axisymmetric, 2, 2, r0, 2 * h, 2 * h, {"armco_iron"});
+  Params prm = faces_params();
+  prm.fracture.crack.fracture_energy = Gc;
+  SolverSetup su = solver_test::setup_for(m, prm);
+  su.initial_velocity.assign(3 * m.num_nodes(), 0.0);
+  for (std::size_t i = 0; i < m.num_nodes(); ++i) su.initial_velocity[3 * i + 1] = 1e4 * (m.x[3 * i + 1] - h);
+  Simulation sim(m, su);
+  ASSERT_EQ(sim.crack().table.size(), 4u);
+  std::vector<std::int32_t> row;
+  {
+    const auto& t = sim.crack().table;
+    std::int32_t ids[2];
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      frag::fracture::face_nodes(t, sim.elements().conn, static_cast<std::int32_t>(i), 0, ids);
+      if (std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[0]) + 1] - h) < 1e-12 &&
+          std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[1]) + 1] - h) < 1e-12)
+        row.push_back(static_cast<std::int32_t>(i));
+    }
   }
+  ASSERT_EQ(row.size(), 2u);
+  for (int i = 0; i < 3; ++i) sim.step(1.0);
+  const Totals before = totals(sim);
+  sim.crack_now(row);
+  EXPECT_EQ(sim.nodes().size(), 12u);
+  const Totals after = totals(sim);
+  EXPECT_NEAR(after.mass, before.mass, 1e-12 * before.mass);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(after.mom[c], before.mom[c], 1e-12 * before.abs_mom);
+  EXPECT_NEAR(after.kinetic, before.kinetic, 1e-14 * before.kinetic);
+  sim.run_to(sim.time() + 20e-6);
+  ASSERT_TRUE(all_finite(sim));
+  for (const auto& st : sim.crack().pair_state) EXPECT_GE(st.delta_max, st.delta_c);  // two pieces, apart
+  const double area = 2 * M_PI * (1.5e-3 + 2.5e-3) * h;
+  EXPECT_NEAR(sim.energy().cohesive_dissipated, Gc * area, 0.03 * Gc * area);
+}
+
+// Far from the axis a ring section is a plane-strain section: the 2 x 2 block
+// at r = 1 m (h = 1 mm, hoop terms of order h / r) and the same block in
+// plane strain, their edges z = 1 mm broken and the halves pulled apart
+// along z at 2 m/s, held by the cohesive law (G_c = 2000 J/m^2, more than
+// their kinetic energy). 1 us after the crack opens, the axial velocity of
+// the upper half (its ring momentum over its ring mass) is the plane-strain
+// one to 1e-3 of the change: the cohesive forces on the rings enter the
+// area-weighted accelerations as f = F amass / mass (without that factor
+// they would be 2 pi r times too strong).
+TEST(CrackFaces, AxisymmetricFarFromTheAxisIsPlaneStrain) {
+  const double r0 = 1.0, h = 1e-3, v = 2.0;
+  double vz[2] = {0, 0};
+  for (int k = 0; k < 2; ++k) {
+    const auto domain = k == 0 ? frag::MeshDomain::plane_strain : frag::MeshDomain::axisymmetric;
+    frag::Mesh m = solver_test::make_quad_box(domain, 2, 2, r0, 2 * h, 2 * h, {"armco_iron"});
+    Params prm = faces_params();
+    prm.fracture.crack.fracture_energy = 2000;
+    SolverSetup su = solver_test::setup_for(m, prm);
+    su.initial_velocity.assign(3 * m.num_nodes(), 0.0);
+    for (std::size_t i = 0; i < m.num_nodes(); ++i) su.initial_velocity[3 * i + 1] = m.x[3 * i + 1] > h + 1e-12 ? v : m.x[3 * i + 1] < h - 1e-12 ? -v : 0.0;
+    Simulation sim(m, su);
+    std::vector<std::int32_t> row;
+    const auto& t = sim.crack().table;
+    std::int32_t ids[2];
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      frag::fracture::face_nodes(t, sim.elements().conn, static_cast<std::int32_t>(i), 0, ids);
+      if (std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[0]) + 1] - h) < 1e-12 &&
+          std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[1]) + 1] - h) < 1e-12)
+        row.push_back(static_cast<std::int32_t>(i));
+    }
+    ASSERT_EQ(row.size(), 2u);
+    for (int i = 0; i < 3; ++i) sim.step(1.0);  // the row in tension: the law starts at its traction
+    sim.crack_now(row);
+    sim.run_to(sim.time() + 1e-6);
+    ASSERT_TRUE(all_finite(sim));
+    double m_up = 0, p_up = 0;
+    for (std::size_t i = 0; i < sim.nodes().size(); ++i)
+      if (sim.nodes().x[3 * i + 1] > h) {
+        m_up += sim.nodes().mass[i];
+        p_up += sim.nodes().mass[i] * sim.nodes().v[3 * i + 1];
+      }
+    vz[k] = p_up / m_up;
+  }
+  std::printf("upper half after 1 us: %.4f m/s (plane strain), %.4f m/s (ring at r = 1 m), started at %.1f\n", vz[0], vz[1], v);
+  EXPECT_LT(vz[0], 0.9 * v);  // the cohesive law is slowing it
+  EXPECT_NEAR(vz[1], vz[0], 1e-3 * std::fabs(v - vz[0]));
 }
 
 // Scene checks of faces mode: checkpoints are accepted (they carry the split
-// mesh and the crack state: test_restart.cpp); axisymmetric meshes are
-// refused naming [fracture] mode; the scene's keys reach the parameters.
-TEST(CrackFaces, SceneAcceptsCheckpointsAndRefusesAxisymmetryInFacesMode) {
+// mesh and the crack state: test_restart.cpp); the scene's keys reach the
+// parameters, on hexahedra and on an axisymmetric mesh.
+TEST(CrackFaces, SceneAcceptsCheckpointsAndAxisymmetryInFacesMode) {
   const std::string base =
       "[scene]\nname = \"t\"\n[[part]]\nname = \"casing\"\nmaterial = \"armco_iron\"\ninner_radius = \"1 mm\"\n"
       "outer_radius = \"2 mm\"\nz_min = \"0 mm\"\nz_max = \"1 mm\"\n[mesh]\nsize = \"1 mm\"\n[fracture]\nenabled = true\nmode = \"faces\"\n";
@@ -672,13 +751,9 @@ TEST(CrackFaces, SceneAcceptsCheckpointsAndRefusesAxisymmetryInFacesMode) {
   EXPECT_EQ(su.params.fracture.crack.shear_weight, 0.5);
   EXPECT_FALSE(su.weibull);  // the flaws are on the faces
   frag::Mesh quad = solver_test::make_quad_box(frag::MeshDomain::axisymmetric, 2, 2, 0.0, 2e-3, 2e-3, {"armco_iron"});
-  try {
-    setup_from_scene(sc, quad);
-    FAIL() << "no error";
-  } catch (const frag::Error& e) {
-    EXPECT_EQ(e.code(), frag::ExitCode::bad_input);
-    EXPECT_NE(std::string(e.what()).find("[fracture]"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("mode"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("axisymmetric"), std::string::npos) << e.what();
-  }
+  const SolverSetup sa = setup_from_scene(sc, quad);
+  EXPECT_EQ(sa.params.fracture.mode, FractureMode::faces);
+  Simulation s(quad, sa);
+  EXPECT_TRUE(s.crack().on);
+  EXPECT_EQ(s.crack().table.size(), 4u);
 }

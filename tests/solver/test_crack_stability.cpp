@@ -1,8 +1,8 @@
 // Stability of cracks along faces (issue #14, "What must hold": every node of
 // an element splitting in one cycle, a node shared by eight failed elements,
-// a one-element fragment spinning, a crack reaching a symmetry plane (plane
-// strain has no axis; axisymmetric meshes are refused, test_crack_faces.cpp),
-// a crack along a symmetry plane, a sliver fragment). Each runs a tiny mesh
+// a one-element fragment spinning, a crack reaching a symmetry plane in plane
+// strain, a crack reaching the axis in axisymmetry, a crack along a symmetry
+// plane, a sliver fragment). Each runs a tiny mesh
 // through its corner case to a finished run with finite fields, the mass
 // unchanged and, where no boundary acts, the momentum conserved to 1e-12 of
 // sum m |v|; never a NaN or a hang (every run is a bounded number of cycles).
@@ -192,9 +192,7 @@ TEST(CrackStability, OneElementFragmentSpinning) {
   expect_conserved(before, totals(sim));
 }
 
-// A crack reaching a symmetry plane in plane strain (which has no axis; an
-// axisymmetric mesh is refused in this mode with an input error naming
-// [fracture] mode: test_crack_faces.cpp). A 4 x 4 block with the plane x = 0:
+// A crack reaching a symmetry plane in plane strain. A 4 x 4 block with the plane x = 0:
 // the row of edges y = 2 mm breaks across the whole width, so the node on
 // the plane splits too, and the halves are pulled apart. Both copies stay on
 // the plane (no x velocity), the run finishes finite, mass and the
@@ -238,6 +236,54 @@ TEST(CrackStability, CrackReachingASymmetryPlaneInPlaneStrain) {
     }
   EXPECT_EQ(on_plane, 6u);  // the five of the plane and the copy
   // The two halves separated: every pair past its critical opening.
+  for (const auto& st : sim.crack().pair_state) EXPECT_GE(st.delta_max, st.delta_c);
+}
+
+// A crack reaching the axis: the same 4 x 4 block as an axisymmetric section,
+// r from 0 (the axis) to 4 mm; the ring edges z = 2 mm break across the
+// whole radius, the node on the axis included, and the halves are pulled
+// apart along z. The split conserves the ring mass and momentum; the run
+// finishes finite with the ring mass unchanged (the area-weighted scheme
+// conserves no momentum exactly: its hoop terms are not equal and
+// opposite); the nodes on the axis, the copy included, stay on it (r >= 0);
+// the halves come apart.
+TEST(CrackStability, CrackReachingTheAxis) {
+  const double L = 4e-3, u = 20;
+  frag::Mesh m = solver_test::make_quad_box(frag::MeshDomain::axisymmetric, 4, 4, 0.0, L, L, {"armco_iron"});
+  SolverSetup su = solver_test::setup_for(m, faces_params(100));
+  su.initial_velocity.assign(3 * m.num_nodes(), 0.0);
+  for (std::size_t i = 0; i < m.num_nodes(); ++i) {
+    const double z = m.x[3 * i + 1];
+    su.initial_velocity[3 * i + 1] = z > L / 2 + 1e-12 ? u : (z < L / 2 - 1e-12 ? -u : 0.0);
+  }
+  Simulation sim(m, su);
+  std::vector<std::int32_t> row;
+  {
+    const auto& t = sim.crack().table;
+    std::int32_t ids[2];
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      frag::fracture::face_nodes(t, sim.elements().conn, static_cast<std::int32_t>(i), 0, ids);
+      if (std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[0]) + 1] - L / 2) < 1e-12 &&
+          std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[1]) + 1] - L / 2) < 1e-12)
+        row.push_back(static_cast<std::int32_t>(i));
+    }
+  }
+  ASSERT_EQ(row.size(), 4u);
+  for (int i = 0; i < 3; ++i) sim.step(1.0);
+  const Totals before = totals(sim);
+  sim.crack_now(row);
+  EXPECT_EQ(sim.crack().nodes_added, 5u);  // the five nodes of the row, the one on the axis included
+  expect_conserved(before, totals(sim));
+  const double t_end = sim.time() + 20e-6;
+  EXPECT_GE(run_bounded(sim, t_end, 20000), t_end);
+  expect_finite(sim);
+  expect_conserved(before, totals(sim), {false, false, false});
+  std::size_t on_axis = 0;
+  for (std::size_t i = 0; i < sim.nodes().size(); ++i) {
+    EXPECT_GE(sim.nodes().x[3 * i], -1e-12) << "node " << i << " crossed the axis";
+    if (std::fabs(sim.nodes().x[3 * i]) < 1e-9) ++on_axis;
+  }
+  EXPECT_EQ(on_axis, 6u);  // the five of the axis and the copy
   for (const auto& st : sim.crack().pair_state) EXPECT_GE(st.delta_max, st.delta_c);
 }
 

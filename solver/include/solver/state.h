@@ -52,7 +52,7 @@ enum class ParticleMotion {
 // How damaged material comes apart ([fracture] mode).
 enum class FractureMode {
   conversion,  // a failed element becomes an SPH particle (conversion_phase.h)
-  faces,       // cracks open along element faces, with a cohesive law (crack_phase.h; hexahedra and plane-strain quads)
+  faces,       // cracks open along element faces, with a cohesive law (crack_phase.h; hexahedra and quads, plane strain or axisymmetric)
 };
 
 // Cracks along faces ([fracture] mode = "faces"; crack_phase.h, solver/fracture/README.md).
