@@ -275,4 +275,20 @@ inline frag::Mesh plate_on_charge(int nx, int ny, int nz, double lx, double ly, 
   return m;
 }
 
+// The faces of a 2D mesh's crack table whose two nodes both lie on the line
+// coordinate `axis` (0: x or r, 1: y or z) = `value` (faces mode).
+inline std::vector<std::int32_t> faces_on_line(const frag::solver::Simulation& sim, int axis, double value) {
+  std::vector<std::int32_t> row;
+  const auto& t = sim.crack().table;
+  std::int32_t ids[2];
+  auto on = [&](std::int32_t n) {
+    return std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(n) + static_cast<std::size_t>(axis)] - value) < 1e-12;
+  };
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    frag::fracture::face_nodes(t, sim.elements().conn, static_cast<std::int32_t>(i), 0, ids);
+    if (on(ids[0]) && on(ids[1])) row.push_back(static_cast<std::int32_t>(i));
+  }
+  return row;
+}
+
 }  // namespace solver_test

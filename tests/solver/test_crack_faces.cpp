@@ -658,17 +658,7 @@ TEST(CrackFaces, AxisymmetricRingEdgesCrack) {
   for (std::size_t i = 0; i < m.num_nodes(); ++i) su.initial_velocity[3 * i + 1] = 1e4 * (m.x[3 * i + 1] - h);
   Simulation sim(m, su);
   ASSERT_EQ(sim.crack().table.size(), 4u);
-  std::vector<std::int32_t> row;
-  {
-    const auto& t = sim.crack().table;
-    std::int32_t ids[2];
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      frag::fracture::face_nodes(t, sim.elements().conn, static_cast<std::int32_t>(i), 0, ids);
-      if (std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[0]) + 1] - h) < 1e-12 &&
-          std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[1]) + 1] - h) < 1e-12)
-        row.push_back(static_cast<std::int32_t>(i));
-    }
-  }
+  const std::vector<std::int32_t> row = solver_test::faces_on_line(sim, 1, h);
   ASSERT_EQ(row.size(), 2u);
   for (int i = 0; i < 3; ++i) sim.step(1.0);
   const Totals before = totals(sim);
@@ -706,15 +696,7 @@ TEST(CrackFaces, AxisymmetricFarFromTheAxisIsPlaneStrain) {
     su.initial_velocity.assign(3 * m.num_nodes(), 0.0);
     for (std::size_t i = 0; i < m.num_nodes(); ++i) su.initial_velocity[3 * i + 1] = m.x[3 * i + 1] > h + 1e-12 ? v : m.x[3 * i + 1] < h - 1e-12 ? -v : 0.0;
     Simulation sim(m, su);
-    std::vector<std::int32_t> row;
-    const auto& t = sim.crack().table;
-    std::int32_t ids[2];
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      frag::fracture::face_nodes(t, sim.elements().conn, static_cast<std::int32_t>(i), 0, ids);
-      if (std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[0]) + 1] - h) < 1e-12 &&
-          std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[1]) + 1] - h) < 1e-12)
-        row.push_back(static_cast<std::int32_t>(i));
-    }
+    const std::vector<std::int32_t> row = solver_test::faces_on_line(sim, 1, h);
     ASSERT_EQ(row.size(), 2u);
     for (int i = 0; i < 3; ++i) sim.step(1.0);  // the row in tension: the law starts at its traction
     sim.crack_now(row);

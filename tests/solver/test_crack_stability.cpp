@@ -208,17 +208,7 @@ TEST(CrackStability, CrackReachingASymmetryPlaneInPlaneStrain) {
     su.initial_velocity[3 * i + 1] = y > L / 2 + 1e-12 ? u : (y < L / 2 - 1e-12 ? -u : 0.0);
   }
   Simulation sim(m, su);
-  std::vector<std::int32_t> row;
-  {
-    const auto& t = sim.crack().table;
-    std::int32_t ids[2];
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      frag::fracture::face_nodes(t, sim.elements().conn, static_cast<std::int32_t>(i), 0, ids);
-      if (std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[0]) + 1] - L / 2) < 1e-12 &&
-          std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[1]) + 1] - L / 2) < 1e-12)
-        row.push_back(static_cast<std::int32_t>(i));
-    }
-  }
+  const std::vector<std::int32_t> row = solver_test::faces_on_line(sim, 1, L / 2);
   ASSERT_EQ(row.size(), 4u);
   for (int i = 0; i < 3; ++i) sim.step(1.0);
   const Totals before = totals(sim);
@@ -257,17 +247,7 @@ TEST(CrackStability, CrackReachingTheAxis) {
     su.initial_velocity[3 * i + 1] = z > L / 2 + 1e-12 ? u : (z < L / 2 - 1e-12 ? -u : 0.0);
   }
   Simulation sim(m, su);
-  std::vector<std::int32_t> row;
-  {
-    const auto& t = sim.crack().table;
-    std::int32_t ids[2];
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      frag::fracture::face_nodes(t, sim.elements().conn, static_cast<std::int32_t>(i), 0, ids);
-      if (std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[0]) + 1] - L / 2) < 1e-12 &&
-          std::fabs(sim.nodes().x[3 * static_cast<std::size_t>(ids[1]) + 1] - L / 2) < 1e-12)
-        row.push_back(static_cast<std::int32_t>(i));
-    }
-  }
+  const std::vector<std::int32_t> row = solver_test::faces_on_line(sim, 1, L / 2);
   ASSERT_EQ(row.size(), 4u);
   for (int i = 0; i < 3; ++i) sim.step(1.0);
   const Totals before = totals(sim);
