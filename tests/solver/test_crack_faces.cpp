@@ -612,6 +612,14 @@ TEST(CrackFaces, NodeSharedByEightFailedElementsAndSymmetryPlanes) {
   for (const auto& st : sim.crack().pair_state) EXPECT_GE(st.delta_max, st.delta_c);
 }
 
+// A split leaves mass and momentum unchanged to 1e-12 and the kinetic energy
+// to round-off (1e-14), the copies taking their parent's velocity.
+void expect_split_conserves(const Totals& before, const Totals& after) {
+  EXPECT_NEAR(after.mass, before.mass, 1e-12 * before.mass);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(after.mom[c], before.mom[c], 1e-12 * before.abs_mom);
+  EXPECT_NEAR(after.kinetic, before.kinetic, 1e-14 * before.kinetic);
+}
+
 // Plane strain: quadrilaterals whose edges crack. A 2 x 2 block with every
 // interior edge broken splits the centre node into four (16 nodes, 4
 // pieces) with mass, momentum and kinetic energy unchanged, and the
@@ -631,10 +639,7 @@ TEST(CrackFaces, PlaneStrainEdgesCrack) {
   const Totals before = totals(sim);
   sim.crack_now({0, 1, 2, 3});
   EXPECT_EQ(sim.nodes().size(), 16u);
-  const Totals after = totals(sim);
-  EXPECT_NEAR(after.mass, before.mass, 1e-12 * before.mass);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(after.mom[c], before.mom[c], 1e-12 * before.abs_mom);
-  EXPECT_NEAR(after.kinetic, before.kinetic, 1e-14 * before.kinetic);
+  expect_split_conserves(before, totals(sim));
   sim.run_to(sim.time() + 20e-6);
   ASSERT_TRUE(all_finite(sim));
   for (const auto& st : sim.crack().pair_state) EXPECT_GE(st.delta_max, st.delta_c);  // four pieces, apart
@@ -664,10 +669,7 @@ TEST(CrackFaces, AxisymmetricRingEdgesCrack) {
   const Totals before = totals(sim);
   sim.crack_now(row);
   EXPECT_EQ(sim.nodes().size(), 12u);
-  const Totals after = totals(sim);
-  EXPECT_NEAR(after.mass, before.mass, 1e-12 * before.mass);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(after.mom[c], before.mom[c], 1e-12 * before.abs_mom);
-  EXPECT_NEAR(after.kinetic, before.kinetic, 1e-14 * before.kinetic);
+  expect_split_conserves(before, totals(sim));
   sim.run_to(sim.time() + 20e-6);
   ASSERT_TRUE(all_finite(sim));
   for (const auto& st : sim.crack().pair_state) EXPECT_GE(st.delta_max, st.delta_c);  // two pieces, apart

@@ -89,6 +89,30 @@ std::size_t users(const Simulation& s, std::int32_t i) {
   return static_cast<std::size_t>(std::count(s.elements().conn.begin(), s.elements().conn.end(), i));
 }
 
+// A 4 x 4 block of side L whose halves above and below y (or z) = L/2 move
+// apart at +-u; its faces-mode set-up (G_c 100 J/m^2).
+SolverSetup pulled_apart(const frag::Mesh& m, double L, double u) {
+  SolverSetup su = solver_test::setup_for(m, faces_params(100));
+  su.initial_velocity.assign(3 * m.num_nodes(), 0.0);
+  for (std::size_t i = 0; i < m.num_nodes(); ++i) {
+    const double y = m.x[3 * i + 1];
+    su.initial_velocity[3 * i + 1] = y > L / 2 + 1e-12 ? u : (y < L / 2 - 1e-12 ? -u : 0.0);
+  }
+  return su;
+}
+
+// After three cycles, breaks the row of four faces at y = L/2 (five nodes
+// split); returns the totals just before.
+Totals crack_middle_row(Simulation& sim, double L) {
+  const std::vector<std::int32_t> row = solver_test::faces_on_line(sim, 1, L / 2);
+  EXPECT_EQ(row.size(), 4u);
+  for (int i = 0; i < 3; ++i) sim.step(1.0);
+  const Totals before = totals(sim);
+  sim.crack_now(row);
+  EXPECT_EQ(sim.crack().nodes_added, 5u);  // the five nodes of the row, the one on the plane or axis included
+  return before;
+}
+
 }  // namespace
 
 // The centre element of a 3 x 3 x 3 block (and of a 3 x 3 plane-strain
@@ -200,20 +224,10 @@ TEST(CrackStability, OneElementFragmentSpinning) {
 TEST(CrackStability, CrackReachingASymmetryPlaneInPlaneStrain) {
   const double L = 4e-3, u = 20;
   frag::Mesh m = solver_test::make_quad_box(frag::MeshDomain::plane_strain, 4, 4, 0.0, L, L, {"armco_iron"});
-  SolverSetup su = solver_test::setup_for(m, faces_params(100));
+  SolverSetup su = pulled_apart(m, L, u);
   su.boundaries = {solver_test::bc(m, "xmin")};
-  su.initial_velocity.assign(3 * m.num_nodes(), 0.0);
-  for (std::size_t i = 0; i < m.num_nodes(); ++i) {
-    const double y = m.x[3 * i + 1];
-    su.initial_velocity[3 * i + 1] = y > L / 2 + 1e-12 ? u : (y < L / 2 - 1e-12 ? -u : 0.0);
-  }
   Simulation sim(m, su);
-  const std::vector<std::int32_t> row = solver_test::faces_on_line(sim, 1, L / 2);
-  ASSERT_EQ(row.size(), 4u);
-  for (int i = 0; i < 3; ++i) sim.step(1.0);
-  const Totals before = totals(sim);
-  sim.crack_now(row);
-  EXPECT_EQ(sim.crack().nodes_added, 5u);  // the five nodes of the row, the one on the plane included
+  const Totals before = crack_middle_row(sim, L);
   const double t_end = sim.time() + 20e-6;
   EXPECT_GE(run_bounded(sim, t_end, 20000), t_end);
   expect_finite(sim);
@@ -240,19 +254,8 @@ TEST(CrackStability, CrackReachingASymmetryPlaneInPlaneStrain) {
 TEST(CrackStability, CrackReachingTheAxis) {
   const double L = 4e-3, u = 20;
   frag::Mesh m = solver_test::make_quad_box(frag::MeshDomain::axisymmetric, 4, 4, 0.0, L, L, {"armco_iron"});
-  SolverSetup su = solver_test::setup_for(m, faces_params(100));
-  su.initial_velocity.assign(3 * m.num_nodes(), 0.0);
-  for (std::size_t i = 0; i < m.num_nodes(); ++i) {
-    const double z = m.x[3 * i + 1];
-    su.initial_velocity[3 * i + 1] = z > L / 2 + 1e-12 ? u : (z < L / 2 - 1e-12 ? -u : 0.0);
-  }
-  Simulation sim(m, su);
-  const std::vector<std::int32_t> row = solver_test::faces_on_line(sim, 1, L / 2);
-  ASSERT_EQ(row.size(), 4u);
-  for (int i = 0; i < 3; ++i) sim.step(1.0);
-  const Totals before = totals(sim);
-  sim.crack_now(row);
-  EXPECT_EQ(sim.crack().nodes_added, 5u);  // the five nodes of the row, the one on the axis included
+  Simulation sim(m, pulled_apart(m, L, u));
+  const Totals before = crack_middle_row(sim, L);
   expect_conserved(before, totals(sim));
   const double t_end = sim.time() + 20e-6;
   EXPECT_GE(run_bounded(sim, t_end, 20000), t_end);
